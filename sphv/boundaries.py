@@ -1,0 +1,113 @@
+"""Boundaries: periodic axes (minimum image, in the neighbour search and pair loops), free surfaces
+(nothing: the pairwise operators then exchange no heat across them, an insulated surface), and
+planar walls made of mirror ghost particles.
+
+A wall at ``x[axis] = position`` mirrors every particle within the kernel support of it.  The
+ghost's temperature is
+
+    dirichlet:  T_g = 2 T_w - T_src      (antisymmetric: T = T_w on the wall, to second order)
+    insulated:  T_g = T_src              (symmetric: zero normal gradient)
+
+and a temperature-gradient vector at the ghost is the source's with the normal component kept
+(dirichlet) or flipped (insulated), the tangential ones flipped (dirichlet) or kept (insulated).
+Walls are applied one after the other to real particles and earlier ghosts, so corners get their
+ghosts-of-ghosts; every ghost is stored relative to its real root as T_g = a T_root + b.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import InputError
+from .particles import Particles
+
+
+@dataclass(frozen=True)
+class Wall:
+    axis: int
+    position: float
+    side: str               # 'lo' (particles at x > position) or 'hi' (x < position)
+    kind: str               # 'dirichlet' or 'insulated'
+    value: float = 0.0      # wall temperature, K (dirichlet)
+
+    def __post_init__(self):
+        if self.kind not in ("dirichlet", "insulated"):
+            raise InputError(f"unknown wall kind '{self.kind}'", key="kind", expected="dirichlet or insulated")
+        if self.side not in ("lo", "hi"):
+            raise InputError(f"unknown wall side '{self.side}'", key="side", expected="lo or hi")
+
+
+@dataclass
+class GhostMap:
+    src: np.ndarray      # (ng,) real root of each ghost
+    a: np.ndarray        # (ng,) T_g = a T_src + b
+    b: np.ndarray
+    vsign: np.ndarray    # (ng, 3) sign of each component of a gradient vector
+
+    @property
+    def n(self) -> int:
+        return self.src.size
+
+
+def add_ghosts(p: Particles, walls: list[Wall], radius: float) -> Particles:
+    """A new Particles with mirror ghosts behind ``walls`` for kernel support ``radius``."""
+    nr = p.n_real
+    x = p.fields["x"][:nr]
+    pos = [x]
+    src = [np.arange(nr)]
+    a = [np.ones(nr)]
+    b = [np.zeros(nr)]
+    vs = [np.ones((nr, 3))]
+    for w in walls:
+        X = np.concatenate(pos)
+        d = X[:, w.axis] - w.position
+        inside = d >= 0 if w.side == "lo" else d <= 0
+        near = inside & (np.abs(d) < radius)
+        xg = X[near].copy()
+        xg[:, w.axis] = 2.0 * w.position - xg[:, w.axis]
+        A = np.concatenate(a)[near]
+        B = np.concatenate(b)[near]
+        V = np.concatenate(vs)[near].copy()
+        if w.kind == "dirichlet":
+            A, B = -A, 2.0 * w.value - B
+            V = -V
+            V[:, w.axis] *= -1.0
+        else:
+            V[:, w.axis] *= -1.0
+        pos.append(xg)
+        src.append(np.concatenate(src)[near])
+        a.append(A)
+        b.append(B)
+        vs.append(V)
+    gm = GhostMap(np.concatenate(src[1:]).astype(np.int64) if len(src) > 1 else np.zeros(0, np.int64),
+                  np.concatenate(a[1:]) if len(a) > 1 else np.zeros(0),
+                  np.concatenate(b[1:]) if len(b) > 1 else np.zeros(0),
+                  np.concatenate(vs[1:]) if len(vs) > 1 else np.zeros((0, 3)))
+    fields = {}
+    for k, v in p.fields.items():
+        vr = v[:nr]
+        fields[k] = np.concatenate([vr, vr[gm.src]]) if k != "x" else np.concatenate(pos)
+    return Particles(p.dim, fields, nr, gm, list(p.materials))
+
+
+def update_scalar(p: Particles, name: str, mirrored: bool) -> None:
+    """Refresh a scalar field at the ghosts: the wall rule (``mirrored``, for T) or a plain copy."""
+    g = p.ghosts
+    if g is None or g.n == 0:
+        return
+    f = p.fields[name]
+    nr = p.n_real
+    if mirrored:
+        f[nr:] = g.a * f[g.src] + g.b
+    else:
+        f[nr:] = f[g.src]
+
+
+def update_gradient(p: Particles, name: str) -> None:
+    """Refresh a temperature-gradient-like (n, 3) field at the ghosts."""
+    g = p.ghosts
+    if g is None or g.n == 0:
+        return
+    f = p.fields[name]
+    f[p.n_real:] = g.vsign * f[g.src]

@@ -1,0 +1,138 @@
+"""Smoothing kernels W(r, h) in 1D, 2D and 3D.
+
+Each kernel is a pure numba function of q = r/h, DualSPHysics-style: ``kernel_w(kid, dim, q)`` gives
+the dimensionless shape w(q) and ``kernel_fac(kid, dim, q)`` gives (dw/dq)/q, so that
+
+    W(r, h)      = sigma_d / h^d       * w(q)
+    grad_i W_ij  = sigma_d / h^(d + 2) * fac(q) * x_ij          (x_ij = x_i - x_j; no square root)
+
+The integer ``kid`` selects the kernel inside jitted loops (numba caches these across runs; a
+function-valued argument would not cache).  The Python-side :class:`Kernel` objects are what the
+registry hands out; they carry the support radius (in units of h) and the normalisations sigma_d.
+
+Conventions: cubic spline (M4) and both Wendland kernels have support 2h; the quintic spline (M6) 3h.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from .registry import register
+
+CUBIC, QUINTIC, WENDLAND2, WENDLAND4 = 0, 1, 2, 3
+
+
+@njit(cache=True, inline="always")
+def kernel_w(kid, dim, q):
+    """Dimensionless kernel shape w(q); zero outside the support."""
+    if kid == CUBIC:
+        if q < 1.0:
+            return 1.0 - 1.5 * q * q + 0.75 * q * q * q
+        if q < 2.0:
+            t = 2.0 - q
+            return 0.25 * t * t * t
+        return 0.0
+    if kid == QUINTIC:
+        if q < 1.0:
+            q2 = q * q
+            return 66.0 - 60.0 * q2 + 30.0 * q2 * q2 - 10.0 * q2 * q2 * q
+        if q < 2.0:
+            a = 3.0 - q
+            b = 2.0 - q
+            return a ** 5 - 6.0 * b ** 5
+        if q < 3.0:
+            return (3.0 - q) ** 5
+        return 0.0
+    if q >= 2.0:
+        return 0.0
+    t = 1.0 - 0.5 * q
+    if kid == WENDLAND2:
+        if dim == 1:
+            return t * t * t * (1.0 + 1.5 * q)
+        return t ** 4 * (1.0 + 2.0 * q)
+    # WENDLAND4
+    if dim == 1:
+        return t ** 5 * (1.0 + 2.5 * q + 2.0 * q * q)
+    return t ** 6 * (1.0 + 3.0 * q + 35.0 / 12.0 * q * q)
+
+
+@njit(cache=True, inline="always")
+def kernel_fac(kid, dim, q):
+    """(dw/dq)/q, finite at q = 0; zero outside the support."""
+    if kid == CUBIC:
+        if q < 1.0:
+            return -3.0 + 2.25 * q
+        if q < 2.0:
+            t = 2.0 - q
+            return -0.75 * t * t / q
+        return 0.0
+    if kid == QUINTIC:
+        if q < 1.0:
+            q2 = q * q
+            return -120.0 + 120.0 * q2 - 50.0 * q2 * q
+        if q < 2.0:
+            a = 3.0 - q
+            b = 2.0 - q
+            return -5.0 * (a ** 4 - 6.0 * b ** 4) / q
+        if q < 3.0:
+            return -5.0 * (3.0 - q) ** 4 / q
+        return 0.0
+    if q >= 2.0:
+        return 0.0
+    t = 1.0 - 0.5 * q
+    if kid == WENDLAND2:
+        if dim == 1:
+            return -3.0 * t * t
+        return -5.0 * t * t * t
+    if dim == 1:
+        return -3.5 * t ** 4 * (1.0 + 2.0 * q)
+    return -14.0 / 3.0 * t ** 5 * (1.0 + 2.5 * q)
+
+
+_w_vec = np.vectorize(lambda kid, dim, q: kernel_w.py_func(kid, dim, q), otypes=[float])
+_f_vec = np.vectorize(lambda kid, dim, q: kernel_fac.py_func(kid, dim, q), otypes=[float])
+
+
+@dataclass(frozen=True)
+class Kernel:
+    """A smoothing kernel: ``kid`` for jitted loops, ``support`` in units of h, ``sigma[d]``."""
+
+    name: str
+    kid: int
+    support: float
+    sigma: tuple[float, float, float]  # normalisation in 1D, 2D, 3D
+
+    def norm(self, dim: int, h: float) -> float:
+        return self.sigma[dim - 1] / h ** dim
+
+    def w(self, r, h, dim):
+        """W(r, h) for an array of distances (NumPy, for tests and plotting)."""
+        r = np.asarray(r, float)
+        return self.norm(dim, h) * _w_vec(self.kid, dim, r / h)
+
+    def grad(self, xij, h, dim):
+        """grad_i W_ij for separation vectors xij of shape (..., dim)."""
+        xij = np.asarray(xij, float)
+        r = np.sqrt((xij ** 2).sum(-1))
+        return (self.norm(dim, h) / h ** 2 * _f_vec(self.kid, dim, r / h))[..., None] * xij
+
+
+def _make(name, kid, support, sigma, doc):
+    k = Kernel(name, kid, support, sigma)
+    register("kernel", name, doc=doc)(k)
+    return k
+
+
+cubic = _make("cubic", CUBIC, 2.0, (2.0 / 3.0, 10.0 / (7.0 * math.pi), 1.0 / math.pi),
+              "Cubic B-spline M4 (Monaghan & Lattanzio 1985), support 2h.")
+quintic = _make("quintic", QUINTIC, 3.0, (1.0 / 120.0, 7.0 / (478.0 * math.pi), 1.0 / (120.0 * math.pi)),
+                "Quintic B-spline M6 (Morris 1996), support 3h.")
+wendland2 = _make("wendland2", WENDLAND2, 2.0, (5.0 / 8.0, 7.0 / (4.0 * math.pi), 21.0 / (16.0 * math.pi)),
+                  "Wendland C2 (Wendland 1995; Dehnen & Aly 2012), support 2h.")
+wendland4 = _make("wendland4", WENDLAND4, 2.0, (3.0 / 4.0, 9.0 / (4.0 * math.pi), 495.0 / (256.0 * math.pi)),
+                  "Wendland C4 (Wendland 1995; Dehnen & Aly 2012), support 2h.")
+
+KERNELS = {k.name: k for k in (cubic, quintic, wendland2, wendland4)}

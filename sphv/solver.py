@@ -1,0 +1,136 @@
+"""The solver: assembles the modules a scene names, checks what they read and write, and steps.
+
+A module (thermal scheme now; EOS, stress, ... later) has ``reads``, ``writes``, ``prepare(p, nl)``
+(geometry-dependent set-up after each neighbour rebuild), ``compute(p, nl)`` (fills its writes for
+the real particles) and ``stable_dt(p, nl)`` (the limit it owns).  The solver runs only the modules
+it was given: a conduction scene runs one pair loop a step and nothing else.
+"""
+from __future__ import annotations
+
+import time as _time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import neighbours
+from .boundaries import Wall, add_ghosts, update_scalar
+from .errors import InputError, SimulationError
+from .particles import Particles
+from .registry import REGISTRY
+
+
+@dataclass
+class RunStats:
+    steps: int = 0
+    evaluations: int = 0
+    t: float = 0.0
+    dt: float = 0.0
+    wall_s: float = 0.0
+    neighbour_s: float = 0.0
+    history: list = field(default_factory=list)
+
+
+class Solver:
+    """Explicit SPH solver over one particle set.
+
+    ``modules``: objects with the module protocol, run in order each evaluation.
+    ``evolve``: (field, rate) pairs the integrator advances, e.g. [("e", "dedt")].
+    """
+
+    def __init__(self, particles: Particles, modules, *, kernel, h, domain=None, walls=(),
+                 integrator="euler", phase="none", evolve=(("e", "dedt"),)):
+        self.kernel, self.h = kernel, float(h)
+        self.domain = domain or neighbours.Domain.open()
+        self.radius = kernel.support * self.h
+        self.walls = list(walls)
+        self.p = add_ghosts(particles, self.walls, self.radius) if self.walls else particles
+        self.modules = list(modules)
+        self.integrator = REGISTRY.get("integrator", integrator)() if isinstance(integrator, str) else integrator
+        self.phase = REGISTRY.get("phase", phase)() if isinstance(phase, str) else phase
+        self.evolve = list(evolve)
+        self.stats = RunStats()
+        self._check()
+        self.rebuild()
+        self.evaluate(self.p)
+
+    def _check(self):
+        """Every field a module reads exists or is written before it; no field has two writers."""
+        have = set(self.p.fields)
+        writer = {}
+        for mod in [self.phase, *self.modules]:
+            name = type(mod).__name__
+            for f in mod.reads:
+                if f not in have and f not in writer:
+                    raise InputError(f"module {name} reads field '{f}', which no particle array or earlier module provides")
+            for f in mod.writes:
+                if f in writer:
+                    raise InputError(f"field '{f}' is written by both {writer[f]} and {name}")
+                writer[f] = name
+        for y, r in self.evolve:
+            if y not in have:
+                raise InputError(f"the integrator evolves '{y}', which the particles do not have")
+            if r not in writer:
+                raise InputError(f"the integrator needs the rate '{r}', which no module writes")
+
+    def rebuild(self):
+        t0 = _time.perf_counter()
+        self.nl = neighbours.build(self.p.x, self.radius, self.domain, self.p.n_real)
+        for mod in self.modules:
+            mod.prepare(self.p, self.nl)
+        self.stats.neighbour_s += _time.perf_counter() - t0
+
+    def evaluate(self, p):
+        self.phase.temperature(p)
+        update_scalar(p, "T", True)
+        for mod in self.modules:
+            mod.compute(p, self.nl)
+        self.stats.evaluations += 1
+
+    def stable_dt(self) -> float:
+        return min(mod.stable_dt(self.p, self.nl) for mod in self.modules)
+
+    def energy(self) -> float:
+        """Internal energy of the real particles, J (sum m e)."""
+        return float(np.sum(self.p.real("m") * self.p.real("e")))
+
+    def run(self, t_end: float, dt: float | None = None, callback=None, check_every: int = 50):
+        """Step to ``t_end`` (s). The last step is shortened to land on it."""
+        dt_max = self.stable_dt() if dt is None else float(dt)
+        if not np.isfinite(dt_max) or dt_max <= 0:
+            raise SimulationError(f"no usable time step ({dt_max})", step=self.stats.steps, time=self.stats.t)
+        t0 = _time.perf_counter()
+        st = self.stats
+        while st.t < t_end * (1 - 1e-14):
+            dt = min(dt_max, t_end - st.t)
+            self.integrator.step(self.p, self.evolve, dt, self.evaluate)
+            st.t += dt
+            st.steps += 1
+            st.dt = dt
+            if st.steps % check_every == 0 or st.t >= t_end * (1 - 1e-14):
+                self._check_finite()
+            if callback is not None:
+                callback(self)
+        st.wall_s += _time.perf_counter() - t0
+        return self.p
+
+    def _check_finite(self):
+        for y, _ in self.evolve:
+            v = self.p.real(y)
+            bad = ~np.isfinite(v)
+            if bad.any():
+                i = int(np.flatnonzero(bad if bad.ndim == 1 else bad.any(axis=-1))[0])
+                raise SimulationError(f"field '{y}' is not finite", step=self.stats.steps, time=self.stats.t, particle=i)
+
+
+def thermal_solver(particles, *, scheme="pairwise", options=None, kernel="cubic", h, domain=None,
+                   walls=(), integrator="euler") -> Solver:
+    """A conduction-only solver: one thermal scheme, nothing else."""
+    kern = REGISTRY.get("kernel", kernel) if isinstance(kernel, str) else kernel
+    plug = REGISTRY.plugin("thermal", scheme)
+    opts = plug.options(options)
+    dom = domain or neighbours.Domain.open()
+    mod = plug.obj(kern, h, particles.dim, dom, **opts)
+    return Solver(particles, [mod], kernel=kern, h=h, domain=dom, walls=walls, integrator=integrator)
+
+
+__all__ = ["Solver", "thermal_solver", "Wall"]

@@ -1,0 +1,120 @@
+"""Cleary & Monaghan (1999) pairwise conduction, optionally renormalised.
+
+    de_a/dt = (1/rho_a) sum_b V_b * 4 k_a k_b/(k_a + k_b) * (T_a - T_b) * F_ab / Mbar_ab
+    F_ab    = x_ab . grad_a W_ab / (r_ab^2 + eta^2 h^2)          (<= 0)
+
+The harmonic-mean conductivity keeps the flux continuous across a conductivity jump, and every
+pair exchanges m_a de_a = -m_b de_b, so an insulated body conserves energy to round-off.
+
+``renormalize``: divide by Mbar_ab = (M_a + M_b)/2 with M_a = -(1/d) sum_b V_b r_ab^2 F_ab, the
+discrete second moment (1 for a full, uniform neighbourhood).  It removes the O(1) bias of the plain
+operator at h/dx where the lattice sum misses 1 and the bias of eta, and stays pairwise symmetric.
+Measured on the sine-mode slab (verification case C1): order 2 for every h/dx with it, a ~1 %
+floor without it at h/dx = 1.2-1.5.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from ..neighbours import _min_image
+from ..kernels import kernel_fac
+from ..registry import Param, register
+
+
+@njit(cache=True, inline="always")
+def pair_F(x, i, j, length, kid, dim, h, s, eta2):
+    d0 = _min_image(x[i, 0] - x[j, 0], length[0])
+    d1 = _min_image(x[i, 1] - x[j, 1], length[1])
+    d2 = _min_image(x[i, 2] - x[j, 2], length[2])
+    r2 = d0 * d0 + d1 * d1 + d2 * d2
+    return s * kernel_fac(kid, dim, np.sqrt(r2) / h) * r2 / (r2 + eta2), r2
+
+
+@njit(parallel=True, cache=True)
+def second_moment(x, m, rho, n_real, off, nbr, length, kid, dim, h, s, eta2, M):
+    for i in prange(n_real):
+        acc = 0.0
+        for p in range(off[i], off[i + 1]):
+            j = nbr[p]
+            F, r2 = pair_F(x, i, j, length, kid, dim, h, s, eta2)
+            acc += m[j] / rho[j] * r2 * F
+        M[i] = -acc / dim
+
+
+@njit(parallel=True, cache=True)
+def pairwise_dedt(x, m, rho, T, k, M, n_real, off, nbr, length, kid, dim, h, s, eta2, out):
+    for i in prange(n_real):
+        acc = 0.0
+        for p in range(off[i], off[i + 1]):
+            j = nbr[p]
+            F, r2 = pair_F(x, i, j, length, kid, dim, h, s, eta2)
+            ksum = k[i] + k[j]
+            kbar = 4.0 * k[i] * k[j] / ksum if ksum > 0.0 else 0.0
+            acc += m[j] / rho[j] * kbar * (T[i] - T[j]) * F / (0.5 * (M[i] + M[j]))
+        out[i] = acc / rho[i]
+
+
+@njit(parallel=True, cache=True)
+def pairwise_rowsum(x, m, rho, k, c, M, n_real, off, nbr, length, kid, dim, h, s, eta2, out):
+    """Gershgorin row sums D_a of the linear map T -> dT/dt: forward Euler is stable for dt <= 1/max D."""
+    for i in prange(n_real):
+        acc = 0.0
+        for p in range(off[i], off[i + 1]):
+            j = nbr[p]
+            F, r2 = pair_F(x, i, j, length, kid, dim, h, s, eta2)
+            ksum = k[i] + k[j]
+            kbar = 4.0 * k[i] * k[j] / ksum if ksum > 0.0 else 0.0
+            acc += m[j] / rho[j] * kbar * abs(F) / (0.5 * (M[i] + M[j]))
+        out[i] = acc / (rho[i] * c[i])
+
+
+class ThermalBase:
+    """What both conduction schemes share: kernel constants and the domain's periods."""
+
+    reads = ("x", "m", "rho", "T", "k")
+    writes = ("dedt",)
+
+    def __init__(self, kernel, h, dim, domain, eta=0.1, dt_factor=0.5):
+        self.kernel, self.h, self.dim = kernel, float(h), int(dim)
+        self.length = domain.length
+        self.eta2 = (float(eta) * self.h) ** 2
+        self.dt_factor = float(dt_factor)
+        self.s = kernel.norm(self.dim, self.h) / self.h ** 2   # grad W = s * fac(q) * x_ij
+        self.kid = kernel.kid
+
+    def _args(self):
+        return self.length, self.kid, self.dim, self.h, self.s, self.eta2
+
+
+@register("thermal", "pairwise", params=[
+    Param("renormalize", True, "1", "divide by the discrete second moment of the kernel (pairwise-symmetric)"),
+    Param("eta", 0.1, "h", "regularisation: r^2 + (eta h)^2 in the denominator"),
+    Param("dt_factor", 0.5, "1", "time step as a fraction of the Gershgorin forward-Euler limit"),
+])
+class Pairwise(ThermalBase):
+    """Cleary-Monaghan pairwise conduction (harmonic-mean conductivity), exact pairwise energy exchange."""
+
+    def __init__(self, kernel, h, dim, domain, renormalize=True, eta=0.1, dt_factor=0.5):
+        super().__init__(kernel, h, dim, domain, eta, dt_factor)
+        self.renormalize = bool(renormalize)
+
+    def prepare(self, p, nl):
+        """Geometry-dependent work, after each neighbour rebuild: the second moment M."""
+        M = p.add("M_lap", fill=1.0)
+        if self.renormalize:
+            second_moment(p.x, p.m, p.rho, p.n_real, nl.off, nl.nbr, *self._args(), M)
+            if p.ghosts is not None and p.ghosts.n:
+                M[p.n_real:] = M[p.ghosts.src]
+        else:
+            M[:] = 1.0
+
+    def compute(self, p, nl):
+        out = p.add("dedt")
+        pairwise_dedt(p.x, p.m, p.rho, p.T, p.k, p["M_lap"], p.n_real, nl.off, nl.nbr, *self._args(), out)
+
+    def stable_dt(self, p, nl):
+        D = np.empty(p.n_real)
+        pairwise_rowsum(p.x, p.m, p.rho, p.k, p.c, p["M_lap"], p.n_real, nl.off, nl.nbr, *self._args(), D)
+        dmax = D.max() if D.size else 0.0
+        return self.dt_factor / dmax if dmax > 0 else np.inf

@@ -1,0 +1,1 @@
+"""sphv's verification harness: every physics module against an independent reference."""

@@ -1,0 +1,2 @@
+"""Verification cases, one module per physics area; importing them registers them (kind ``case``)."""
+from . import conduction  # noqa: F401
