@@ -104,6 +104,7 @@ class Kernel:
     kid: int
     support: float
     sigma: tuple[float, float, float]  # normalisation in 1D, 2D, 3D
+    h_factor: float = 1.3              # default h / dx for this kernel
 
     def norm(self, dim: int, h: float) -> float:
         return self.sigma[dim - 1] / h ** dim
@@ -120,19 +121,19 @@ class Kernel:
         return (self.norm(dim, h) / h ** 2 * _f_vec(self.kid, dim, r / h))[..., None] * xij
 
 
-def _make(name, kid, support, sigma, doc):
-    k = Kernel(name, kid, support, sigma)
+def _make(name, kid, support, sigma, doc, h_factor):
+    k = Kernel(name, kid, support, sigma, h_factor)
     register("kernel", name, doc=doc)(k)
     return k
 
 
 cubic = _make("cubic", CUBIC, 2.0, (2.0 / 3.0, 10.0 / (7.0 * math.pi), 1.0 / math.pi),
-              "Cubic B-spline M4 (Monaghan & Lattanzio 1985), support 2h.")
+              "Cubic B-spline M4 (Monaghan & Lattanzio 1985), support 2h.", 1.3)
 quintic = _make("quintic", QUINTIC, 3.0, (1.0 / 120.0, 7.0 / (478.0 * math.pi), 1.0 / (120.0 * math.pi)),
-                "Quintic B-spline M6 (Morris 1996), support 3h.")
+                "Quintic B-spline M6 (Morris 1996), support 3h.", 1.0)
 wendland2 = _make("wendland2", WENDLAND2, 2.0, (5.0 / 8.0, 7.0 / (4.0 * math.pi), 21.0 / (16.0 * math.pi)),
-                  "Wendland C2 (Wendland 1995; Dehnen & Aly 2012), support 2h.")
+                  "Wendland C2 (Wendland 1995; Dehnen & Aly 2012), support 2h.", 1.5)
 wendland4 = _make("wendland4", WENDLAND4, 2.0, (3.0 / 4.0, 9.0 / (4.0 * math.pi), 495.0 / (256.0 * math.pi)),
-                  "Wendland C4 (Wendland 1995; Dehnen & Aly 2012), support 2h.")
+                  "Wendland C4 (Wendland 1995; Dehnen & Aly 2012), support 2h.", 1.8)
 
 KERNELS = {k.name: k for k in (cubic, quintic, wendland2, wendland4)}

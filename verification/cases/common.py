@@ -1,0 +1,80 @@
+"""Shared pieces of the conduction and Stefan cases: variants, geometry builders, error norms."""
+from __future__ import annotations
+
+import numpy as np
+
+from sphv.boundaries import Wall
+from sphv.kernels import KERNELS
+from sphv.materials import load_material, material_from_dict
+from sphv.neighbours import Domain
+from sphv.particles import lattice, make_particles
+from sphv.solver import thermal_solver
+
+from ..harness import Level, Timer
+
+#: Scheme variants the harness compares: label -> (registered scheme, options).
+VARIANTS = {
+    "pairwise": ("pairwise", {"renormalize": True}),
+    "pairwise-plain": ("pairwise", {"renormalize": False}),
+    "seed": ("seed", {"gradient": "plain"}),
+    "seed-diff": ("seed", {"gradient": "differenced"}),
+}
+QUICK_VARIANTS = ("pairwise", "seed")
+
+
+def variants(quick: bool):
+    """(label, scheme, options, kernel) for every variant the run covers."""
+    if quick:
+        return [(f"{v}/cubic", *VARIANTS[v], "cubic") for v in QUICK_VARIANTS]
+    return [(f"{v}/{k}", *VARIANTS[v], k) for v in VARIANTS for k in KERNELS]
+
+
+def seed_material():
+    from pathlib import Path
+    here = Path(__file__).resolve().parents[2] / "materials"
+    try:
+        return load_material(here / "36NHTU.yaml"), load_material(here / "iron.yaml")
+    except Exception:   # installed without the materials folder: the same values inline
+        steel = material_from_dict({"name": "36NHTU", "density": "7870 kg/m^3", "heat_capacity": "560 J/(kg*K)",
+                                    "conductivity": "28 W/(m*K)"})
+        iron = material_from_dict({"name": "iron", "density": "7870 kg/m^3", "heat_capacity": "447 J/(kg*K)",
+                                   "conductivity": "80.2 W/(m*K)"})
+        return steel, iron
+
+
+def norms(T, Tref, vol, scale) -> dict:
+    e = (np.asarray(T) - np.asarray(Tref)) / scale
+    vol = np.broadcast_to(vol, e.shape)
+    return {"L2": float(np.sqrt(np.sum(vol * e * e) / np.sum(vol))), "Linf": float(np.max(np.abs(e)))}
+
+
+def box_walls(dim, lo, hi, kinds, values):
+    """Walls on both faces of each axis: kinds[a] in {'dirichlet','insulated', None}."""
+    walls = []
+    for a in range(dim):
+        if kinds[a] is None:
+            continue
+        walls.append(Wall(a, lo[a], "lo", kinds[a], values[a][0]))
+        walls.append(Wall(a, hi[a], "hi", kinds[a], values[a][1]))
+    return walls
+
+
+def run_level(x, dx, mats, mat, T0, dim, scheme, options, kernel, t_end, *, walls=(), domain=None,
+              integrator="euler", hfac=None):
+    """Build particles on ``x`` (volume dx^dim each), run conduction to t_end; (solver, wall_s)."""
+    kern = KERNELS[kernel]
+    h = (hfac or kern.h_factor) * dx
+    p = make_particles(x, dx ** dim, mats, mat, T0, dim)
+    with Timer() as tm:
+        s = thermal_solver(p, scheme=scheme, options=options, kernel=kern, h=h, domain=domain or Domain.open(),
+                           walls=walls, integrator=integrator)
+        s.run(t_end)
+    return s, tm.s
+
+
+def level(n, dx, errors, solver, wall_s):
+    return Level(n=n, dx=dx, errors=errors, wall_s=wall_s, particles=solver.p.n_real, steps=solver.stats.steps)
+
+
+__all__ = ["VARIANTS", "variants", "seed_material", "norms", "box_walls", "run_level", "level", "lattice",
+           "Domain"]

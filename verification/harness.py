@@ -1,0 +1,144 @@
+"""The verification harness: cases, checks with reasons, observed orders, and the report.
+
+A case is a function registered as ``@register("case", "C1", doc=...)`` that takes ``quick`` and
+returns a list of :class:`Result` (one per scheme/kernel variant).  A result holds, for each
+resolution level, the error norms and wall time; its :class:`Check` list says what is asserted,
+against what tolerance and why.  A variant with a known, explained weakness carries
+``expected_failure``: it shows XFAIL (or XPASS when it passes anyway) and does not fail the run.
+"""
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+
+@dataclass
+class Check:
+    name: str
+    value: float
+    op: str            # "<=" or ">="
+    tol: float
+    reason: str
+
+    @property
+    def passed(self) -> bool:
+        if not math.isfinite(self.value):
+            return False
+        return self.value <= self.tol if self.op == "<=" else self.value >= self.tol
+
+
+@dataclass
+class Level:
+    n: int                      # particles per reference length (resolution label)
+    dx: float
+    errors: dict                # e.g. {"L2": ..., "Linf": ...} (relative)
+    wall_s: float
+    particles: int = 0
+    steps: int = 0
+
+
+@dataclass
+class Result:
+    case: str
+    variant: str
+    title: str
+    reference: str
+    levels: list = field(default_factory=list)
+    checks: list = field(default_factory=list)
+    expected_failure: str | None = None
+    metrics: dict = field(default_factory=dict)
+    profile: dict | None = None     # finest level: {"x": ..., "sph": ..., "ref": ..., "xlabel": ...}
+
+    @property
+    def passed(self) -> bool:
+        return bool(self.checks) and all(c.passed for c in self.checks)
+
+    @property
+    def status(self) -> str:
+        if self.expected_failure:
+            return "XPASS" if self.passed else "XFAIL"
+        return "PASS" if self.passed else "FAIL"
+
+    def order(self, norm="L2") -> float:
+        return observed_order([lv.dx for lv in self.levels], [lv.errors[norm] for lv in self.levels])
+
+    def to_json(self) -> dict:
+        d = asdict(self)
+        d["status"] = self.status
+        d["checks"] = [dict(asdict(c), passed=c.passed) for c in self.checks]
+        d["orders"] = {k: self.order(k) for k in (self.levels[0].errors if self.levels else {})}
+        if self.profile is not None:
+            d["profile"] = {k: (np.asarray(v).tolist() if not isinstance(v, str) else v)
+                            for k, v in self.profile.items()}
+        return d
+
+
+def observed_order(dx, err) -> float:
+    """Least-squares slope of log(err) against log(dx) over all levels (>= 3 required)."""
+    dx = np.asarray(dx, float)
+    err = np.asarray(err, float)
+    if dx.size < 3 or np.any(err <= 0) or not np.all(np.isfinite(err)):
+        return float("nan")
+    return float(np.polyfit(np.log(dx), np.log(err), 1)[0])
+
+
+def pairwise_orders(dx, err) -> list[float]:
+    dx, err = np.asarray(dx, float), np.asarray(err, float)
+    return [float(np.log(err[i] / err[i + 1]) / np.log(dx[i] / dx[i + 1])) for i in range(len(dx) - 1)]
+
+
+class Timer:
+    def __enter__(self):
+        self.t0 = time.perf_counter()
+        return self
+
+    def __exit__(self, *a):
+        self.s = time.perf_counter() - self.t0
+
+
+def run_cases(names, quick: bool, out: Path | None, echo=print) -> list[Result]:
+    from sphv.registry import REGISTRY
+    results = []
+    for name in names:
+        fn = REGISTRY.get("case", name)
+        t0 = time.perf_counter()
+        rs = fn(quick=quick)
+        echo(f"  {name}: {len(rs)} variants in {time.perf_counter() - t0:.1f} s")
+        results.extend(rs)
+    if out is not None:
+        write_report(results, out, quick)
+    return results
+
+
+def summary_rows(results):
+    rows = []
+    for r in results:
+        fin = r.levels[-1] if r.levels else None
+        rows.append({
+            "case": r.case, "variant": r.variant, "status": r.status,
+            "levels": ",".join(str(lv.n) for lv in r.levels),
+            "L2": fin.errors.get("L2", float("nan")) if fin else float("nan"),
+            "Linf": fin.errors.get("Linf", float("nan")) if fin else float("nan"),
+            "order": r.order("L2") if r.levels and "L2" in r.levels[0].errors else float("nan"),
+            "wall_s": sum(lv.wall_s for lv in r.levels),
+            "checks": "; ".join(f"{c.name} {c.value:.3g} {c.op} {c.tol:g}{'' if c.passed else ' !'}" for c in r.checks),
+            "why": r.expected_failure or "",
+        })
+    return rows
+
+
+def write_report(results, out: Path, quick: bool) -> None:
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    import numba
+    record = {"quick": quick, "threads": numba.get_num_threads(),
+              "date": time.strftime("%Y-%m-%dT%H:%M:%S"),
+              "results": [r.to_json() for r in results]}
+    (out / "verification.json").write_text(json.dumps(record, indent=1, default=float))
+    from .figures import plot_results
+    plot_results(results, out)
