@@ -43,7 +43,7 @@ class Solver:
         self.domain = domain or neighbours.Domain.open()
         self.radius = kernel.support * self.h
         self.walls = list(walls)
-        self.p = add_ghosts(particles, self.walls, self.radius) if self.walls else particles
+        self.p = add_ghosts(particles, self.walls, self.radius) if self.walls else particles.copy()
         self.modules = list(modules)
         self.integrator = REGISTRY.get("integrator", integrator)() if isinstance(integrator, str) else integrator
         self.phase = REGISTRY.get("phase", phase)() if isinstance(phase, str) else phase

@@ -1,0 +1,52 @@
+"""The quick verification set, run as the test suite's gate: no case may FAIL, and the figures the
+issue names are asserted directly."""
+import json
+
+import pytest
+
+from verification.harness import run_cases
+
+
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory):
+    out = tmp_path_factory.mktemp("verify")
+    res = run_cases(["C1", "C2", "C3", "C4", "C5"], quick=True, out=out, echo=lambda *a: None)
+    return res, out
+
+
+def _get(results, case, variant):
+    return next(r for r in results if r.case == case and r.variant == variant)
+
+
+def test_no_case_fails(quick):
+    res, _ = quick
+    failed = [(r.case, r.variant, [(c.name, c.value) for c in r.checks if not c.passed])
+              for r in res if r.status == "FAIL"]
+    assert not failed
+
+
+def test_pairwise_meets_the_issue_tolerances(quick):
+    res, _ = quick
+    r = _get(res, "C1.sine1d", "pairwise/cubic")
+    assert len(r.levels) >= 3
+    assert r.levels[-1].errors["L2"] <= 1e-2 and r.order() >= 1.8
+    r = _get(res, "C1.sine2d", "pairwise/cubic")
+    assert r.levels[-1].errors["L2"] <= 1e-2 and r.order() >= 1.5
+    assert _get(res, "C4", "pairwise/cubic").passed          # energy to 1e-12, uniform stays uniform
+    c5 = _get(res, "C5", "pairwise/cubic")
+    assert c5.passed and c5.metrics["fem_error_estimate"] <= 0.1 * c5.levels[-1].errors["L2"]
+
+
+def test_seed_weaknesses_are_shown_not_hidden(quick):
+    res, _ = quick
+    assert _get(res, "C3.1d", "seed/cubic").status == "XFAIL"    # odd-even mode does not decay
+    assert _get(res, "C4", "seed/cubic").status == "XFAIL"       # plain gradient at free surfaces
+
+
+def test_report_written(quick):
+    res, out = quick
+    rec = json.loads((out / "verification.json").read_text())
+    assert len(rec["results"]) == len(res)
+    assert all(r["status"] in ("PASS", "XFAIL", "XPASS") for r in rec["results"])
+    for case in ("C1.sine1d", "C2", "C5"):
+        assert (out / f"{case}.png").stat().st_size > 10_000
