@@ -104,3 +104,48 @@ def body_energy(basis, rc, u):
         return w["rc"] * w["u"] * v
 
     return float(asm(e, basis, rc=b0.interpolate(rc), u=basis.interpolate(u)).sum())
+
+
+def slab_sine(dim, L, rho_c, k, amp, t_end, n, nsteps):
+    """Sine mode in the slab/square [0, L]^dim with T - T_w = 0 on the boundary (P1, BDF2).
+    Returns (relative RMS nodal error against the exact decay, nodes)."""
+    from skfem import MeshLine, MeshTri, condense, solve
+    if dim == 1:
+        mesh = MeshLine(np.linspace(0.0, L, n + 1))
+        from skfem import ElementLineP1 as E
+    else:
+        g = np.linspace(0.0, L, n + 1)
+        mesh = MeshTri.init_tensor(g, g)
+        E = ElementTriP1
+    basis = Basis(mesh, E())
+
+    @BilinearForm
+    def mass(u, v, w):
+        return rho_c * u * v
+
+    @BilinearForm
+    def stiff(u, v, w):
+        return k * dot(grad(u), grad(v))
+
+    M = asm(mass, basis)
+    K = asm(stiff, basis)
+    X = mesh.p
+    mode = np.prod(np.sin(np.pi * X / L), axis=0)
+    u = amp * mode
+    D = basis.get_dofs().all()
+    I = basis.complement_dofs(D)
+    dt = t_end / nsteps
+    A1 = (M + dt * K)[I][:, I].tocsc()
+    A2 = (1.5 * M + dt * K)[I][:, I].tocsc()
+    M_I = M[I][:, I]
+    be, bdf2 = splu(A1), splu(A2)
+    u_prev = u.copy()
+    u = np.zeros_like(u)
+    u[I] = be.solve(M_I @ u_prev[I])
+    for _ in range(nsteps - 1):
+        new = np.zeros_like(u)
+        new[I] = bdf2.solve(M_I @ (2.0 * u[I] - 0.5 * u_prev[I]))
+        u_prev, u = u, new
+    alpha = k / rho_c
+    exact = amp * mode * np.exp(-dim * np.pi ** 2 * alpha * t_end / L ** 2)
+    return float(np.sqrt(np.mean((u - exact) ** 2)) / amp), mesh.p.shape[1]

@@ -42,17 +42,30 @@ def second_moment(x, m, rho, n_real, off, nbr, length, kid, dim, h, s, eta2, M):
         M[i] = -acc / dim
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, fastmath=True, cache=True)
 def pairwise_dedt(x, m, rho, T, k, M, n_real, off, nbr, length, kid, dim, h, s, eta2, out):
+    """de/dt of the real particles. One division a pair: kbar / Mbar and 1/(r^2 + eta^2) are folded."""
+    ih = 1.0 / h
     for i in prange(n_real):
         acc = 0.0
+        xi0 = x[i, 0]
+        xi1 = x[i, 1]
+        xi2 = x[i, 2]
+        ki = k[i]
+        Mi = M[i]
+        Ti = T[i]
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
-            F, r2 = pair_F(x, i, j, length, kid, dim, h, s, eta2)
-            ksum = k[i] + k[j]
-            kbar = 4.0 * k[i] * k[j] / ksum if ksum > 0.0 else 0.0
-            acc += m[j] / rho[j] * kbar * (T[i] - T[j]) * F / (0.5 * (M[i] + M[j]))
-        out[i] = acc / rho[i]
+            d0 = _min_image(xi0 - x[j, 0], length[0])
+            d1 = _min_image(xi1 - x[j, 1], length[1])
+            d2 = _min_image(xi2 - x[j, 2], length[2])
+            r2 = d0 * d0 + d1 * d1 + d2 * d2
+            fac = kernel_fac(kid, dim, np.sqrt(r2) * ih)
+            kk = ki * k[j]
+            den = (ki + k[j]) * (Mi + M[j]) * (r2 + eta2) * rho[j]
+            if den > 0.0:
+                acc += 8.0 * m[j] * kk * (Ti - T[j]) * fac * r2 / den
+        out[i] = s * acc / rho[i]
 
 
 @njit(parallel=True, cache=True)
