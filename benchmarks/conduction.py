@@ -135,6 +135,8 @@ def error_vs_time(quick):
     from verification.cases.fem_contact import DT_SCALE, case_c5, fem_solve, sph_positions
     from verification.cases.common import norms, seed_material
     from verification.fem import slab_sine
+    from verification.cases.common import warm_up
+    warm_up()
     steel, iron = seed_material()
     out = {}
     for dim in (1, 2):

@@ -64,8 +64,9 @@ class Particles:
 
 def make_particles(x, volume, materials, mat, T, dim: int) -> Particles:
     """Real particles at positions ``x`` ((n, d)) with per-particle ``volume`` (m^dim), material
-    index ``mat`` into ``materials`` and initial temperature ``T``.  Energy law: no phase change,
-    e = c T (a phase model replaces it later)."""
+    index ``mat`` into ``materials`` and initial temperature ``T``.  The energy e is left to the
+    solver's phase model, which sets it from T (and from a liquid fraction field ``f`` where T is
+    exactly the melting temperature) unless the particles already carry it (a restart)."""
     x3 = as3(x)
     n = x3.shape[0]
     mat = np.broadcast_to(np.asarray(mat, np.int32), (n,)).copy()
@@ -74,7 +75,7 @@ def make_particles(x, volume, materials, mat, T, dim: int) -> Particles:
     c = np.array([m.heat_capacity for m in materials])[mat]
     vol = np.broadcast_to(np.asarray(volume, float), (n,))
     T = np.broadcast_to(np.asarray(T, float), (n,)).copy()
-    f = {"x": x3, "m": rho * vol, "rho": rho.copy(), "k": k, "c": c, "T": T, "e": c * T, "mat": mat}
+    f = {"x": x3, "m": rho * vol, "rho": rho.copy(), "k": k, "c": c, "T": T, "mat": mat}
     return Particles(dim, f, n, None, list(materials))
 
 

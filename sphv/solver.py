@@ -38,7 +38,7 @@ class Solver:
     """
 
     def __init__(self, particles: Particles, modules, *, kernel, h, domain=None, walls=(),
-                 integrator="euler", phase="none", evolve=(("e", "dedt"),)):
+                 integrator="euler", phase="none", phase_options=None, evolve=(("e", "dedt"),)):
         self.kernel, self.h = kernel, float(h)
         self.domain = domain or neighbours.Domain.open()
         self.radius = kernel.support * self.h
@@ -46,9 +46,15 @@ class Solver:
         self.p = add_ghosts(particles, self.walls, self.radius) if self.walls else particles.copy()
         self.modules = list(modules)
         self.integrator = REGISTRY.get("integrator", integrator)() if isinstance(integrator, str) else integrator
-        self.phase = REGISTRY.get("phase", phase)() if isinstance(phase, str) else phase
+        if isinstance(phase, str):
+            plug = REGISTRY.plugin("phase", phase)
+            self.phase = plug.obj(particles.materials, **plug.options(phase_options))
+        else:
+            self.phase = phase
         self.evolve = list(evolve)
         self.stats = RunStats()
+        if "e" not in self.p.fields:          # a new run: energy from the initial temperature
+            self.phase.energy(self.p, self.p["f"] if "f" in self.p else 1.0)
         self._check()
         self.rebuild()
         self.evaluate(self.p)
@@ -80,8 +86,10 @@ class Solver:
         self.stats.neighbour_s += _time.perf_counter() - t0
 
     def evaluate(self, p):
-        self.phase.temperature(p)
+        self.phase.update(p)
         update_scalar(p, "T", True)
+        if self.phase.changes_k:
+            update_scalar(p, "k", False)
         for mod in self.modules:
             mod.compute(p, self.nl)
         self.stats.evaluations += 1
@@ -123,14 +131,15 @@ class Solver:
 
 
 def thermal_solver(particles, *, scheme="pairwise", options=None, kernel="cubic", h, domain=None,
-                   walls=(), integrator="euler") -> Solver:
+                   walls=(), integrator="euler", phase="none", phase_options=None) -> Solver:
     """A conduction-only solver: one thermal scheme, nothing else."""
     kern = REGISTRY.get("kernel", kernel) if isinstance(kernel, str) else kernel
     plug = REGISTRY.plugin("thermal", scheme)
     opts = plug.options(options)
     dom = domain or neighbours.Domain.open()
     mod = plug.obj(kern, h, particles.dim, dom, **opts)
-    return Solver(particles, [mod], kernel=kern, h=h, domain=dom, walls=walls, integrator=integrator)
+    return Solver(particles, [mod], kernel=kern, h=h, domain=dom, walls=walls, integrator=integrator,
+                  phase=phase, phase_options=phase_options)
 
 
 __all__ = ["Solver", "thermal_solver", "Wall"]

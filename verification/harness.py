@@ -103,6 +103,11 @@ class Timer:
 
 def run_cases(names, quick: bool, out: Path | None, echo=print) -> list[Result]:
     from sphv.registry import REGISTRY
+
+    from .cases.common import warm_up
+    t0 = time.perf_counter()
+    warm_up()
+    echo(f"  compile / warm-up: {time.perf_counter() - t0:.1f} s")
     results = []
     for name in names:
         fn = REGISTRY.get("case", name)

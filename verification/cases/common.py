@@ -78,3 +78,21 @@ def level(n, dx, errors, solver, wall_s):
 
 __all__ = ["VARIANTS", "variants", "seed_material", "norms", "box_walls", "run_level", "level", "lattice",
            "Domain"]
+
+
+_WARM = False
+
+
+def warm_up():
+    """Compile every jitted loop once (tiny problems), so level wall times exclude compilation."""
+    global _WARM
+    if _WARM:
+        return
+    mat, _ = seed_material()
+    x = lattice([0.0, 0.0], [1e-5, 1e-5], 1e-6)
+    walls = box_walls(2, [0, 0], [1e-5, 1e-5], ["dirichlet", "insulated"], [(1000, 1000), (0, 0)])
+    dom = Domain.box([0, 0], [1e-5, 1e-5], [True, True])
+    for scheme, opts in VARIANTS.values():
+        run_level(x, 1e-6, [mat], 0, 1000.0, 2, scheme, opts, "cubic", 1e-9, walls=walls)
+        run_level(x, 1e-6, [mat], 0, 1000.0, 2, scheme, opts, "cubic", 1e-9, domain=dom)
+    _WARM = True

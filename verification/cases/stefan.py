@@ -1,0 +1,201 @@
+"""Stefan cases S1, S2 (S3 and S4, against scikit-fem enthalpy solutions, are in fem_stefan.py).
+
+S1: one-phase Neumann problems (REFERENCES.md 2a): solidification at the seed's Ste = 6.53
+    (wall 300 K) and at Ste = 0.1 (latent heat dominates), and one-phase melting.
+S2: two-phase Neumann problems (2b, 2c, 2e): melt at 1380 K against walls at 1180 K and 1000 K,
+    with the exact profile checkpoints of 2e, and two-phase melting; plus the energy of an
+    insulated two-phase bar.
+The front is where the liquid fraction, interpolated linearly between particles, crosses 0.5.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from sphv.registry import register
+
+from ..harness import Check, Result, Timer
+from ..neumann import Neumann, Phase
+from .common import box_walls, lattice, level, norms, seed_material
+from sphv.kernels import KERNELS
+from sphv.particles import make_particles
+from sphv.solver import thermal_solver
+
+L_DOM = 20e-6
+SAMPLES = 40          # front samples over the run, for the staircase amplitude
+
+
+def stefan_variants(quick):
+    """(label, scheme, scheme options, phase model, phase options)."""
+    v = [("pairwise/enthalpy", "pairwise", {}, "enthalpy", {}),
+         ("pairwise/apparent", "pairwise", {}, "apparent", {"dT": 4.0})]
+    if not quick:
+        v += [("seed-diff/enthalpy", "seed", {"gradient": "differenced"}, "enthalpy", {}),
+              ("seed-diff/apparent", "seed", {"gradient": "differenced"}, "apparent", {"dT": 4.0})]
+    return v
+
+
+def front_position(x, f, wall_phase_liquid: bool):
+    """First crossing of f = 0.5 going away from the wall at x = 0 (linear interpolation)."""
+    order = np.argsort(x)
+    x, f = x[order], f[order]
+    g = f if not wall_phase_liquid else 1.0 - f          # g rises from 0 (wall phase) to 1
+    above = np.flatnonzero(g >= 0.5)
+    if above.size == 0:
+        return x[-1]
+    i = above[0]
+    if i == 0:
+        return 0.0
+    return float(x[i - 1] + (0.5 - g[i - 1]) / (g[i] - g[i - 1]) * (x[i] - x[i - 1]))
+
+
+def run_neumann(prob: Neumann, N, t_end, scheme, sopts, phase, popts, kernel="cubic", samples=SAMPLES):
+    """1D Neumann problem on [0, L_DOM] with N particles; returns (solver, fronts, wall_s)."""
+    steel, _ = seed_material()
+    dx = L_DOM / N
+    x = lattice([0.0], [L_DOM], dx)
+    melting = prob.T_w > prob.T_m
+    p = make_particles(x, dx, [steel], 0, prob.T_0, 1)
+    p["f"] = np.full(p.n, 0.0 if melting else 1.0)    # the other phase, also where T_0 = T_m
+    walls = box_walls(1, [0.0], [L_DOM], ["dirichlet"], [(prob.T_w, prob.T_0)])
+    kern = KERNELS[kernel]
+    fronts = []
+    with Timer() as tm:
+        s = thermal_solver(p, scheme=scheme, options=sopts, kernel=kern, h=kern.h_factor * dx, walls=walls,
+                           phase=phase, phase_options=popts)
+        for t in np.linspace(t_end / samples, t_end, samples):
+            s.run(t)
+            fronts.append((t, front_position(s.p.real("x")[:, 0], s.p.real("f"), melting)))
+    return s, np.array(fronts), tm.s
+
+
+def neumann_result(case, label, title, prob, Ns, t_end, scheme, sopts, phase, popts, checkpoints=None):
+    r = Result(case, label, title, f"Neumann solution, lambda = {prob.lam:.8f} (brentq; REFERENCES.md 2)")
+    dT = abs(prob.T_0 - prob.T_w) if prob.T_0 != prob.T_m else abs(prob.T_m - prob.T_w)
+    stair = []
+    for N in Ns:
+        s, fr, w = run_neumann(prob, N, t_end, scheme, sopts, phase, popts)
+        dx = L_DOM / N
+        x = s.p.real("x")[:, 0]
+        exact_s = prob.front(fr[:, 0])
+        dev = fr[:, 1] - exact_s
+        errs = norms(s.p.real("T"), prob.temperature(x, t_end), 1.0, dT)
+        errs["front_rel"] = float(abs(dev[-1]) / exact_s[-1])
+        errs["front_dx"] = float(abs(dev[-1]) / dx)
+        errs["front_max_dx"] = float(np.max(np.abs(dev[SAMPLES // 4:])) / dx)   # after the first quarter
+        # staircase: the front's wobble about the smooth analytic path, in particle spacings
+        errs["staircase_dx"] = float(np.std(dev[SAMPLES // 4:] - np.mean(dev[SAMPLES // 4:])) / dx)
+        if checkpoints is not None:
+            xc, Tc = checkpoints
+            # the wall (x = 0, T = T_w, imposed) is a known point of the profile
+            xs = np.concatenate([[0.0], x])
+            Ts = np.concatenate([[prob.T_w], s.p.real("T")])
+            errs["checkpoint_max_K"] = float(np.max(np.abs(np.interp(xc, xs, Ts) - Tc)))
+        r.levels.append(level(N, dx, errs, s, w))
+        stair.append(errs["staircase_dx"])
+    r.metrics["s_exact_end_m"] = float(prob.front(t_end))
+    r.metrics["staircase_dx"] = stair
+    r.profile = {"x": x, "sph": s.p.real("T"), "ref": prob.temperature(x, t_end), "xlabel": "x (m)"}
+    r.checks = [
+        Check("front error / s (finest)", r.levels[-1].errors["front_rel"], "<=", 1e-2,
+              "issue tolerance: a front resolved by tens of particles is placed within 1 % at the finest level"),
+        Check("front error / dx (every level)", max(lv.errors["front_dx"] for lv in r.levels), "<=", 1.0,
+              "the enthalpy method moves the front one particle at a time: within one spacing"),
+        Check("order L2(T)", r.order(), ">=", 1.0,
+              "zero mushy range: the one-particle staircase at the front caps the order below the conduction "
+              "operator's 2 (Voller 1985); at least first order"),
+    ]
+    if checkpoints is not None:
+        r.checks.append(Check("profile checkpoints max |T - T_exact| (K, finest)",
+                              r.levels[-1].errors["checkpoint_max_K"], "<=", 3.8,
+                              "1 % of the 380 K span between wall and melt, at the exact checkpoints of "
+                              "REFERENCES.md 2e"))
+    if "apparent" in label:
+        r.expected_failure = ("apparent heat capacity smears L over dT = 4 K: it solves a mushy-range problem whose "
+                              "dT -> 0 limit is the Neumann solution; an O(dT / (T_m - T_w)) deviation is expected")
+    if label.startswith("seed"):
+        r.expected_failure = ("seed two-pass operator carries the lattice first-moment bias (C1): the front "
+                              "speed is biased by ~2 %")
+    return r
+
+
+@register("case", "S1", doc="One-phase Neumann solidification (Ste 6.53 and 0.1) and melting, vs the analytic front")
+def case_s1(quick=False):
+    steel, _ = seed_material()
+    ph = Phase(steel.conductivity, steel.density, steel.heat_capacity)
+    L, Tm = steel.latent_heat, steel.melting_temperature
+    Ns = (50, 100, 200) if quick else (50, 100, 200, 400)
+    problems = [
+        ("S1.solid-ste6.5", "one-phase solidification, melt at T_m, wall 300 K (Ste = 6.53), t = 1 us",
+         Neumann.one_phase(ph, L, 300.0, Tm), 1e-6),
+        ("S1.solid-ste0.1", "one-phase solidification, wall 1265 K (Ste = 0.10), t = 10 us",
+         Neumann.one_phase(ph, L, Tm - 0.1 * L / ph.c, Tm), 10e-6),
+        ("S1.melt-ste1", "one-phase melting, solid at T_m, wall 1430 K (Ste = 1.0), t = 2 us",
+         Neumann.one_phase(ph, L, Tm + L / ph.c, Tm), 2e-6),
+    ]
+    if quick:
+        problems = problems[:2]
+    out = []
+    for case, title, prob, t_end in problems:
+        for label, scheme, sopts, phase, popts in stefan_variants(quick):
+            out.append(neumann_result(case, label, title, prob, Ns, t_end, scheme, sopts, phase, popts))
+    return out
+
+
+# REFERENCES.md 2e, t = 1 us (the wall point x = 0 and the front point, which is T_m by definition,
+# are left out: they are the boundary and front conditions)
+CHECKPOINTS_1000 = (np.array([0.74370, 1.48740, 2.00000, 4.46220, 5.00000]) * 1e-6,
+                    np.array([1077.6390, 1151.9828, 1199.7749, 1327.8584, 1340.2173]))
+
+
+@register("case", "S2", doc="Two-phase Neumann solidification (walls 1180 K, 1000 K) and melting; insulated energy")
+def case_s2(quick=False):
+    steel, _ = seed_material()
+    ph = Phase(steel.conductivity, steel.density, steel.heat_capacity)
+    L, Tm = steel.latent_heat, steel.melting_temperature
+    Ns = (50, 100, 200) if quick else (50, 100, 200, 400)
+    problems = [
+        ("S2.solid-1000", "two-phase solidification, melt 1380 K, wall 1000 K, t = 1 us",
+         Neumann.two_phase(ph, ph, L, 1000.0, Tm, 1380.0), CHECKPOINTS_1000),
+        ("S2.solid-1180", "two-phase solidification, melt 1380 K, wall 1180 K, t = 1 us",
+         Neumann.two_phase(ph, ph, L, 1180.0, Tm, 1380.0), None),
+        ("S2.melt-1480", "two-phase melting, solid 1080 K, wall 1480 K, t = 1 us",
+         Neumann.two_phase(ph, ph, L, 1480.0, Tm, 1080.0), None),
+    ]
+    if quick:
+        problems = problems[:2]
+    out = []
+    for case, title, prob, cp in problems:
+        for label, scheme, sopts, phase, popts in stefan_variants(quick):
+            out.append(neumann_result(case, label, title, prob, Ns, 1e-6, scheme, sopts, phase, popts, cp))
+    out += energy_results(quick)
+    return out
+
+
+def energy_results(quick):
+    """An insulated 1D bar, half melt at 1380 K, half solid at 1000 K, freezing and melting inside:
+    sum m e must stay constant to round-off."""
+    steel, _ = seed_material()
+    out = []
+    for label, scheme, sopts, phase, popts in stefan_variants(quick):
+        r = Result("S2.energy", label, "insulated two-phase bar (melt 1380 K | solid 1000 K), t = 2 us",
+                   "exact: total energy (sensible + latent) is invariant")
+        for N in (50, 100, 200):
+            dx = L_DOM / N
+            x = lattice([0.0], [L_DOM], dx)
+            T0 = np.where(x[:, 0] < L_DOM / 2, 1380.0, 1000.0)
+            p = make_particles(x, dx, [steel], 0, T0, 1)
+            walls = box_walls(1, [0.0], [L_DOM], ["insulated"], [(0, 0)])
+            with Timer() as tm:
+                s = thermal_solver(p, scheme=scheme, options=sopts, h=1.3 * dx, walls=walls, phase=phase,
+                                   phase_options=popts)
+                e0 = s.energy()
+                s.run(2e-6)
+            mushy_or_changed = int(np.sum((s.p.real("f") > 0) & (x[:, 0] >= L_DOM / 2)))
+            r.levels.append(level(N, dx, {"energy_drift": abs(s.energy() - e0) / e0,
+                                          "melted_particles": mushy_or_changed}, s, tm.s))
+        r.checks = [Check("relative energy drift", max(lv.errors["energy_drift"] for lv in r.levels), "<=", 1e-10,
+                          "pairwise exchange and mirror walls: round-off only (issue tolerance 1e-10)"),
+                    Check("particles of the solid half that melted (finest)", r.levels[-1].errors["melted_particles"],
+                          ">=", 1, "the test must exercise phase change: the solid half next to the melt melts")]
+        out.append(r)
+    return out
