@@ -80,14 +80,15 @@ def make_particles(x, volume, materials, mat, T, dim: int) -> Particles:
 
 
 def lattice(lo, hi, dx, dim: int | None = None) -> np.ndarray:
-    """Cell-centred lattice points filling the box [lo, hi] with spacing dx (the box must hold a
-    whole number of cells; the count is rounded)."""
+    """Cell-centred lattice points of spacing exactly dx from ``lo``: lo + (i + 1/2) dx.  Along each
+    axis the cell count is (hi - lo)/dx when that is a whole number (to 1e-6), else it is rounded up,
+    so the points may reach past ``hi`` by less than dx (callers then cut them to their shape)."""
     lo = np.atleast_1d(np.asarray(lo, float))
     hi = np.atleast_1d(np.asarray(hi, float))
     axes = []
     for a in range(lo.size):
-        nc = max(1, int(round((hi[a] - lo[a]) / dx)))
-        step = (hi[a] - lo[a]) / nc
-        axes.append(lo[a] + step * (np.arange(nc) + 0.5))
+        cells = (hi[a] - lo[a]) / dx
+        nc = int(round(cells)) if abs(cells - round(cells)) < 1e-6 else int(np.ceil(cells))
+        axes.append(lo[a] + dx * (np.arange(max(nc, 1)) + 0.5))
     grid = np.meshgrid(*axes, indexing="ij")
     return np.stack([g.ravel() for g in grid], -1)

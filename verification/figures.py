@@ -35,6 +35,17 @@ def plot_results(results, out: Path) -> list[Path]:
                 dx = [lv.dx for lv in r.levels]
                 e = [lv.errors["L2"] for lv in r.levels]
                 a2.loglog(dx, e, "o-", label=f"{r.variant} (p={r.order():.2f})")
+        hist = [r for r in rs if r.metrics.get("front_history")]
+        if hist:                                   # Stefan cases: the front against time
+            a3 = a1.inset_axes([0.62, 0.1, 0.35, 0.35])
+            for r in hist:
+                h = r.metrics["front_history"]
+                a3.plot(np.asarray(h["t"]) * 1e6, np.asarray(h["sph"]) * 1e6, ".", ms=2)
+            h = hist[0].metrics["front_history"]
+            a3.plot(np.asarray(h["t"]) * 1e6, np.asarray(h["exact"]) * 1e6, "k-", lw=1)
+            a3.set_xlabel("t (us)", fontsize=6)
+            a3.set_ylabel("front (um)", fontsize=6)
+            a3.tick_params(labelsize=5)
         if a2.lines:
             d = np.array(a2.lines[0].get_xdata())
             e0 = np.array(a2.lines[0].get_ydata())[0]

@@ -49,7 +49,8 @@ def front_position(x, f, wall_phase_liquid: bool):
 
 
 def run_neumann(prob: Neumann, N, t_end, scheme, sopts, phase, popts, kernel="cubic", samples=SAMPLES):
-    """1D Neumann problem on [0, L_DOM] with N particles; returns (solver, fronts, wall_s)."""
+    """1D Neumann problem on [0, L_DOM] with N particles; returns (solver, samples, wall_s), the
+    samples an array of rows (t, front position, mean square of T - T_exact over the particles)."""
     steel, _ = seed_material()
     dx = L_DOM / N
     x = lattice([0.0], [L_DOM], dx)
@@ -62,9 +63,11 @@ def run_neumann(prob: Neumann, N, t_end, scheme, sopts, phase, popts, kernel="cu
     with Timer() as tm:
         s = thermal_solver(p, scheme=scheme, options=sopts, kernel=kern, h=kern.h_factor * dx, walls=walls,
                            phase=phase, phase_options=popts)
+        x = s.p.real("x")[:, 0]
         for t in np.linspace(t_end / samples, t_end, samples):
             s.run(t)
-            fronts.append((t, front_position(s.p.real("x")[:, 0], s.p.real("f"), melting)))
+            ms = float(np.mean((s.p.real("T") - prob.temperature(x, t)) ** 2))
+            fronts.append((t, front_position(x, s.p.real("f"), melting), ms))
     return s, np.array(fronts), tm.s
 
 
@@ -79,6 +82,10 @@ def neumann_result(case, label, title, prob, Ns, t_end, scheme, sopts, phase, po
         exact_s = prob.front(fr[:, 0])
         dev = fr[:, 1] - exact_s
         errs = norms(s.p.real("T"), prob.temperature(x, t_end), 1.0, dT)
+        # L2 over space and the second half of the run: the front's one-particle staircase makes the
+        # error at a single instant depend on where the front happens to sit between particles
+        errs["L2_t"] = errs["L2"]
+        errs["L2"] = float(np.sqrt(np.mean(fr[SAMPLES // 2:, 2])) / dT)
         errs["front_rel"] = float(abs(dev[-1]) / exact_s[-1])
         errs["front_dx"] = float(abs(dev[-1]) / dx)
         errs["front_max_dx"] = float(np.max(np.abs(dev[SAMPLES // 4:])) / dx)   # after the first quarter
@@ -93,6 +100,8 @@ def neumann_result(case, label, title, prob, Ns, t_end, scheme, sopts, phase, po
         r.levels.append(level(N, dx, errs, s, w))
         stair.append(errs["staircase_dx"])
     r.metrics["s_exact_end_m"] = float(prob.front(t_end))
+    r.metrics["front_history"] = {"t": fr[:, 0].tolist(), "sph": fr[:, 1].tolist(),
+                                  "exact": prob.front(fr[:, 0]).tolist(), "dx": L_DOM / Ns[-1]}
     r.metrics["staircase_dx"] = stair
     r.profile = {"x": x, "sph": s.p.real("T"), "ref": prob.temperature(x, t_end), "xlabel": "x (m)"}
     r.checks = [
@@ -100,7 +109,7 @@ def neumann_result(case, label, title, prob, Ns, t_end, scheme, sopts, phase, po
               "issue tolerance: a front resolved by tens of particles is placed within 1 % at the finest level"),
         Check("front error / dx (every level)", max(lv.errors["front_dx"] for lv in r.levels), "<=", 1.0,
               "the enthalpy method moves the front one particle at a time: within one spacing"),
-        Check("order L2(T)", r.order(), ">=", 1.0,
+        Check("order L2(T) (space-time, second half of the run)", r.order(), ">=", 1.0,
               "zero mushy range: the one-particle staircase at the front caps the order below the conduction "
               "operator's 2 (Voller 1985); at least first order"),
     ]
@@ -127,8 +136,8 @@ def case_s1(quick=False):
     problems = [
         ("S1.solid-ste6.5", "one-phase solidification, melt at T_m, wall 300 K (Ste = 6.53), t = 1 us",
          Neumann.one_phase(ph, L, 300.0, Tm), 1e-6),
-        ("S1.solid-ste0.1", "one-phase solidification, wall 1265 K (Ste = 0.10), t = 10 us",
-         Neumann.one_phase(ph, L, Tm - 0.1 * L / ph.c, Tm), 10e-6),
+        ("S1.solid-ste0.1", "one-phase solidification, wall 1265 K (Ste = 0.10), t = 4 us",
+         Neumann.one_phase(ph, L, Tm - 0.1 * L / ph.c, Tm), 4e-6),
         ("S1.melt-ste1", "one-phase melting, solid at T_m, wall 1430 K (Ste = 1.0), t = 2 us",
          Neumann.one_phase(ph, L, Tm + L / ph.c, Tm), 2e-6),
     ]
@@ -172,17 +181,17 @@ def case_s2(quick=False):
 
 
 def energy_results(quick):
-    """An insulated 1D bar, half melt at 1380 K, half solid at 1000 K, freezing and melting inside:
-    sum m e must stay constant to round-off."""
+    """An insulated 1D bar, half melt at 1380 K, half solid at 1250 K (contact at 1315 K > T_m, so the
+    solid next to the melt melts): sum m e, sensible plus latent, must stay constant to round-off."""
     steel, _ = seed_material()
     out = []
     for label, scheme, sopts, phase, popts in stefan_variants(quick):
-        r = Result("S2.energy", label, "insulated two-phase bar (melt 1380 K | solid 1000 K), t = 2 us",
+        r = Result("S2.energy", label, "insulated two-phase bar (melt 1380 K | solid 1250 K), t = 2 us",
                    "exact: total energy (sensible + latent) is invariant")
         for N in (50, 100, 200):
             dx = L_DOM / N
             x = lattice([0.0], [L_DOM], dx)
-            T0 = np.where(x[:, 0] < L_DOM / 2, 1380.0, 1000.0)
+            T0 = np.where(x[:, 0] < L_DOM / 2, 1380.0, 1250.0)
             p = make_particles(x, dx, [steel], 0, T0, 1)
             walls = box_walls(1, [0.0], [L_DOM], ["insulated"], [(0, 0)])
             with Timer() as tm:
