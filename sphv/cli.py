@@ -64,10 +64,10 @@ def cmd_verify(args) -> int:
     from rich.markup import escape
     from rich.table import Table
 
-    from verification.harness import run_cases, summary_rows
+    from verification.harness import QUICK_CASES, run_cases, summary_rows
     from .registry import REGISTRY
     con = _console()
-    cases = args.case or REGISTRY.names("case")
+    cases = args.case or (list(QUICK_CASES) if args.quick else REGISTRY.names("case"))
     for c in cases:
         REGISTRY.plugin("case", c, key="--case")
     out = Path(args.out)

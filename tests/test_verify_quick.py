@@ -4,13 +4,13 @@ import json
 
 import pytest
 
-from verification.harness import run_cases
+from verification.harness import QUICK_CASES, run_cases
 
 
 @pytest.fixture(scope="module")
 def quick(tmp_path_factory):
     out = tmp_path_factory.mktemp("verify")
-    res = run_cases(["C1", "C2", "C3", "C4", "C5"], quick=True, out=out, echo=lambda *a: None)
+    res = run_cases(QUICK_CASES, quick=True, out=out, echo=lambda *a: None)
     return res, out
 
 
@@ -48,5 +48,19 @@ def test_report_written(quick):
     rec = json.loads((out / "verification.json").read_text())
     assert len(rec["results"]) == len(res)
     assert all(r["status"] in ("PASS", "XFAIL", "XPASS") for r in rec["results"])
-    for case in ("C1.sine1d", "C2", "C5"):
+    for case in ("C1.sine1d", "C2", "C5", "S1.solid-ste6.5", "S3"):
         assert (out / f"{case}.png").stat().st_size > 10_000
+
+
+def test_stefan_fronts_meet_the_issue_tolerances(quick):
+    res, _ = quick
+    for case in ("S1.solid-ste6.5", "S1.solid-ste0.1", "S2.solid-1000", "S2.solid-1180"):
+        r = _get(res, case, "pairwise/enthalpy")
+        assert len(r.levels) >= 3
+        assert r.levels[-1].errors["front_rel"] <= 1e-2                      # within 1 % at the finest level
+        assert max(lv.errors["front_dx"] for lv in r.levels) <= 1.0          # within one spacing at every level
+        assert r.order() >= 1.0
+    assert _get(res, "S2.solid-1000", "pairwise/enthalpy").levels[-1].errors["checkpoint_max_K"] <= 3.8
+    for r in res:
+        if r.case == "S2.energy":
+            assert r.passed          # sensible + latent energy of an insulated two-phase bar to 1e-10

@@ -92,6 +92,11 @@ def pairwise_orders(dx, err) -> list[float]:
     return [float(np.log(err[i] / err[i + 1]) / np.log(dx[i] / dx[i + 1])) for i in range(len(dx) - 1)]
 
 
+#: The quick set (`sphv verify --quick`, the test suite): every case except the 2D FEM Stefan
+#: reference of S4, whose scikit-fem solve alone takes about two minutes.
+QUICK_CASES = ("C1", "C2", "C3", "C4", "C5", "S1", "S2", "S3")
+
+
 class Timer:
     def __enter__(self):
         self.t0 = time.perf_counter()

@@ -43,7 +43,7 @@ def case_s3(quick=False):
             T, f, basis, its, _ = enthalpy_fem(mesh, ElementLineP1(), np.zeros(n, int), [steel], np.full(n, 1380.0),
                                                t_end, n, dirichlet=(np.array([0, n]), np.array([1000.0, 1380.0])))
         x = mesh.p[0]
-        fem.append({"n": n, "x": x, "T": T, "wall_s": tm.s, "newton": its,
+        fem.append({"n": n, "x": x, "T": T, "wall_s": tm.s, "newton": its, "front": _fem_front(x, f[:, 0]),
                     "L2_exact": norms(T, prob.temperature(x, t_end), 1.0, dT)["L2"],
                     "front_rel_exact": abs(_fem_front(x, f[:, 0]) - prob.front(t_end)) / prob.front(t_end)})
     ref = fem[-1]
@@ -58,8 +58,7 @@ def case_s3(quick=False):
             xs = s.p.real("x")[:, 0]
             Tf = np.interp(xs, ref["x"], ref["T"])
             errs = norms(s.p.real("T"), Tf, 1.0, dT)
-            fem_front = _fem_front(ref["x"], np.interp(ref["x"], ref["x"], ref["T"]) * 0 + 0)  # placeholder
-            errs["front_vs_fem_dx"] = float(abs(fr[-1, 1] - prob.front(t_end)) / (L_DOM / N))
+            errs["front_vs_fem_dx"] = float(abs(fr[-1, 1] - ref["front"]) / (L_DOM / N))
             r.levels.append(level(N, L_DOM / N, errs, s, w))
         r.metrics["fem"] = [{k: v for k, v in f.items() if k not in ("x", "T")} for f in fem]
         r.metrics["fem_observed_order"] = fem_order
@@ -72,9 +71,14 @@ def case_s3(quick=False):
                   "sharp enthalpy FEM: first order expected (front staircase, backward Euler)"),
             Check("SPH L2 vs FEM (finest)", sph_err, "<=", 1e-2, "as S2: well under 1 % of the 380 K span"),
             Check("order SPH L2 vs FEM", r.order(), ">=", 1.0, "as S2: at least first order"),
+            Check("front vs FEM front (every level, in dx)", max(lv.errors["front_vs_fem_dx"] for lv in r.levels),
+                  "<=", 1.0, "both fronts move one cell at a time: within one particle spacing"),
         ]
         if label.startswith("seed"):
             r.expected_failure = "seed two-pass operator: lattice first-moment bias (C1)"
+        elif "apparent" in label:
+            r.expected_failure = ("apparent heat capacity (dT = 4 K) solves the mushy-range problem; the FEM "
+                                  "reference is the sharp one")
         out.append(r)
     return out
 
