@@ -3,7 +3,7 @@
     sphv verify [--quick] [--case C1 --case C2 ...] [--out DIR]   run the verification harness
     sphv list [KIND]                                            registered plug-ins, parameters, units
     sphv explain FILE.yaml                                      validate a material file, print it in SI
-    sphv bench conduction [--quick] [--out DIR]                 benchmarks
+    sphv bench conduction|stefan [--quick] [--out DIR]          benchmarks
 
 Bad input gives one message (file, key, expected value and unit) and exit code 2, no traceback.
 """
@@ -100,7 +100,7 @@ def cmd_bench(args) -> int:
     try:
         mod = importlib.import_module(f"benchmarks.{args.name}")
     except ModuleNotFoundError:
-        raise InputError(f"unknown benchmark '{args.name}'; available: conduction", key="bench") from None
+        raise InputError(f"unknown benchmark '{args.name}'; available: conduction, stefan", key="bench") from None
     mod.main(quick=args.quick, out=Path(args.out))
     return 0
 
@@ -120,7 +120,7 @@ def build_parser() -> argparse.ArgumentParser:
     ex.add_argument("file")
     ex.set_defaults(fn=cmd_explain)
     b = sub.add_parser("bench", help="run a benchmark")
-    b.add_argument("name", help="conduction")
+    b.add_argument("name", help="conduction or stefan")
     b.add_argument("--quick", action="store_true")
     b.add_argument("--out", default="reports/bench")
     b.set_defaults(fn=cmd_bench)

@@ -142,9 +142,9 @@ def _fem_T_at(fem, pts):
 @register("case", "S4", doc="2D melt disc solidifying on a cold block: solid fraction and axis front vs scikit-fem")
 def case_s4(quick=False):
     steel, iron = seed_material()
-    # 100 steps on both meshes: 100 -> 400 steps changes the solid fraction by 2e-5 (measured), the
-    # mesh 0.1 -> 0.05 um by 1e-3, so the mesh difference is the error estimate
-    fem = [_fem_s4(steel, iron, hm, 100) for hm in (0.1e-6, 0.05e-6)]
+    # mesh and step refined together, so the difference estimates both errors (the step matters at
+    # the early samples: 100 -> 400 steps moves the solid fraction at 0.1 us by 2e-4)
+    fem = [_fem_s4(steel, iron, hm, n) for hm, n in ((0.1e-6, 100), (0.05e-6, 200))]
     ref = fem[-1]
     fem_solid_err = float(np.max(np.abs(np.subtract(fem[0]["solid"], ref["solid"]))))
     fem_front_err = float(np.max(np.abs(np.subtract(fem[0]["front"], ref["front"]))))

@@ -1,0 +1,44 @@
+"""Markdown summary of a verification report: ``python -m verification.summary REPORT.json``."""
+from __future__ import annotations
+
+import json
+import sys
+from collections import Counter
+
+
+def main(path):
+    rec = json.load(open(path))
+    rows = rec["results"]
+    print("| case | variant | status | levels | L2 finest | order | other figures (finest level) |")
+    print("|---|---|---|---|---|---|---|")
+    for r in rows:
+        if not (r["variant"].startswith("pairwise/cubic") or r["variant"] in ("pairwise/enthalpy", "pairwise/apparent")
+                or (r["variant"].startswith("seed/cubic") and r["case"].startswith("C"))):
+            continue
+        lv = r["levels"][-1]
+        e = lv["errors"]
+        other = []
+        for k in ("Tc", "rate_ratio", "uniform_dev", "energy_drift", "front_rel", "front_dx", "staircase_dx",
+                  "checkpoint_max_K", "solid_err", "front_err_dx", "front_vs_fem_dx"):
+            if k in e:
+                other.append(f"{k} {e[k]:.3g}")
+        for k in ("fem_error_estimate", "fem_solid_err_estimate", "fem_observed_order"):
+            if k in r["metrics"]:
+                other.append(f"{k} {r['metrics'][k]:.3g}")
+        L2 = f"{e['L2']:.3g}" if "L2" in e else ""
+        o = r["orders"].get("L2")
+        o = f"{o:.2f}" if o is not None and o == o else ""
+        print(f"| {r['case']} | {r['variant']} | {r['status']} | {','.join(str(l['n']) for l in r['levels'])} | "
+              f"{L2} | {o} | {'; '.join(other)} |")
+    fam = Counter()
+    for r in rows:
+        fam[(r["variant"].split("/")[0], r["status"])] += 1
+    print()
+    print("| scheme | " + " | ".join(("PASS", "FAIL", "XFAIL", "XPASS")) + " |")
+    print("|---|---|---|---|---|")
+    for f in sorted({k[0] for k in fam}):
+        print(f"| {f} | " + " | ".join(str(fam[(f, s)]) for s in ("PASS", "FAIL", "XFAIL", "XPASS")) + " |")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])
