@@ -160,9 +160,8 @@ def error_vs_time(quick):
         fem.append({"hm": hm, "nodes": f.nodes, "L2": norms(f.at(xf), Tf, 1.0, DT_SCALE)["L2"], "wall_s": f.wall_s})
     out["C5"] = {"sph": _sph_rows(res), "fem": fem}
     for case, d in out.items():
-        fe = sorted(d["fem"], key=lambda r: r["L2"])
         for row in d["sph"]:
-            row["fem_time_to_same_error_s"] = _interp_time(fe, row["L2"])
+            row["fem_time_to_same_error_s"] = _interp_time(d["fem"], row["L2"])
     return out
 
 

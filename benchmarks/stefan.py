@@ -78,22 +78,29 @@ def front_error_vs_time(quick):
                 ("seed-diff/enthalpy", "seed", {"gradient": "differenced"}, "enthalpy", {}),
                 ("seed-diff/apparent", "seed", {"gradient": "differenced"}, "apparent", {"dT": 4.0})]
     Ns = (50, 100, 200) if quick else (50, 100, 200, 400, 800)
+    times = np.linspace(0.5e-6, 1e-6, 11)
+
+    def rms(fronts):
+        """RMS relative front error over t = 0.5 ... 1 us: one instant would mostly measure where
+        the front's one-cell staircase happens to stand."""
+        return float(np.sqrt(np.mean(((np.asarray(fronts) - prob.front(times)) / prob.front(times)) ** 2)))
+
     sph = []
     for label, scheme, so, phase, po in variants:
         run_neumann(prob, 20, 1e-8, scheme, so, phase, po, samples=1)      # compile outside the timing
         for N in Ns:
-            s, fr, w = run_neumann(prob, N, 1e-6, scheme, so, phase, po, samples=1)
-            sph.append({"variant": label, "n": N, "front_err": abs(fr[-1, 1] - s_ex) / s_ex, "wall_s": w,
-                        "steps": s.stats.steps})
+            s, fr, w = run_neumann(prob, N, 1e-6, scheme, so, phase, po, samples=20)
+            sph.append({"variant": label, "n": N, "front_err": rms(np.interp(times, fr[:, 0], fr[:, 1])),
+                        "wall_s": w, "steps": s.stats.steps})
     fem = []
-    for n in (50, 100, 200, 400, 800, 1600):
+    for n in (50, 100, 200, 400, 800, 1600, 3200):
         mesh = MeshLine(np.linspace(0.0, L_DOM, n + 1))
+        got = []
         t0 = time.perf_counter()
-        T, f, _, its, _ = enthalpy_fem(mesh, ElementLineP1(), np.zeros(n, int), [steel], np.full(n, 1380.0), 1e-6, n,
-                                       dirichlet=(np.array([0, n]), np.array([1000.0, 1380.0])))
-        fem.append({"n": n, "front_err": abs(_fem_front(mesh.p[0], f[:, 0]) - s_ex) / s_ex,
-                    "wall_s": time.perf_counter() - t0, "newton": its})
-    fe = sorted(fem, key=lambda r: r["front_err"])
+        enthalpy_fem(mesh, ElementLineP1(), np.zeros(n, int), [steel], np.full(n, 1380.0), 1e-6, n,
+                     dirichlet=(np.array([0, n]), np.array([1000.0, 1380.0])), samples=list(times),
+                     callback=lambda t, T, f: got.append(_fem_front(mesh.p[0], f[:, 0])))
+        fem.append({"n": n, "front_err": rms(got), "wall_s": time.perf_counter() - t0})
     for row in sph:
         better = [r["wall_s"] for r in fem if r["front_err"] <= row["front_err"]]
         row["fem_time_to_same_error_s"] = min(better) if better else None
@@ -111,7 +118,7 @@ def plot(ev, path):
     ax.loglog([r["wall_s"] for r in ev["fem"]], [max(r["front_err"], 1e-6) for r in ev["fem"]], "ks-",
               label="scikit-fem enthalpy P1")
     ax.set_xlabel("wall time (s)")
-    ax.set_ylabel("relative front error at 1 us")
+    ax.set_ylabel("RMS relative front error, t = 0.5-1 us")
     ax.set_title("S2: two-phase solidification, wall 1000 K")
     ax.legend(fontsize=7)
     fig.tight_layout()

@@ -79,7 +79,7 @@ def make_particles(x, volume, materials, mat, T, dim: int) -> Particles:
     return Particles(dim, f, n, None, list(materials))
 
 
-def lattice(lo, hi, dx, dim: int | None = None) -> np.ndarray:
+def lattice(lo, hi, dx) -> np.ndarray:
     """Cell-centred lattice points of spacing exactly dx from ``lo``: lo + (i + 1/2) dx.  Along each
     axis the cell count is (hi - lo)/dx when that is a whole number (to 1e-6), else it is rounded up,
     so the points may reach past ``hi`` by less than dx (callers then cut them to their shape)."""

@@ -72,6 +72,9 @@ class Result:
         d["status"] = self.status
         d["checks"] = [dict(asdict(c), passed=c.passed) for c in self.checks]
         d["orders"] = {k: self.order(k) for k in (self.levels[0].errors if self.levels else {})}
+        if self.levels and "L2" in self.levels[0].errors:
+            d["pairwise_orders_L2"] = pairwise_orders([lv.dx for lv in self.levels],
+                                                      [lv.errors["L2"] for lv in self.levels])
         if self.profile is not None:
             d["profile"] = {k: (np.asarray(v).tolist() if not isinstance(v, str) else v)
                             for k, v in self.profile.items()}
@@ -88,8 +91,10 @@ def observed_order(dx, err) -> float:
 
 
 def pairwise_orders(dx, err) -> list[float]:
+    """Orders between consecutive levels (reported beside the least-squares one)."""
     dx, err = np.asarray(dx, float), np.asarray(err, float)
-    return [float(np.log(err[i] / err[i + 1]) / np.log(dx[i] / dx[i + 1])) for i in range(len(dx) - 1)]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return [float(np.log(err[i] / err[i + 1]) / np.log(dx[i] / dx[i + 1])) for i in range(len(dx) - 1)]
 
 
 #: The quick set (`sphv verify --quick`, the test suite): every case except the 2D FEM Stefan
