@@ -175,10 +175,13 @@ def _sph_rows(results):
 
 
 def _interp_time(fem, err):
-    """scikit-fem wall time at error ``err``, log-log interpolated (None outside its range)."""
+    """scikit-fem wall time at error ``err``, log-log interpolated; its coarsest run's time when that
+    is already more accurate (an upper bound), None when even its finest run is less accurate."""
     e = np.array([f["L2"] for f in fem])
     t = np.array([f["wall_s"] for f in fem])
-    if not (e.min() <= err <= e.max()):
+    if err >= e.max():
+        return float(t[np.argmax(e)])
+    if err < e.min():
         return None
     order = np.argsort(e)
     return float(np.exp(np.interp(np.log(err), np.log(e[order]), np.log(t[order]))))
