@@ -206,13 +206,6 @@ class NodalEnthalpy:
         out[~done] = (E0 + s * (T - T0))[~done]
         return out
 
-    def max_slope_inverse(self):
-        """The largest dT/dE each node can have (over its sensible segments)."""
-        out = 1.0 / self.tail[2]
-        for _, _, s, _, _ in self.segments:
-            out = np.maximum(out, 1.0 / s)
-        return out
-
     def state(self, E):
         """(T, dT/dE, liquid fraction per material (nodes, nmat))."""
         n = E.shape[0]
@@ -241,7 +234,7 @@ class NodalEnthalpy:
 
 
 def enthalpy_fem(mesh, element, mat_elem, materials, T0_elem, t_end, nsteps, dirichlet=None, samples=(),
-                 callback=None, tol=1e-10, max_newton=60, method="newton"):
+                 callback=None, tol=1e-10, max_newton=60):
     """Transient conduction with phase change: lumped mass, sharp enthalpy law, backward Euler in
     time and a Newton iteration per step on the nodal energies (semismooth: dT/dE jumps at the
     plateau ends; the step is halved by line search when the residual does not fall).
@@ -300,16 +293,10 @@ def enthalpy_fem(mesh, element, mat_elem, materials, T0_elem, t_end, nsteps, dir
     iters = 0
     t = 0.0
     from scipy.sparse.linalg import spsolve
-    if method == "chord":
-        # one factorisation for the whole run: J0 = I/dt + K diag(D0), D0 the largest dT/dE a node
-        # can have, so the fixed-point map is a contraction (Jaeger-Kacur / Chernoff relaxation)
-        _, d_all, _ = law.state(E)
-        D0 = law.max_slope_inverse()[I]
-        J0 = splu((diags(np.full(I.size, 1.0 / dt)) + K_II @ diags(D0)).tocsc())
     for step in range(nsteps):
         En = E[I].copy()
         EI = En.copy()
-        for it in range(max_newton if method == "newton" else 50 * max_newton):
+        for it in range(max_newton):
             E[I] = EI
             T, d, _ = law.state(E)
             R = (EI - En) / dt + K_II @ T[I] + KB
@@ -317,9 +304,6 @@ def enthalpy_fem(mesh, element, mat_elem, materials, T0_elem, t_end, nsteps, dir
             if np.abs(R).max() <= tol * scale:
                 break
             iters += 1
-            if method == "chord":
-                EI = EI - J0.solve(R)
-                continue
             J = (diags(np.full(I.size, 1.0 / dt)) + K_II @ diags(d[I])).tocsc()
             delta = spsolve(J, -R)
             lam = 1.0
