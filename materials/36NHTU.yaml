@@ -27,3 +27,11 @@ references:
   shear_modulus: seed paper
   yield_stress: seed paper, dynamic yield Y0
   surface_tension: REFERENCES.md 4a (typical liquid steel value used there for We); not in the seed
+  sound_speed: SS 304 Hugoniot, Kinslow (REFERENCES.md 6) [V there]; a stand-in, not 36NHTU data
+  hugoniot_slope: SS 304 Hugoniot, Kinslow (REFERENCES.md 6)
+  gruneisen: SS 304, Kinslow (REFERENCES.md 6)
+# Mie-Gruneisen parameters: the seed gives none; a stainless steel Hugoniot (SS 304, Kinslow, as
+# collected in REFERENCES.md section 6) stands in for the Fe-Ni alloy.
+sound_speed: 4569 m/s
+hugoniot_slope: 1.49
+gruneisen: 2.17

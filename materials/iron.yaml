@@ -20,3 +20,11 @@ references:
   youngs_modulus: pure iron, ~211 GPa (CRC Handbook) [M]
   shear_modulus: pure iron, ~82 GPa (CRC Handbook) [M]
   yield_stress: Johnson & Cook (1983) Armco iron, A = 175 MPa (REFERENCES.md 5e) [M]
+  sound_speed: Fe, Meyers, as collected in REFERENCES.md 6 (valid above 13 GPa)
+  hugoniot_slope: Fe, Meyers (REFERENCES.md 6)
+  gruneisen: Fe, Meyers (REFERENCES.md 6)
+# Mie-Gruneisen: Fe above the 13 GPa alpha-epsilon transition (Meyers, REFERENCES.md 6); below it
+# pure iron's Hugoniot has a kink, so these overstate the low-pressure compressibility.
+sound_speed: 3570 m/s
+hugoniot_slope: 1.92
+gruneisen: 1.8

@@ -41,6 +41,10 @@ PROPERTIES: dict[str, Property] = {
     "shear_modulus": Property("Pa", False, "shear modulus G"),
     "yield_stress": Property("Pa", False, "(dynamic) yield stress Y0 of the solid"),
     "surface_tension": Property("N/m", False, "surface tension of the melt sigma"),
+    "bulk_modulus": Property("Pa", False, "bulk modulus K (linear EOS; default E G / (3 (3G - E)))"),
+    "sound_speed": Property("m/s", False, "bulk sound speed c0 (Hugoniot intercept; Tait reference)"),
+    "hugoniot_slope": Property("1", False, "slope s of the linear U_s = c0 + s u_p Hugoniot"),
+    "gruneisen": Property("1", False, "Gruneisen coefficient Gamma0"),
 }
 
 

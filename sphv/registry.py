@@ -29,6 +29,7 @@ BUILTIN_MODULES = (
     "sphv.kernels",
     "sphv.integrators",
     "sphv.phase",
+    "sphv.eos",
     "sphv.thermal.pairwise",
     "sphv.thermal.seed",
     "verification.cases",

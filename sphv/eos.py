@@ -1,0 +1,136 @@
+"""Equations of state P(rho, e) (registry kind ``eos``), DualSPHysics-style: one pure numba function
+over a per-material constants row, selected by an integer kind inside jitted loops.
+
+    linear         P = K (rho/rho0 - 1)                                c^2 = K / rho0
+    tait           P = B ((rho/rho0)^gamma - 1),  B = rho0 c0^2/gamma   c^2 = c0^2 (rho/rho0)^(gamma-1)
+    mie-gruneisen  eta = 1 - rho0/rho;  P_H = rho0 c0^2 eta/(1 - s eta)^2 (eta > 0), rho0 c0^2 eta (eta <= 0)
+                   P = P_H (1 - Gamma0 eta / 2) + Gamma0 rho0 de      (REFERENCES.md 6; Gamma rho = Gamma0 rho0)
+
+``de`` is the specific internal energy above the particle's initial state (so a body starts at zero
+pressure whatever its temperature; thermal expansion is not modelled).  Constants row layout:
+[kind, rho0, a, b, c] with (K) for linear, (c0, gamma) for tait, (c0, s, Gamma0) for mie-gruneisen.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .errors import InputError
+from .registry import Param, register
+
+LINEAR, TAIT, MIE_GRUNEISEN = 0, 1, 2
+
+
+@njit(cache=True, inline="always")
+def eos_pressure(c, rho, de):
+    kind = int(c[0])
+    rho0 = c[1]
+    if kind == LINEAR:
+        return c[2] * (rho / rho0 - 1.0)
+    if kind == TAIT:
+        c0, gam = c[2], c[3]
+        return rho0 * c0 * c0 / gam * ((rho / rho0) ** gam - 1.0)
+    c0, s, g0 = c[2], c[3], c[4]
+    eta = 1.0 - rho0 / rho
+    k0 = rho0 * c0 * c0
+    if eta > 0.0:
+        d = 1.0 - s * eta
+        ph = k0 * eta / (d * d)
+    else:
+        ph = k0 * eta
+    return ph * (1.0 - 0.5 * g0 * eta) + g0 * rho0 * de
+
+
+@njit(cache=True, inline="always")
+def eos_sound_speed(c, rho, de):
+    """Adiabatic sound speed (dP/drho at constant entropy, with the Gruneisen term), m/s."""
+    kind = int(c[0])
+    rho0 = c[1]
+    if kind == LINEAR:
+        return np.sqrt(c[2] / rho0)
+    if kind == TAIT:
+        return c[2] * (rho / rho0) ** (0.5 * (c[3] - 1.0))
+    c0, s, g0 = c[2], c[3], c[4]
+    eta = 1.0 - rho0 / rho
+    k0 = rho0 * c0 * c0
+    # dP/drho at constant de, plus (P / rho^2) dP/de (the isentropic correction)
+    if eta > 0.0:
+        d = 1.0 - s * eta
+        ph = k0 * eta / (d * d)
+        dph = k0 * (1.0 + s * eta) / (d * d * d)
+    else:
+        ph = k0 * eta
+        dph = k0
+    deta = rho0 / (rho * rho)
+    dp_drho = (dph * (1.0 - 0.5 * g0 * eta) - 0.5 * g0 * ph) * deta
+    p = ph * (1.0 - 0.5 * g0 * eta) + g0 * rho0 * de
+    c2 = dp_drho + p / (rho * rho) * g0 * rho0
+    return np.sqrt(max(c2, 0.01 * c0 * c0))
+
+
+class EOS:
+    """A registered EOS: ``constants(material)`` builds the row the jitted functions read."""
+
+    kind = -1
+
+    def constants(self, material) -> np.ndarray:
+        raise NotImplementedError
+
+    def pressure(self, material, rho, de=0.0):
+        c = self.constants(material)
+        return np.vectorize(lambda r, e: eos_pressure(c, r, e))(rho, de)
+
+    def sound_speed(self, material, rho, de=0.0):
+        c = self.constants(material)
+        return np.vectorize(lambda r, e: eos_sound_speed(c, r, e))(rho, de)
+
+
+def _need(material, key, why):
+    v = getattr(material, key)
+    if v is None:
+        from .materials import PROPERTIES
+        raise InputError(f"the {why} EOS needs it", file=getattr(material, "source", None), key=key,
+                         unit=PROPERTIES[key].unit)
+    return v
+
+
+@register("eos", "linear", params=[Param("bulk_modulus", "material", "Pa",
+                                         "from the material's bulk_modulus, else K = E G / (3 (3 G - E))")])
+class Linear(EOS):
+    """Linear (acoustic) EOS P = K (rho/rho0 - 1)."""
+
+    kind = LINEAR
+
+    def constants(self, m):
+        K = m.bulk_modulus
+        if K is None:
+            E, G = _need(m, "youngs_modulus", "linear"), _need(m, "shear_modulus", "linear")
+            if not 3 * G > E:
+                raise InputError(f"E = {E:.3g} Pa and G = {G:.3g} Pa give no positive bulk modulus (need 3G > E)",
+                                 file=m.source, key="shear_modulus", unit="Pa")
+            K = E * G / (3.0 * (3.0 * G - E))
+        return np.array([LINEAR, m.density, K, 0.0, 0.0])
+
+
+@register("eos", "tait", params=[Param("gamma", 7.0, "1", "stiffness exponent")])
+class Tait(EOS):
+    """Tait / stiffened EOS P = B ((rho/rho0)^gamma - 1), B = rho0 c0^2 / gamma."""
+
+    kind = TAIT
+
+    def __init__(self, gamma=7.0):
+        self.gamma = float(gamma)
+
+    def constants(self, m):
+        return np.array([TAIT, m.density, _need(m, "sound_speed", "tait"), self.gamma, 0.0])
+
+
+@register("eos", "mie-gruneisen")
+class MieGruneisen(EOS):
+    """Mie-Gruneisen with a linear U_s-u_p Hugoniot (c0, s, Gamma0 from the material)."""
+
+    kind = MIE_GRUNEISEN
+
+    def constants(self, m):
+        return np.array([MIE_GRUNEISEN, m.density, _need(m, "sound_speed", "mie-gruneisen"),
+                         _need(m, "hugoniot_slope", "mie-gruneisen"), _need(m, "gruneisen", "mie-gruneisen")])
