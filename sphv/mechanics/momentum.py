@@ -1,0 +1,94 @@
+"""The seed's symmetrised momentum equation (eq. 11) and the matching velocity gradient.
+
+    dv_a/dt  = sum_b m_b / (rho_a rho_b) (sigma_a + sigma_b) . grad_a W_ab  -  sum_b m_b Pi_ab grad_a W_ab
+    L_a      = sum_b V_b (v_b - v_a) (x) grad_a W_ab                (velocity gradient, dv_i/dx_j)
+    de_a/dt  = (1/rho_a) sigma_a : L_a  +  1/2 sum_b m_b Pi_ab (v_a - v_b) . grad_a W_ab
+
+Stress is stored symmetric as (xx, yy, zz, xy, xz, yz), positive in tension (sigma = -P I + s).
+Pairs exchange equal and opposite momentum, so linear momentum is conserved to round-off, and with
+this L the stress power balances the kinetic energy exactly:
+sum_a m_a v_a . a_a = -sum_a V_a sigma_a : L_a  (the seed's eq. 13, in this sign convention).
+Angular momentum is exact for isotropic stress (pressure) and the artificial viscosity (central
+pair forces); an anisotropic deviatoric stress makes the pair force non-central and breaks it
+(Bonet & Lok 1999 restore it with a corrected kernel gradient).
+
+Artificial viscosity (Monaghan 1992, REFERENCES.md 5d): Pi_ab = (-alpha cbar mu + beta mu^2)/rhobar
+for approaching pairs, mu = h v_ab . x_ab / (r^2 + 0.01 h^2).
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from ..kernels import kernel_fac
+from ..neighbours import _min_image
+
+
+@njit(parallel=True, fastmath=True, cache=True)
+def momentum_sweep(x, v, m, rho, sig, cs, n_real, off, nbr, length, kid, dim, h, s, alpha, beta,
+                   dvdt, L, de_av):
+    ih = 1.0 / h
+    eta2 = 0.01 * h * h
+    for i in prange(n_real):
+        a0 = 0.0
+        a1 = 0.0
+        a2 = 0.0
+        g = np.zeros(9)
+        eav = 0.0
+        for p in range(off[i], off[i + 1]):
+            j = nbr[p]
+            d0 = _min_image(x[i, 0] - x[j, 0], length[0])
+            d1 = _min_image(x[i, 1] - x[j, 1], length[1])
+            d2 = _min_image(x[i, 2] - x[j, 2], length[2])
+            r2 = d0 * d0 + d1 * d1 + d2 * d2
+            f = s * kernel_fac(kid, dim, np.sqrt(r2) * ih)
+            w0 = f * d0
+            w1 = f * d1
+            w2 = f * d2
+            c = m[j] / (rho[i] * rho[j])
+            sxx = sig[i, 0] + sig[j, 0]
+            syy = sig[i, 1] + sig[j, 1]
+            szz = sig[i, 2] + sig[j, 2]
+            sxy = sig[i, 3] + sig[j, 3]
+            sxz = sig[i, 4] + sig[j, 4]
+            syz = sig[i, 5] + sig[j, 5]
+            a0 += c * (sxx * w0 + sxy * w1 + sxz * w2)
+            a1 += c * (sxy * w0 + syy * w1 + syz * w2)
+            a2 += c * (sxz * w0 + syz * w1 + szz * w2)
+            u0 = v[j, 0] - v[i, 0]
+            u1 = v[j, 1] - v[i, 1]
+            u2 = v[j, 2] - v[i, 2]
+            vj = m[j] / rho[j]
+            g[0] += vj * u0 * w0
+            g[1] += vj * u0 * w1
+            g[2] += vj * u0 * w2
+            g[3] += vj * u1 * w0
+            g[4] += vj * u1 * w1
+            g[5] += vj * u1 * w2
+            g[6] += vj * u2 * w0
+            g[7] += vj * u2 * w1
+            g[8] += vj * u2 * w2
+            if alpha > 0.0 or beta > 0.0:
+                vr = -(u0 * d0 + u1 * d1 + u2 * d2)          # v_ij . x_ij
+                if vr < 0.0:
+                    mu = h * vr / (r2 + eta2)
+                    pi = (-alpha * 0.5 * (cs[i] + cs[j]) * mu + beta * mu * mu) / (0.5 * (rho[i] + rho[j]))
+                    a0 -= m[j] * pi * w0
+                    a1 -= m[j] * pi * w1
+                    a2 -= m[j] * pi * w2
+                    eav -= 0.5 * m[j] * pi * (u0 * w0 + u1 * w1 + u2 * w2)
+        dvdt[i, 0] = a0
+        dvdt[i, 1] = a1
+        dvdt[i, 2] = a2
+        for k in range(9):
+            L[i, k] = g[k]
+        de_av[i] = eav
+
+
+@njit(parallel=True, cache=True)
+def stress_power(sig, L, rho, n_real, out):
+    """(1/rho) sigma : L per particle, W/kg."""
+    for i in prange(n_real):
+        out[i] = (sig[i, 0] * L[i, 0] + sig[i, 1] * L[i, 4] + sig[i, 2] * L[i, 8]
+                  + sig[i, 3] * (L[i, 1] + L[i, 3]) + sig[i, 4] * (L[i, 2] + L[i, 6])
+                  + sig[i, 5] * (L[i, 5] + L[i, 7])) / rho[i]

@@ -1,0 +1,95 @@
+"""M1/M2 on random particle clouds (hypothesis): the seed's symmetrised momentum equation conserves
+linear momentum to round-off; angular momentum for central (pressure + artificial viscosity)
+forces; and the stress power balances the kinetic-energy rate exactly (seed eq. 13), with the
+artificial viscosity's heating balancing its work."""
+import numpy as np
+from hypothesis import given, settings, strategies as st
+
+from sphv.kernels import KERNELS
+from sphv.mechanics.momentum import momentum_sweep, stress_power
+from sphv.neighbours import Domain, build
+
+
+def _cloud(seed, n, dim, isotropic):
+    rng = np.random.default_rng(seed)
+    x = np.zeros((n, 3))
+    x[:, :dim] = rng.random((n, dim)) * 1e-5
+    dx = 1e-5 / n ** (1 / dim)
+    h = 1.3 * dx
+    v = np.zeros((n, 3))
+    v[:, :dim] = rng.normal(0, 100.0, (n, dim))
+    m = rng.uniform(0.5, 1.5, n) * 7870 * dx ** dim
+    rho = rng.uniform(7000, 9000, n)
+    sig = np.zeros((n, 6))
+    P = rng.normal(0, 1e9, n)
+    sig[:, :3] = -P[:, None]
+    if not isotropic:                       # random deviatoric parts in the used plane/axes
+        S = rng.normal(0, 5e8, (n, 6))
+        if dim < 3:
+            S[:, [2, 4, 5]] = 0.0
+        if dim < 2:
+            S[:, [1, 3]] = 0.0
+        sig += S
+    cs = rng.uniform(3000, 6000, n)
+    return x, v, m, rho, sig, cs, h
+
+
+def _sweep(x, v, m, rho, sig, cs, h, dim, kernel, alpha, beta):
+    k = KERNELS[kernel]
+    nl = build(x, k.support * h)
+    n = x.shape[0]
+    dvdt = np.zeros((n, 3))
+    L = np.zeros((n, 9))
+    eav = np.zeros(n)
+    momentum_sweep(x, v, m, rho, sig, cs, n, nl.off, nl.nbr, Domain.open().length, k.kid, dim, h,
+                   k.norm(dim, h) / h ** 2, alpha, beta, dvdt, L, eav)
+    return dvdt, L, eav
+
+
+@settings(max_examples=50, deadline=None)
+@given(seed=st.integers(0, 2 ** 31), n=st.integers(2, 300), dim=st.sampled_from([1, 2, 3]),
+       kernel=st.sampled_from(sorted(KERNELS)), isotropic=st.booleans(), av=st.booleans())
+def test_momentum_and_energy_balance(seed, n, dim, kernel, isotropic, av):
+    x, v, m, rho, sig, cs, h = _cloud(seed, n, dim, isotropic)
+    alpha, beta = (1.0, 2.0) if av else (0.0, 0.0)
+    dvdt, L, eav = _sweep(x, v, m, rho, sig, cs, h, dim, kernel, alpha, beta)
+    force = m[:, None] * dvdt
+    fscale = np.abs(force).sum() + 1e-300
+    # M1: linear momentum
+    assert np.all(np.abs(force.sum(0)) <= 1e-12 * fscale)
+    if isotropic:     # central pair forces: angular momentum too
+        torque = np.cross(x, force).sum(0)
+        tscale = (np.linalg.norm(x, axis=1)[:, None] * np.abs(force)).sum() + 1e-300
+        assert np.all(np.abs(torque) <= 1e-12 * tscale)
+    # M2: kinetic-energy rate + stress power + artificial-viscosity heating = 0 (seed eq. 13)
+    sp = np.zeros(n)
+    stress_power(sig, L, rho, n, sp)
+    kin = np.sum(m[:, None] * v * dvdt)
+    internal = np.sum(m * (sp + eav))
+    scale = np.sum(np.abs(m[:, None] * v * dvdt)) + np.sum(np.abs(m * sp)) + 1e-300
+    assert abs(kin + internal) <= 1e-11 * scale
+
+
+def test_anisotropic_stress_breaks_angular_momentum():
+    """Documented limitation of the seed's form: a non-central pair force with deviatoric stress."""
+    x, v, m, rho, sig, cs, h = _cloud(5, 200, 2, isotropic=False)
+    dvdt, _, _ = _sweep(x, v, m, rho, sig, cs, h, 2, "cubic", 0.0, 0.0)
+    force = m[:, None] * dvdt
+    torque = np.cross(x, force).sum(0)
+    tscale = (np.linalg.norm(x, axis=1)[:, None] * np.abs(force)).sum()
+    assert np.abs(torque).max() > 1e-6 * tscale
+
+
+def test_uniform_stress_gives_no_interior_force_on_a_lattice():
+    """A uniform stress field is in equilibrium: interior particles of a lattice feel no force."""
+    from sphv.particles import lattice
+    dim, dx = 2, 1e-6
+    x2 = lattice([0, 0], [20e-6, 20e-6], dx)
+    n = x2.shape[0]
+    x = np.zeros((n, 3))
+    x[:, :2] = x2
+    sig = np.tile([-1e9, -2e9, 0.0, 3e8, 0.0, 0.0], (n, 1))
+    dvdt, L, _ = _sweep(x, np.zeros((n, 3)), np.full(n, 7870 * dx * dx), np.full(n, 7870.0), sig,
+                        np.full(n, 5000.0), 1.3 * dx, dim, "cubic", 1.0, 2.0)
+    inner = np.all((x2 > 4e-6) & (x2 < 16e-6), axis=1)
+    assert np.abs(dvdt[inner]).max() <= 1e-9 * np.abs(dvdt).max()
