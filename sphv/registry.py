@@ -30,6 +30,7 @@ BUILTIN_MODULES = (
     "sphv.integrators",
     "sphv.phase",
     "sphv.eos",
+    "sphv.mechanics.solid",
     "sphv.thermal.pairwise",
     "sphv.thermal.seed",
     "verification.cases",

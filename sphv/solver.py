@@ -33,14 +33,18 @@ class RunStats:
 class Solver:
     """Explicit SPH solver over one particle set.
 
-    ``modules``: objects with the module protocol, run in order each evaluation.
-    ``evolve``: (field, rate) pairs the integrator advances, e.g. [("e", "dedt")].
+    ``modules``: objects with the module protocol, run in order each evaluation; each lists in
+    ``evolves`` the (field, rate) pairs it contributes (rates of one field add), and may have
+    ``post_step(p, dt)`` (corrections after a step, such as the plastic return).
+    ``skin``: neighbour lists reach (1 + skin) times the kernel support and are rebuilt when a
+    particle has moved more than half the skin since the last build (nothing moves: never).
     """
 
     def __init__(self, particles: Particles, modules, *, kernel, h, domain=None, walls=(),
-                 integrator="euler", phase="none", phase_options=None, evolve=(("e", "dedt"),)):
+                 integrator="euler", phase="none", phase_options=None, skin=0.2):
         self.kernel, self.h = kernel, float(h)
         self.domain = domain or neighbours.Domain.open()
+        self.skin = float(skin)
         self.radius = kernel.support * self.h
         self.walls = list(walls)
         self.p = add_ghosts(particles, self.walls, self.radius) if self.walls else particles.copy()
@@ -51,10 +55,14 @@ class Solver:
             self.phase = plug.obj(particles.materials, **plug.options(phase_options))
         else:
             self.phase = phase
-        self.evolve = list(evolve)
+        self.evolve = [pair for mod in modules for pair in getattr(mod, "evolves", (("e", "dedt"),))]
         self.stats = RunStats()
         if "e" not in self.p.fields:          # a new run: energy from the initial temperature
             self.phase.energy(self.p, self.p["f"] if "f" in self.p else 1.0)
+        for mod in self.modules:
+            alloc = getattr(mod, "allocate", None)
+            if alloc is not None:
+                alloc(self.p)
         self._check()
         self.rebuild()
         self.evaluate(self.p)
@@ -73,14 +81,23 @@ class Solver:
                     raise InputError(f"field '{f}' is written by both {writer[f]} and {name}")
                 writer[f] = name
         for y, r in self.evolve:
-            if y not in have:
+            if y not in have and y not in writer:
                 raise InputError(f"the integrator evolves '{y}', which the particles do not have")
-            if r not in writer:
+            if r not in writer and r not in have:
                 raise InputError(f"the integrator needs the rate '{r}', which no module writes")
+        if self.walls and self.moves:
+            raise InputError("mirror-ghost walls are built for fixed particles; moving particles with walls "
+                             "are not supported yet")
+
+    @property
+    def moves(self) -> bool:
+        return any(y == "x" for y, _ in self.evolve)
 
     def rebuild(self):
         t0 = _time.perf_counter()
-        self.nl = neighbours.build(self.p.x, self.radius, self.domain, self.p.n_real)
+        reach = self.radius * (1.0 + self.skin) if self.moves else self.radius
+        self.nl = neighbours.build(self.p.x, reach, self.domain, self.p.n_real)
+        self._x_built = self.p.x.copy() if self.moves else None
         for mod in self.modules:
             mod.prepare(self.p, self.nl)
         self.stats.neighbour_s += _time.perf_counter() - t0
@@ -103,14 +120,17 @@ class Solver:
 
     def run(self, t_end: float, dt: float | None = None, callback=None, check_every: int = 50):
         """Step to ``t_end`` (s). The last step is shortened to land on it."""
-        dt_max = self.stable_dt() if dt is None else float(dt)
+        dt_auto = dt is None
+        dt_max = self.stable_dt() if dt_auto else float(dt)
         if not np.isfinite(dt_max) or dt_max <= 0:
             raise SimulationError(f"no usable time step ({dt_max})", step=self.stats.steps, time=self.stats.t)
         t0 = _time.perf_counter()
         st = self.stats
         while st.t < t_end * (1 - 1e-14):
             dt = min(dt_max, t_end - st.t)
-            self.integrator.step(self.p, self.evolve, dt, self.evaluate)
+            self.step(dt)
+            if self.moves and dt_auto:
+                dt_max = self.stable_dt()
             st.t += dt
             st.steps += 1
             st.dt = dt
@@ -120,6 +140,20 @@ class Solver:
                 callback(self)
         st.wall_s += _time.perf_counter() - t0
         return self.p
+
+    def step(self, dt):
+        """One step: integrate, apply the modules' post-step corrections, rebuild the neighbour
+        lists if particles have moved far enough, and evaluate the rates of the new state."""
+        self.integrator.step(self.p, self.evolve, dt, self.evaluate)
+        for mod in self.modules:
+            post = getattr(mod, "post_step", None)
+            if post is not None:
+                post(self.p, dt)
+        if self._x_built is not None:
+            moved = np.max(np.abs(self.p.real("x") - self._x_built[:self.p.n_real])) if self.p.n_real else 0.0
+            if moved > 0.5 * self.skin * self.radius / np.sqrt(3.0):
+                self.rebuild()
+        self.evaluate(self.p)
 
     def _check_finite(self):
         for y, _ in self.evolve:

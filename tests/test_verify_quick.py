@@ -64,3 +64,11 @@ def test_stefan_fronts_meet_the_issue_tolerances(quick):
     for r in res:
         if r.case == "S2.energy":
             assert r.passed          # sensible + latent energy of an insulated two-phase bar to 1e-10
+
+
+def test_elastic_wave_speed(quick):
+    res, _ = quick
+    r = _get(res, "M3", "heun/quintic")          # the kernel whose lattice first moment is exactly 1
+    assert r.status == "PASS"
+    assert abs(r.levels[-1].errors["speed_err"]) <= 0.02 and r.order() >= 1.5
+    assert _get(res, "M3", "heun/cubic").status == "XFAIL"     # h/dx = 1.3: the 2.2 % moment bias

@@ -1,0 +1,178 @@
+"""The seed's thermo-mechanics as one solver module (registry kind ``mechanics``), in progress.
+
+Each evaluation, over the real particles:
+  1. pressure and sound speed from the EOS of each particle's material (energy above its initial
+     state, field ``e0``);
+  2. the stress: sigma = -P I + s where the particle is solid or mushy (phase label 0/1, or
+     everywhere when no phase model runs), sigma = -P I + 2 mu dev(D) where it is liquid (the seed's
+     viscous melt, eq. 5, read as the Newtonian 2 mu; D from the previous evaluation's velocity
+     gradient);
+  3. the momentum sweep (seed eq. 11 + artificial viscosity) giving dv/dt, the velocity gradient L
+     and the viscosity's heating;
+  4. the rates: drho/dt = -rho tr L (continuity), ds/dt = 2 G dev(D) + Jaumann terms (solid only),
+     de/dt = sigma : L / rho + artificial-viscosity heating.
+After each step: the J2 radial return at Y0 with the plastic work into heat; molten particles drop
+their deviatoric stress.  Time step: C h / (c + |v|) and 0.125 rho h^2 / mu, C = ``cfl``.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from ..registry import REGISTRY, Param, register
+from .momentum import momentum_sweep
+
+
+@njit(parallel=True, cache=True)
+def assemble_stress(rho, e, e0, mat, phase, eosc, G, mu, S, L, n, P, cs, sig, has_phase):
+    for i in prange(n):
+        c = eosc[mat[i]]
+        from_e = e[i] - e0[i]
+        # inline pressure/sound speed (see sphv.eos)
+        P[i] = _p(c, rho[i], from_e)
+        cs[i] = _c(c, rho[i], from_e)
+        liquid = has_phase and phase[i] == 2
+        if liquid:
+            tr = (L[i, 0] + L[i, 4] + L[i, 8]) / 3.0
+            m2 = 2.0 * mu[mat[i]]
+            sig[i, 0] = -P[i] + m2 * (L[i, 0] - tr)
+            sig[i, 1] = -P[i] + m2 * (L[i, 4] - tr)
+            sig[i, 2] = -P[i] + m2 * (L[i, 8] - tr)
+            sig[i, 3] = m2 * 0.5 * (L[i, 1] + L[i, 3])
+            sig[i, 4] = m2 * 0.5 * (L[i, 2] + L[i, 6])
+            sig[i, 5] = m2 * 0.5 * (L[i, 5] + L[i, 7])
+        else:
+            sig[i, 0] = -P[i] + S[i, 0]
+            sig[i, 1] = -P[i] + S[i, 1]
+            sig[i, 2] = -P[i] + S[i, 2]
+            sig[i, 3] = S[i, 3]
+            sig[i, 4] = S[i, 4]
+            sig[i, 5] = S[i, 5]
+
+
+from ..eos import eos_pressure as _p, eos_sound_speed as _c  # noqa: E402  (njit functions used above)
+
+
+@njit(parallel=True, cache=True)
+def mechanics_rates(rho, sig, S, L, mat, phase, G, n, has_phase, strength, drhodt, dSdt, dedt, de_av):
+    for i in prange(n):
+        Dxx, Dyy, Dzz = L[i, 0], L[i, 4], L[i, 8]
+        tr = Dxx + Dyy + Dzz
+        drhodt[i] = -rho[i] * tr
+        Dxy = 0.5 * (L[i, 1] + L[i, 3])
+        Dxz = 0.5 * (L[i, 2] + L[i, 6])
+        Dyz = 0.5 * (L[i, 5] + L[i, 7])
+        dedt[i] = (sig[i, 0] * Dxx + sig[i, 1] * Dyy + sig[i, 2] * Dzz
+                   + 2.0 * (sig[i, 3] * Dxy + sig[i, 4] * Dxz + sig[i, 5] * Dyz)) / rho[i] + de_av[i]
+        solid = strength and not (has_phase and phase[i] == 2)
+        if not solid:
+            for k in range(6):
+                dSdt[i, k] = 0.0
+            continue
+        g2 = 2.0 * G[mat[i]]
+        t3 = tr / 3.0
+        Wxy = 0.5 * (L[i, 1] - L[i, 3])
+        Wxz = 0.5 * (L[i, 2] - L[i, 6])
+        Wyz = 0.5 * (L[i, 5] - L[i, 7])
+        sxx, syy, szz, sxy, sxz, syz = S[i, 0], S[i, 1], S[i, 2], S[i, 3], S[i, 4], S[i, 5]
+        dSdt[i, 0] = g2 * (Dxx - t3) + 2.0 * (sxy * Wxy + sxz * Wxz)
+        dSdt[i, 1] = g2 * (Dyy - t3) + 2.0 * (-sxy * Wxy + syz * Wyz)
+        dSdt[i, 2] = g2 * (Dzz - t3) + 2.0 * (-sxz * Wxz - syz * Wyz)
+        dSdt[i, 3] = g2 * Dxy + (syy - sxx) * Wxy + syz * Wxz + sxz * Wyz
+        dSdt[i, 4] = g2 * Dxz + (szz - sxx) * Wxz + syz * Wxy - sxy * Wyz
+        dSdt[i, 5] = g2 * Dyz + (szz - syy) * Wyz - sxz * Wxy - sxy * Wxz
+
+
+@njit(parallel=True, cache=True)
+def plastic_return(S, mat, phase, G, Y, rho, n, has_phase, eps_p, e):
+    for i in prange(n):
+        if has_phase and phase[i] == 2:
+            for k in range(6):
+                S[i, k] = 0.0
+            continue
+        m = (S[i, 0] + S[i, 1] + S[i, 2]) / 3.0
+        S[i, 0] -= m
+        S[i, 1] -= m
+        S[i, 2] -= m
+        J2 = 0.5 * (S[i, 0] ** 2 + S[i, 1] ** 2 + S[i, 2] ** 2) + S[i, 3] ** 2 + S[i, 4] ** 2 + S[i, 5] ** 2
+        q = np.sqrt(3.0 * J2)
+        y = Y[mat[i]]
+        if q > y:
+            f = y / q
+            for k in range(6):
+                S[i, k] *= f
+            dep = (q - y) / (3.0 * G[mat[i]])
+            eps_p[i] += dep
+            e[i] += y * dep / rho[i]
+
+
+@register("mechanics", "seed", params=[
+    Param("eos", "linear", "1", "equation of state by name (sphv list eos)"),
+    Param("strength", True, "1", "elastic-plastic deviatoric stress in the solid (False: a fluid)"),
+    Param("alpha", 1.0, "1", "Monaghan artificial viscosity, linear term"),
+    Param("beta", 2.0, "1", "Monaghan artificial viscosity, quadratic term"),
+    Param("cfl", 0.3, "1", "Courant number of the time step h / (c + |v|)"),
+])
+class Mechanics:
+    """The seed's symmetrised SPH mechanics: EOS, elastic-plastic solid, viscous melt, eq. (11)."""
+
+    reads = ("x", "v", "m", "rho", "e", "mat")
+    writes = ("dvdt", "drhodt", "dSdt", "dedt_mech", "sig", "P", "cs", "L")
+    evolves = (("v", "dvdt"), ("x", "v"), ("rho", "drhodt"), ("S", "dSdt"), ("e", "dedt_mech"))
+
+    def __init__(self, kernel, h, dim, domain, materials, eos="linear", strength=True, alpha=1.0, beta=2.0,
+                 cfl=0.3):
+        self.kernel, self.h, self.dim = kernel, float(h), int(dim)
+        self.length = domain.length
+        self.s = kernel.norm(self.dim, self.h) / self.h ** 2
+        plug = REGISTRY.plugin("eos", eos)
+        model = plug.obj()
+        self.eosc = np.array([model.constants(m) for m in materials])
+        self.G = np.array([m.shear_modulus or 0.0 for m in materials])
+        self.Y = np.array([m.yield_stress if m.yield_stress is not None else np.inf for m in materials])
+        self.mu = np.array([m.viscosity or 0.0 for m in materials])
+        self.strength, self.alpha, self.beta, self.cfl = bool(strength), float(alpha), float(beta), float(cfl)
+        if self.strength and np.any(self.G <= 0):
+            from ..errors import InputError
+            raise InputError("an elastic-plastic solid needs a shear_modulus", key="shear_modulus", unit="Pa")
+
+    def allocate(self, p):
+        """The state and work fields this module owns, created before the solver checks them."""
+        for name, shape in (("v", (3,)), ("S", (6,)), ("sig", (6,)), ("L", (9,)), ("dvdt", (3,)), ("dSdt", (6,))):
+            p.add(name, shape)
+        for name in ("P", "cs", "drhodt", "dedt_mech", "de_av", "eps_p"):
+            p.add(name)
+        if "e0" not in p:
+            p["e0"] = p.e.copy()
+        p.add("phase", dtype=np.int8)
+
+    def prepare(self, p, nl):
+        pass
+
+    def compute(self, p, nl):
+        nr = p.n_real
+        has_phase = "f" in p
+        assemble_stress(p.rho, p.e, p["e0"], p.mat, p["phase"], self.eosc, self.G, self.mu, p["S"], p["L"], nr,
+                        p["P"], p["cs"], p["sig"], has_phase)
+        momentum_sweep(p.x, p["v"], p.m, p.rho, p["sig"], p["cs"], nr, nl.off, nl.nbr, self.length,
+                       self.kernel.kid, self.dim, self.h, self.s, self.alpha, self.beta, p["dvdt"], p["L"],
+                       p["de_av"])
+        mechanics_rates(p.rho, p["sig"], p["S"], p["L"], p.mat, p["phase"], self.G, nr, has_phase, self.strength,
+                        p["drhodt"], p["dSdt"], p["dedt_mech"], p["de_av"])
+
+    def post_step(self, p, dt):
+        if self.strength:
+            plastic_return(p["S"], p.mat, p["phase"], self.G, self.Y, p.rho, p.n_real, "f" in p, p["eps_p"], p.e)
+
+    def stable_dt(self, p, nl):
+        nr = p.n_real
+        speed = p["cs"][:nr] + np.linalg.norm(p["v"][:nr], axis=1)
+        dt = self.cfl * self.h / speed.max() if nr else np.inf
+        mu = self.mu[p.mat[:nr]]
+        if np.any(mu > 0):
+            dt = min(dt, 0.125 * np.min(p.rho[:nr][mu > 0] / mu[mu > 0]) * self.h ** 2)
+        return dt
+
+    def kinetic_energy(self, p):
+        nr = p.n_real
+        return 0.5 * float(np.sum(p.m[:nr] * np.sum(p["v"][:nr] ** 2, axis=1)))

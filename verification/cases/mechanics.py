@@ -1,0 +1,96 @@
+"""Mechanics cases (in progress: M3 here; M1/M2 are property tests in tests/test_momentum.py and M6's
+material-point core in tests/test_constitutive.py).
+
+M3: a standing longitudinal elastic wave in a periodic 1D bar of the seed's 36NHTU (linear EOS,
+K = 466.7 GPa from E and G, elastic deviatoric stress): v = V0 sin(kx) cos(omega t) with
+omega = c_L k, c_L = sqrt((K + 4G/3)/rho0) = 8435 m/s (uniaxial strain).  The wave speed is read
+from the first zero of the mode's amplitude, t = pi / (2 omega).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from sphv.kernels import KERNELS
+from sphv.neighbours import Domain
+from sphv.particles import lattice, make_particles
+from sphv.registry import REGISTRY, register
+from sphv.solver import Solver
+
+from ..harness import Check, Level, Result, Timer
+from .common import seed_material
+
+WAVELENGTH = 10e-6
+V0 = 0.1          # m/s: strain V0/c_L ~ 1e-5, linear
+
+
+def _lattice_moment(kernel):
+    """sum_j V_j x_ji dW/dx on the unit 1D lattice at the kernel's default h/dx (1 in the continuum)."""
+    j = np.arange(-10, 11)
+    j = j[j != 0].astype(float)
+    g = kernel.grad(-j[:, None], kernel.h_factor, 1)[:, 0]
+    return float(np.sum(j * g))
+
+
+def standing_wave(kernel, N, integrator):
+    mat, _ = seed_material()
+    G = mat.shear_modulus
+    K = mat.youngs_modulus * G / (3 * (3 * G - mat.youngs_modulus))
+    cL = np.sqrt((K + 4 * G / 3) / mat.density)
+    k = 2 * np.pi / WAVELENGTH
+    dx = WAVELENGTH / N
+    x = lattice([0.0], [WAVELENGTH], dx)
+    p = make_particles(x, dx, [mat], 0, 1380.0, 1)
+    p["v"] = np.zeros((p.n, 3))
+    p["v"][:, 0] = V0 * np.sin(k * x[:, 0])
+    kern = KERNELS[kernel]
+    h = kern.h_factor * dx
+    dom = Domain.box([0.0], [WAVELENGTH], [True])
+    mech = REGISTRY.get("mechanics", "seed")(kern, h, 1, dom, [mat], eos="linear", alpha=0.0, beta=0.0)
+    amp = []
+    with Timer() as tm:
+        s = Solver(p, [mech], kernel=kern, h=h, domain=dom, integrator=integrator)
+        E0 = mech.kinetic_energy(s.p) + float(np.sum(s.p.m * s.p.e))
+        KE0 = mech.kinetic_energy(s.p)
+
+        def record(sv):
+            amp.append((sv.stats.t, 2 * np.mean(sv.p.real("v")[:, 0] * np.sin(k * sv.p.real("x")[:, 0]))))
+        s.run(0.6 * 2 * np.pi / (cL * k), callback=record)
+    a = np.array(amp)
+    i = np.flatnonzero(a[:, 1] < 0)[0]
+    t0 = a[i - 1, 0] + (0 - a[i - 1, 1]) / (a[i, 1] - a[i - 1, 1]) * (a[i, 0] - a[i - 1, 0])
+    c_num = (np.pi / 2) / (k * t0)
+    drift = (mech.kinetic_energy(s.p) + float(np.sum(s.p.m * s.p.e)) - E0) / KE0
+    return c_num / cL - 1.0, drift, s, tm.s, cL
+
+
+@register("case", "M3", doc="Standing elastic wave in a periodic bar: wave speed against c_L = sqrt((K + 4G/3)/rho)")
+def case_m3(quick=False):
+    out = []
+    kernels = ("cubic", "quintic") if quick else tuple(sorted(KERNELS))
+    for integ in ("heun", "euler"):
+        for kern in kernels:
+            r = Result("M3", f"{integ}/{kern}", "1D periodic standing longitudinal wave, 36NHTU, linear EOS",
+                       "c_L = sqrt((K + 4G/3)/rho0) = 8435 m/s (K = 466.7 GPa from the seed's E, G)")
+            for N in (16, 32, 64, 128):
+                err, drift, s, w, cL = standing_wave(kern, N, integ)
+                r.levels.append(Level(N, WAVELENGTH / N, {"L2": abs(err), "speed_err": err, "energy_drift": drift},
+                                      w, s.p.n_real, s.stats.steps))
+            r.metrics["c_L"] = cL
+            r.metrics["lattice_first_moment"] = _lattice_moment(KERNELS[kern])
+            r.checks = [
+                Check("|c/c_L - 1| (finest)", abs(r.levels[-1].errors["speed_err"]), "<=", 0.02,
+                      "issue tolerance: the wave speed within 2 %"),
+                Check("order of the speed error", r.order(), ">=", 1.5,
+                      "a consistent SPH gradient on a lattice is second order for a smooth mode"),
+            ]
+            if integ == "heun":
+                r.checks.append(Check("|energy drift| / initial kinetic energy (finest)",
+                                      abs(r.levels[-1].errors["energy_drift"]), "<=", 1e-4,
+                                      "second-order time integration at CFL 0.3: a drift of order (omega dt)^2"))
+            mom = r.metrics["lattice_first_moment"]
+            if abs(mom - 1.0) > 1e-3:
+                r.expected_failure = (f"the kernel's lattice first moment at its default h/dx is {mom:.4f}, not 1: "
+                                      f"the SPH gradient carries that bias, so c_num tends to about {mom:.3f} c_L "
+                                      "instead of converging (as in C1 for the seed scheme)")
+            out.append(r)
+    return out
