@@ -72,3 +72,9 @@ def test_elastic_wave_speed(quick):
     assert r.status == "PASS"
     assert abs(r.levels[-1].errors["speed_err"]) <= 0.02 and r.order() >= 1.5
     assert _get(res, "M3", "heun/cubic").status == "XFAIL"     # h/dx = 1.3: the 2.2 % moment bias
+
+
+def test_viscous_shear_wave(quick):
+    res, _ = quick
+    r = _get(res, "M5", "heun/quintic")
+    assert r.status == "PASS" and abs(r.levels[-1].errors["rate_err"]) <= 0.01 and r.order() >= 1.5

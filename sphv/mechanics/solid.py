@@ -4,9 +4,9 @@ Each evaluation, over the real particles:
   1. pressure and sound speed from the EOS of each particle's material (energy above its initial
      state, field ``e0``);
   2. the stress: sigma = -P I + s where the particle is solid or mushy (phase label 0/1, or
-     everywhere when no phase model runs), sigma = -P I + 2 mu dev(D) where it is liquid (the seed's
-     viscous melt, eq. 5, read as the Newtonian 2 mu; D from the previous evaluation's velocity
-     gradient);
+     everywhere when no phase model runs), sigma = -P I + 2 mu dev(D) where it is liquid, or
+     everywhere with ``strength: false`` (the seed's viscous melt, eq. 5, read as the Newtonian
+     2 mu; D from the previous evaluation's velocity gradient, a lag of one evaluation);
   3. the momentum sweep (seed eq. 11 + artificial viscosity) giving dv/dt, the velocity gradient L
      and the viscosity's heating;
   4. the rates: drho/dt = -rho tr L (continuity), ds/dt = 2 G dev(D) + Jaumann terms (solid only),
@@ -24,14 +24,14 @@ from .momentum import momentum_sweep
 
 
 @njit(parallel=True, cache=True)
-def assemble_stress(rho, e, e0, mat, phase, eosc, G, mu, S, L, n, P, cs, sig, has_phase):
+def assemble_stress(rho, e, e0, mat, phase, eosc, G, mu, S, L, n, P, cs, sig, has_phase, strength):
     for i in prange(n):
         c = eosc[mat[i]]
         from_e = e[i] - e0[i]
         # inline pressure/sound speed (see sphv.eos)
         P[i] = _p(c, rho[i], from_e)
         cs[i] = _c(c, rho[i], from_e)
-        liquid = has_phase and phase[i] == 2
+        liquid = (not strength) or (has_phase and phase[i] == 2)
         if liquid:
             tr = (L[i, 0] + L[i, 4] + L[i, 8]) / 3.0
             m2 = 2.0 * mu[mat[i]]
@@ -153,7 +153,7 @@ class Mechanics:
         nr = p.n_real
         has_phase = "f" in p
         assemble_stress(p.rho, p.e, p["e0"], p.mat, p["phase"], self.eosc, self.G, self.mu, p["S"], p["L"], nr,
-                        p["P"], p["cs"], p["sig"], has_phase)
+                        p["P"], p["cs"], p["sig"], has_phase, self.strength)
         momentum_sweep(p.x, p["v"], p.m, p.rho, p["sig"], p["cs"], nr, nl.off, nl.nbr, self.length,
                        self.kernel.kid, self.dim, self.h, self.s, self.alpha, self.beta, p["dvdt"], p["L"],
                        p["de_av"])

@@ -94,3 +94,59 @@ def case_m3(quick=False):
                                       "instead of converging (as in C1 for the seed scheme)")
             out.append(r)
     return out
+
+
+def shear_wave(kernel, N, integrator, mu):
+    """Decaying transverse shear wave v_y = V0 sin(kx) exp(-nu k^2 t) in a periodic 1D viscous melt."""
+    from sphv.materials import material_from_dict
+    melt = material_from_dict({"name": "test melt", "density": "7870 kg/m^3", "heat_capacity": "560 J/(kg*K)",
+                               "conductivity": "28 W/(m*K)", "viscosity": f"{mu} Pa*s",
+                               "youngs_modulus": "200 GPa", "shear_modulus": "70 GPa"})
+    nu = mu / melt.density
+    k = 2 * np.pi / WAVELENGTH
+    t_end = 1.0 / (nu * k * k)
+    dx = WAVELENGTH / N
+    x = lattice([0.0], [WAVELENGTH], dx)
+    p = make_particles(x, dx, [melt], 0, 1380.0, 1)
+    p["v"] = np.zeros((p.n, 3))
+    p["v"][:, 1] = V0 * np.sin(k * x[:, 0])
+    kern = KERNELS[kernel]
+    h = kern.h_factor * dx
+    dom = Domain.box([0.0], [WAVELENGTH], [True])
+    mech = REGISTRY.get("mechanics", "seed")(kern, h, 1, dom, [melt], eos="linear", strength=False, alpha=0.0,
+                                              beta=0.0)
+    with Timer() as tm:
+        s = Solver(p, [mech], kernel=kern, h=h, domain=dom, integrator=integrator)
+        s.run(t_end)
+    vy = s.p.real("v")[:, 1]
+    xs = s.p.real("x")[:, 0]
+    amp = 2 * np.mean(vy * np.sin(k * xs))
+    rate_err = -np.log(amp / V0) / (nu * k * k * t_end) - 1.0
+    exact = V0 * np.sin(k * xs) * np.exp(-1.0)
+    l2 = float(np.sqrt(np.mean((vy - exact) ** 2)) / V0)
+    return rate_err, l2, s, tm.s
+
+
+@register("case", "M5", doc="Decaying viscous shear wave in a periodic melt: decay rate nu k^2 and velocity error")
+def case_m5(quick=False):
+    mu = 5.4         # Pa s: 1000x the seed's melt, so one decay time is ~1000 acoustic steps
+    out = []
+    kernels = ("cubic", "quintic") if quick else tuple(sorted(KERNELS))
+    for kern in kernels:
+        r = Result("M5", f"heun/{kern}", "1D periodic transverse shear wave in a Newtonian melt (mu = 5.4 Pa s)",
+                   "v_y = V0 sin(kx) exp(-nu k^2 t), nu = mu / rho")
+        for N in (16, 32, 64, 128):
+            rate_err, l2, s, w = shear_wave(kern, N, "heun", mu)
+            r.levels.append(Level(N, WAVELENGTH / N, {"L2": l2, "rate_err": rate_err}, w, s.p.n_real, s.stats.steps))
+        mom = _lattice_moment(KERNELS[kern])
+        r.metrics["lattice_first_moment"] = mom
+        r.checks = [
+            Check("|decay rate / nu k^2 - 1| (finest)", abs(r.levels[-1].errors["rate_err"]), "<=", 0.01,
+                  "a second-order operator resolves a 128-particle wave's decay to well under 1 %"),
+            Check("order L2(v_y)", r.order(), ">=", 1.5, "smooth mode on a lattice: second order expected"),
+        ]
+        if abs(mom - 1.0) > 1e-3:
+            r.expected_failure = (f"lattice first moment {mom:.4f}: the viscous term's two gradient passes carry "
+                                  f"its square, a {abs(mom * mom - 1) * 100:.1f} % decay-rate bias")
+        out.append(r)
+    return out
