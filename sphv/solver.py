@@ -36,12 +36,14 @@ class Solver:
     ``modules``: objects with the module protocol, run in order each evaluation; each lists in
     ``evolves`` the (field, rate) pairs it contributes (rates of one field add), and may have
     ``post_step(p, dt)`` (corrections after a step, such as the plastic return).
+    ``frozen``: fields held at their initial values (prescribed kinematics: ``("v",)`` moves the
+    particles with their initial velocities, a homogeneous deformation for an affine field).
     ``skin``: neighbour lists reach (1 + skin) times the kernel support and are rebuilt when a
     particle has moved more than half the skin since the last build (nothing moves: never).
     """
 
     def __init__(self, particles: Particles, modules, *, kernel, h, domain=None, walls=(),
-                 integrator="euler", phase="none", phase_options=None, skin=0.2):
+                 integrator="euler", phase="none", phase_options=None, skin=0.2, frozen=()):
         self.kernel, self.h = kernel, float(h)
         self.domain = domain or neighbours.Domain.open()
         self.skin = float(skin)
@@ -55,7 +57,8 @@ class Solver:
             self.phase = plug.obj(particles.materials, **plug.options(phase_options))
         else:
             self.phase = phase
-        self.evolve = [pair for mod in modules for pair in getattr(mod, "evolves", (("e", "dedt"),))]
+        self.evolve = [pair for mod in modules for pair in getattr(mod, "evolves", (("e", "dedt"),))
+                       if pair[0] not in frozen]
         self.stats = RunStats()
         if "e" not in self.p.fields:          # a new run: energy from the initial temperature
             self.phase.energy(self.p, self.p["f"] if "f" in self.p else 1.0)

@@ -78,3 +78,10 @@ def test_viscous_shear_wave(quick):
     res, _ = quick
     r = _get(res, "M5", "heun/quintic")
     assert r.status == "PASS" and abs(r.levels[-1].errors["rate_err"]) <= 0.01 and r.order() >= 1.5
+
+
+def test_block_plasticity(quick):
+    res, _ = quick
+    r = _get(res, "M6", "heun/cubic")
+    assert r.status == "PASS"
+    assert max(lv.errors["yield_surface_err"] for lv in r.levels) <= 1e-9

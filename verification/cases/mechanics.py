@@ -150,3 +150,81 @@ def case_m5(quick=False):
                                   f"its square, a {abs(mom * mom - 1) * 100:.1f} % decay-rate bias")
         out.append(r)
     return out
+
+
+def _block_load(kernel, N, mode):
+    """A 2D plane-strain block of 36NHTU, N x N particles, moved with a prescribed affine velocity
+    (uniaxial compression along x, or pure shear); returns the history of an interior particle."""
+    mat, _ = seed_material()
+    side = 4e-6
+    dx = side / N
+    x = lattice([0.0, 0.0], [side, side], dx)
+    p = make_particles(x, dx * dx, [mat], 0, 300.0, 2)
+    rate = 1e6                          # 1/s
+    c = x - side / 2
+    p["v"] = np.zeros((p.n, 3))
+    if mode == "uniaxial":
+        p["v"][:, 0] = -rate * c[:, 0]
+    else:
+        p["v"][:, 0] = 0.5 * rate * c[:, 1]
+        p["v"][:, 1] = 0.5 * rate * c[:, 0]
+    kern = KERNELS[kernel]
+    h = kern.h_factor * dx
+    mech = REGISTRY.get("mechanics", "seed")(kern, h, 2, Domain.open(), [mat], eos="linear", alpha=0.0, beta=0.0)
+    s = Solver(p, [mech], kernel=kern, h=h, domain=Domain.open(), integrator="heun", frozen=("v",))
+    centre = int(np.argmin(np.linalg.norm(c, axis=1)))
+    hist = []
+
+    def record(sv):
+        S = sv.p["S"][centre]
+        q = np.sqrt(1.5 * (S[0] ** 2 + S[1] ** 2 + S[2] ** 2) + 3 * (S[3] ** 2 + S[4] ** 2 + S[5] ** 2))
+        hist.append((sv.stats.t, *sv.p["sig"][centre, [0, 3]], sv.p["eps_p"][centre], q))
+    with Timer() as tm:
+        s.run(0.03 / rate, callback=record)
+    return np.array(hist), s, tm.s, mat
+
+
+@register("case", "M6", doc="J2 plasticity on a homogeneously loaded block: elastic limit in uniaxial strain, Y/sqrt(3) in shear")
+def case_m6(quick=False):
+    mat, _ = seed_material()
+    G, Y, E = mat.shear_modulus, mat.yield_stress, mat.youngs_modulus
+    K = E * G / (3 * (3 * G - E))
+    nu = E / (2 * G) - 1
+    hel = Y * (1 - nu) / (1 - 2 * nu)
+    eps_y = Y / (2 * G)                        # logarithmic strain at first yield
+    hel_finite = K * (np.exp(eps_y) - 1) + 2 * Y / 3
+    out = []
+    for kern in (("cubic",) if quick else tuple(sorted(KERNELS))):
+        r = Result("M6", f"heun/{kern}", "2D plane-strain block, prescribed homogeneous uniaxial strain / pure shear",
+                   f"HEL = Y (1 - nu)/(1 - 2 nu) = {hel / 1e9:.3f} GPa (REFERENCES.md 5e), finite-strain "
+                   f"{hel_finite / 1e9:.4f} GPa; pure shear Y/sqrt(3)")
+        for N in (8, 12, 16):
+            hu, s, w, _ = _block_load(kern, N, "uniaxial")
+            first = np.flatnonzero(hu[:, 3] > 0)[0]
+            sig_y = -hu[first - 1, 1]                 # the last elastic state
+            hs, s2, w2, _ = _block_load(kern, N, "shear")
+            tau = hs[-1, 2]
+            errs = {"hel_err": abs(sig_y - hel_finite) / hel_finite,
+                    "hel_small_strain_err": abs(sig_y - hel) / hel, "shear_err": abs(tau - Y / np.sqrt(3)) / Y,
+                    "yield_surface_err": max(abs(hu[-1, 4] - Y), abs(hs[-1, 4] - Y)) / Y,
+                    "eps_p_shear": float(hs[-1, 3])}
+            r.levels.append(Level(N, 4e-6 / N, errs, w + w2, s.p.n_real, s.stats.steps))
+        r.checks = [
+            Check("|sigma_xx at first yield - finite-strain HEL| / HEL (every level)",
+                  max(lv.errors["hel_err"] for lv in r.levels), "<=", 1e-2,
+                  "the material-point update meets the HEL within one step (tests/test_constitutive.py); in the "
+                  "block the SPH velocity gradient carries the lattice first-moment tensor (up to 2 % off 1 for "
+                  "these kernels), which changes as the lattice compresses: a few per mille, bounded by 1 %"),
+            Check("|sigma_xx - HEL| / HEL (small-strain formula)", max(lv.errors["hel_small_strain_err"]
+                                                                       for lv in r.levels), "<=", 1e-2,
+                  "the linear HEL neglects K eps_y^2 / 2 = 0.36 % at eps_y = Y/2G = 0.86 %"),
+            Check("|von Mises stress - Y| / Y after yield (both loadings)",
+                  max(lv.errors["yield_surface_err"] for lv in r.levels), "<=", 1e-9,
+                  "radial return puts the stress on the yield surface exactly"),
+            Check("|sigma_xy - Y/sqrt(3)| / Y in pure shear (every level)",
+                  max(lv.errors["shear_err"] for lv in r.levels), "<=", 1e-3,
+                  "on the sheared lattice the SPH gradient picks up small normal components, so s_xx, s_yy "
+                  "are not exactly 0; 0.1 %"),
+        ]
+        out.append(r)
+    return out
