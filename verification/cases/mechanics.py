@@ -228,3 +228,87 @@ def case_m6(quick=False):
         ]
         out.append(r)
     return out
+
+
+def _random_cloud(seed, n, dim, isotropic):
+    """A random particle cloud with random velocities, densities, masses and stresses."""
+    rng = np.random.default_rng(seed)
+    x = np.zeros((n, 3))
+    x[:, :dim] = rng.random((n, dim)) * 1e-5
+    dx = 1e-5 / n ** (1 / dim)
+    v = np.zeros((n, 3))
+    v[:, :dim] = rng.normal(0, 100.0, (n, dim))
+    m = rng.uniform(0.5, 1.5, n) * 7870 * dx ** dim
+    rho = rng.uniform(7000, 9000, n)
+    sig = np.zeros((n, 6))
+    sig[:, :3] = -rng.normal(0, 1e9, n)[:, None]
+    if not isotropic:
+        S = rng.normal(0, 5e8, (n, 6))
+        if dim == 1:
+            S[:, [1, 2, 3, 4, 5]] = 0.0
+        elif dim == 2:
+            S[:, [2, 4, 5]] = 0.0
+        sig += S
+    return x, v, m, rho, sig, rng.uniform(3000, 6000, n), 1.3 * dx
+
+
+def _cloud_balance(seed, n, dim, kernel, isotropic):
+    from sphv.mechanics.momentum import momentum_sweep, stress_power
+    from sphv.neighbours import build
+    x, v, m, rho, sig, cs, h = _random_cloud(seed, n, dim, isotropic)
+    k = KERNELS[kernel]
+    nl = build(x, k.support * h)
+    dvdt, L, eav = np.zeros((n, 3)), np.zeros((n, 9)), np.zeros(n)
+    momentum_sweep(x, v, m, rho, sig, cs, n, nl.off, nl.nbr, Domain.open().length, k.kid, dim, h,
+                   k.norm(dim, h) / h ** 2, 1.0, 2.0, dvdt, L, eav)
+    f = m[:, None] * dvdt
+    lin = float(np.abs(f.sum(0)).max() / (np.abs(f).sum() + 1e-300))
+    ang = float(np.abs(np.cross(x, f).sum(0)).max() / ((np.linalg.norm(x, axis=1)[:, None] * np.abs(f)).sum() + 1e-300))
+    sp = np.zeros(n)
+    stress_power(sig, L, rho, n, sp)
+    kin = np.sum(m[:, None] * v * dvdt)
+    bal = float(abs(kin + np.sum(m * (sp + eav))) / (np.sum(np.abs(m[:, None] * v * dvdt)) + np.sum(np.abs(m * sp))))
+    return lin, ang, bal
+
+
+@register("case", "M1", doc="Linear and angular momentum of the seed's eq. (11) on random clouds, to round-off")
+def case_m1(quick=False):
+    out = []
+    for iso in (True, False):
+        label = "pressure+AV" if iso else "anisotropic stress"
+        r = Result("M1", label, "random clouds (1D/2D/3D, 200 particles, random v, rho, m, stress)",
+                   "exact: pair forces are equal and opposite (and central for isotropic stress)")
+        for i, dim in enumerate((1, 2, 3)):
+            lin, ang = 0.0, 0.0
+            for seed in range(5 if quick else 20):
+                a, b, _ = _cloud_balance(1000 * dim + seed, 200, dim, "cubic", iso)
+                lin, ang = max(lin, a), max(ang, b)
+            r.levels.append(Level(dim, float(dim), {"linear": lin, "angular": ang}, 0.0, 200, 0))
+        r.checks = [Check("max relative linear momentum rate", max(lv.errors["linear"] for lv in r.levels), "<=",
+                          1e-12, "antisymmetric pair forces: round-off only")]
+        r.checks.append(Check("max relative angular momentum rate", max(lv.errors["angular"] for lv in r.levels),
+                              "<=", 1e-12, "central pair forces conserve angular momentum to round-off"))
+        if not iso:
+            r.expected_failure = ("with a deviatoric stress the seed's pair force (sigma_a + sigma_b) . grad W is not "
+                                  "central: angular momentum is not conserved (Bonet & Lok 1999 restore it with a "
+                                  "corrected gradient)")
+        out.append(r)
+    return out
+
+
+@register("case", "M2", doc="The seed's eq. (13): sum m v.a = -sum V sigma : L (+ artificial-viscosity heating), to round-off")
+def case_m2(quick=False):
+    out = []
+    for kern in (("cubic",) if quick else tuple(sorted(KERNELS))):
+        r = Result("M2", kern, "random clouds, random stresses (anisotropic) and velocities, artificial viscosity on",
+                   "exact identity of the symmetrised momentum equation and its velocity gradient")
+        for dim in (1, 2, 3):
+            worst = 0.0
+            for seed in range(5 if quick else 20):
+                worst = max(worst, _cloud_balance(7 * dim + seed, 200, dim, kern, False)[2])
+            r.levels.append(Level(dim, float(dim), {"balance": worst}, 0.0, 200, 0))
+        r.checks = [Check("max |kinetic rate + stress power + AV heating| / scale",
+                          max(lv.errors["balance"] for lv in r.levels), "<=", 1e-11,
+                          "the identity holds pair by pair: round-off of sums over ~200 x 60 pairs")]
+        out.append(r)
+    return out
