@@ -11,8 +11,11 @@ Each evaluation, over the real particles:
      and the viscosity's heating;
   4. the rates: drho/dt = -rho tr L (continuity), ds/dt = 2 G dev(D) + Jaumann terms (solid only),
      de/dt = sigma : L / rho + artificial-viscosity heating.
-After each step: the J2 radial return at Y0 with the plastic work into heat; molten particles drop
-their deviatoric stress.  Time step: C h / (c + |v|) and 0.125 rho h^2 / mu, C = ``cfl``.
+After each step: the J2 radial return at Y0; molten particles drop their deviatoric stress.  The
+plastic work needs no extra term: de/dt = sigma : L / rho already holds the full stress power of the
+trial (elastic) step, and the return removes the stress that the yield surface does not allow, so
+the work done against it stays in e as heat.  (The elastic strain energy also sits in e, so
+T = e / c counts it as heat: Y^2/(6 G rho) ~ 0.4 J/kg for the seed's steel, negligible.)  Time step: C h / (c + |v|) and 0.125 rho h^2 / mu, C = ``cfl``.
 """
 from __future__ import annotations
 
@@ -84,7 +87,7 @@ def mechanics_rates(rho, sig, S, L, mat, phase, G, n, has_phase, strength, drhod
 
 
 @njit(parallel=True, cache=True)
-def plastic_return(S, mat, phase, G, Y, rho, n, has_phase, eps_p, e):
+def plastic_return(S, mat, phase, G, Y, n, has_phase, eps_p):
     for i in prange(n):
         if has_phase and phase[i] == 2:
             for k in range(6):
@@ -101,9 +104,7 @@ def plastic_return(S, mat, phase, G, Y, rho, n, has_phase, eps_p, e):
             f = y / q
             for k in range(6):
                 S[i, k] *= f
-            dep = (q - y) / (3.0 * G[mat[i]])
-            eps_p[i] += dep
-            e[i] += y * dep / rho[i]
+            eps_p[i] += (q - y) / (3.0 * G[mat[i]])
 
 
 @register("mechanics", "seed", params=[
@@ -162,7 +163,7 @@ class Mechanics:
 
     def post_step(self, p, dt):
         if self.strength:
-            plastic_return(p["S"], p.mat, p["phase"], self.G, self.Y, p.rho, p.n_real, "f" in p, p["eps_p"], p.e)
+            plastic_return(p["S"], p.mat, p["phase"], self.G, self.Y, p.n_real, "f" in p, p["eps_p"])
 
     def stable_dt(self, p, nl):
         nr = p.n_real

@@ -1,0 +1,41 @@
+"""Energy balance of a plastic impact: two 36NHTU bars colliding head-on at +-200 m/s (a Taylor
+impact on the symmetry plane), with plastic flow and artificial viscosity.  Kinetic plus internal
+energy must be conserved up to the time-integration error (Heun, CFL 0.3): the plastic work must
+not be counted twice."""
+import numpy as np
+
+from sphv.kernels import KERNELS
+from sphv.materials import load_material
+from sphv.neighbours import Domain
+from sphv.particles import lattice, make_particles
+from sphv.registry import REGISTRY
+from sphv.solver import Solver
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_plastic_impact_conserves_energy():
+    mat = load_material(ROOT / "materials" / "36NHTU.yaml")
+    W, L0, V = 7.6e-3, 25.4e-3, 200.0
+    dx = L0 / 20
+    xa = lattice([0.0, 0.0], [W, L0], dx)
+    xa[:, 0] -= W / 2
+    x = np.concatenate([xa, xa * [1, -1]])
+    p = make_particles(x, dx * dx, [mat], 0, 300.0, 2)
+    p["v"] = np.zeros((p.n, 3))
+    p["v"][:, 1] = np.where(x[:, 1] > 0, -V, V)
+    kern = KERNELS["quintic"]
+    mech = REGISTRY.get("mechanics", "seed")(kern, kern.h_factor * dx, 2, Domain.open(), [mat],
+                                              eos="mie-gruneisen", alpha=1.0, beta=2.0)
+    s = Solver(p, [mech], kernel=kern, h=kern.h_factor * dx, integrator="heun")
+    ke0 = mech.kinetic_energy(s.p)
+    e0 = ke0 + float(np.sum(s.p.m * s.p.e))
+    s.run(20e-6)
+    ke = mech.kinetic_energy(s.p)
+    e = ke + float(np.sum(s.p.m * s.p.e))
+    assert s.p["eps_p"].max() > 0.1               # it did yield
+    assert ke < 0.2 * ke0                        # most of the kinetic energy went into the bars
+    assert abs(e - e0) <= 1e-3 * ke0             # measured 3e-4 at this resolution
+    mom = np.sum(s.p.m[:, None] * s.p["v"], axis=0)
+    assert np.all(np.abs(mom) <= 1e-9 * np.sum(s.p.m) * V)
