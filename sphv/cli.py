@@ -100,7 +100,7 @@ def cmd_bench(args) -> int:
     try:
         mod = importlib.import_module(f"benchmarks.{args.name}")
     except ModuleNotFoundError:
-        raise InputError(f"unknown benchmark '{args.name}'; available: conduction, stefan", key="bench") from None
+        raise InputError(f"unknown benchmark '{args.name}'; available: conduction, stefan, mechanics", key="bench") from None
     mod.main(quick=args.quick, out=Path(args.out))
     return 0
 
@@ -120,7 +120,7 @@ def build_parser() -> argparse.ArgumentParser:
     ex.add_argument("file")
     ex.set_defaults(fn=cmd_explain)
     b = sub.add_parser("bench", help="run a benchmark")
-    b.add_argument("name", help="conduction or stefan")
+    b.add_argument("name", help="conduction, stefan or mechanics")
     b.add_argument("--quick", action="store_true")
     b.add_argument("--out", default="reports/bench")
     b.set_defaults(fn=cmd_bench)

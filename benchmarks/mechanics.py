@@ -1,0 +1,119 @@
+"""Mechanics benchmark (``sphv bench mechanics``).
+
+A 3D block of 47^3 = 103 823 particles of 36NHTU at 1380 K (cubic spline, h = 1.3 dx, ~75
+neighbours), small random velocities, neighbour list built once (its rebuild is timed apart).
+Step time, particle-steps per second, with 1 and 2 threads, for scenes that switch modules on:
+
+    conduction        pairwise conduction only
+    fluid             mechanics without strength (EOS + Newtonian viscosity), no conduction
+    solid             mechanics with the elastic-plastic solid (radial return), no conduction
+    thermo-mechanics  solid mechanics + pairwise conduction + the enthalpy phase model
+
+as a ratio to ../shared/bench/pairloop_ceiling.py's sweep timed in the same process (target for the
+full thermo-mechanical step: >= 0.25), and the memory per particle (particle arrays plus the
+neighbour list) in bytes.  Results: ``OUT/mechanics.json``.
+"""
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .conduction import _ceiling, _median_time
+
+
+def _scene(kind, p, kern, h, mats):
+    from sphv.neighbours import Domain
+    from sphv.registry import REGISTRY
+    from sphv.solver import Solver
+    dom = Domain.open()
+    mods = []
+    phase = "none"
+    if kind in ("fluid", "solid", "thermo-mechanics"):
+        mods.append(REGISTRY.get("mechanics", "seed")(kern, h, 3, dom, mats, eos="mie-gruneisen",
+                                                        strength=kind != "fluid"))
+    if kind in ("conduction", "thermo-mechanics"):
+        mods.append(REGISTRY.get("thermal", "pairwise")(kern, h, 3, dom))
+    if kind == "thermo-mechanics":
+        phase = "enthalpy"
+    return Solver(p, mods, kernel=kern, h=h, domain=dom, phase=phase, integrator="euler")
+
+
+def run(nside=47, repeats=5):
+    import numba
+
+    from sphv.kernels import KERNELS
+    from sphv.particles import lattice, make_particles
+    from verification.cases.common import seed_material
+    steel, _ = seed_material()
+    dx = 1e-7
+    rng = np.random.default_rng(0)
+    x = lattice([0.0] * 3, [nside * dx] * 3, dx)
+    x += 0.01 * dx * rng.standard_normal(x.shape)
+    n = x.shape[0]
+    kern = KERNELS["cubic"]
+    h = 1.3 * dx
+    ceil, path = _ceiling()
+    out = {"particles": n, "ceiling": path, "runs": [], "memory_bytes_per_particle": {}}
+    solvers = {}
+    for kind in ("conduction", "fluid", "solid", "thermo-mechanics"):
+        p = make_particles(x, dx ** 3, [steel], 0, 1380.0, 3)
+        p["v"] = rng.normal(0.0, 1.0, (n, 3))
+        s = _scene(kind, p, kern, h, [steel])
+        solvers[kind] = s
+        arrays = sum(a.nbytes for a in s.p.fields.values())
+        out["memory_bytes_per_particle"][kind] = {"arrays": arrays / n,
+                                                  "neighbour_list": (s.nl.nbr.nbytes + s.nl.off.nbytes) / n}
+    t0 = time.perf_counter()
+    solvers["solid"].rebuild()
+    out["neighbour_rebuild_s"] = time.perf_counter() - t0
+    old = numba.get_num_threads()
+    try:
+        for threads in sorted({1, min(2, old)}):
+            numba.set_num_threads(threads)
+            row = {"threads": threads}
+            if ceil is not None:
+                off, nbr = ceil._neighbours(x / dx, 1.3)
+                m = np.ones(n)
+                sig = rng.random((n, 6))
+                q = rng.random((n, 3))
+                acc = np.zeros((n, 3))
+                de = np.zeros(n)
+                xx = np.ascontiguousarray(x / dx)
+                ceil.sweep(xx, m, m, sig, q, off, nbr, 1.3, acc, de)
+                row["ceiling_loops_per_s"] = n / _median_time(lambda: ceil.sweep(xx, m, m, sig, q, off, nbr, 1.3, acc, de),
+                                                              repeats)
+            for kind, s in solvers.items():
+                dt = 1e-16
+                s.step(dt)                       # warm (compiled, caches filled)
+                ts = _median_time(lambda: s.step(dt), repeats)
+                row[f"{kind}_step_s"] = ts
+                row[f"{kind}_steps_per_s"] = n / ts
+                if "ceiling_loops_per_s" in row:
+                    row[f"{kind}_ratio"] = row[f"{kind}_steps_per_s"] / row["ceiling_loops_per_s"]
+            out["runs"].append(row)
+    finally:
+        numba.set_num_threads(old)
+    return out
+
+
+def main(quick=False, out=Path("reports/bench")):
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    rec = {"date": time.strftime("%Y-%m-%dT%H:%M:%S")}
+    print("3D step time with modules switched on and off ...", flush=True)
+    rec.update(run(nside=30 if quick else 47))
+    for row in rec["runs"]:
+        print(json.dumps({k: (round(v, 4) if isinstance(v, float) else v) for k, v in row.items()}), flush=True)
+    print("memory per particle (bytes):", json.dumps(rec["memory_bytes_per_particle"]))
+    print(f"neighbour rebuild: {rec['neighbour_rebuild_s']:.3f} s")
+    (out / "mechanics.json").write_text(json.dumps(rec, indent=1))
+    print(f"written {out / 'mechanics.json'}")
+    return rec
+
+
+if __name__ == "__main__":
+    main(quick="--quick" in sys.argv)
