@@ -312,3 +312,71 @@ def case_m2(quick=False):
                           "the identity holds pair by pair: round-off of sums over ~200 x 60 pairs")]
         out.append(r)
     return out
+
+
+def drop_impact(V, N, integrator, t_frac=1.0):
+    """2D plane-strain 36NHTU melt drop (R = 4 um, 1380 K) hitting a free iron block (300 K) at V.
+    Full thermo-mechanics: MG EOS, Newtonian melt, elastic-plastic iron, artificial viscosity,
+    pairwise conduction, enthalpy phase change.  Runs for t_frac * D / V; returns the energy and
+    momentum history."""
+    from sphv.materials import load_material
+    from pathlib import Path
+    root = Path(__file__).resolve().parents[2] / "materials"
+    steel, iron = load_material(root / "36NHTU.yaml"), load_material(root / "iron.yaml")
+    R = 4e-6
+    dx = R / N
+    blk = lattice([-3 * R, -2 * R], [3 * R, 0.0], dx)
+    drop = lattice([-R, 0.0], [R, 2 * R], dx)
+    drop = drop[np.linalg.norm(drop - [0.0, R], axis=1) < R]
+    x = np.concatenate([blk, drop])
+    mat = np.r_[np.ones(len(blk), np.int32), np.zeros(len(drop), np.int32)]
+    p = make_particles(x, dx * dx, [steel, iron], mat, np.where(mat == 0, 1380.0, 300.0), 2)
+    p["v"] = np.zeros((p.n, 3))
+    p["v"][mat == 0, 1] = -V
+    kern = KERNELS["quintic"]
+    h = kern.h_factor * dx
+    dom = Domain.open()
+    mech = REGISTRY.get("mechanics", "seed")(kern, h, 2, dom, [steel, iron], eos="mie-gruneisen")
+    cond = REGISTRY.get("thermal", "pairwise")(kern, h, 2, dom)
+    hist = []
+    with Timer() as tm:
+        s = Solver(p, [mech, cond], kernel=kern, h=h, domain=dom, phase="enthalpy", integrator=integrator)
+        ke0 = mech.kinetic_energy(s.p)
+        e0 = ke0 + float(np.sum(s.p.real("m") * s.p.real("e")))
+        mom0 = np.sum(s.p.real("m")[:, None] * s.p.real("v"), axis=0)
+
+        def record(sv):
+            ke = mech.kinetic_energy(sv.p)
+            e = ke + float(np.sum(sv.p.real("m") * sv.p.real("e")))
+            mom = np.sum(sv.p.real("m")[:, None] * sv.p.real("v"), axis=0)
+            hist.append((sv.stats.t, ke / ke0, (e - e0) / ke0, float(np.abs(mom - mom0).max() / abs(mom0[1]))))
+        s.run(t_frac * 2 * R / V, callback=record)
+    return np.array(hist), s, tm.s
+
+
+@register("case", "M8", doc="Energy error of a 36NHTU drop impact at 100, 500 and 2000 m/s (the seed's <= 4 % criterion)")
+def case_m8(quick=False):
+    out = []
+    for integ in ("heun", "euler"):
+        for V in (100.0, 500.0, 2000.0):
+            r = Result(f"M8.{int(V)}", integ, f"2D melt drop (R = 4 um, 1380 K) on a free iron block, V = {V:g} m/s, "
+                       "t = D/V", "exact: kinetic + internal energy and momentum are invariant")
+            for N in (6, 10, 14):
+                hist, s, w = drop_impact(V, N, integ)
+                r.levels.append(Level(N, 4e-6 / N, {"energy_err": float(np.abs(hist[:, 2]).max()),
+                                                    "ke_left": float(hist[-1, 1]),
+                                                    "momentum_err": float(hist[:, 3].max())},
+                                      w, s.p.n_real, s.stats.steps))
+            r.checks = [
+                Check("max |E - E0| / KE0 over the impact (every level)", max(lv.errors["energy_err"] for lv in r.levels),
+                      "<=", 0.04, "the seed's criterion (eqs. 13-14): total-energy error within 4 % of the impact energy"),
+                Check("max relative momentum change", max(lv.errors["momentum_err"] for lv in r.levels), "<=", 1e-10,
+                      "free bodies, antisymmetric pair forces: round-off"),
+            ]
+            if integ == "euler":
+                r.expected_failure = ("'euler' advances rho, s and e with rates of the old state (forward Euler) while "
+                                      "x takes the new velocity: for an undamped elastic oscillation its amplification "
+                                      "|1 + i omega dt| > 1, so the ringing substrate gains energy step by step (worst "
+                                      "in the long 100 m/s run); a symplectic update of the stress is to come")
+            out.append(r)
+    return out
