@@ -345,11 +345,16 @@ def drop_impact(V, N, integrator, t_frac=1.0):
         e0 = ke0 + float(np.sum(s.p.real("m") * s.p.real("e")))
         mom0 = np.sum(s.p.real("m")[:, None] * s.p.real("v"), axis=0)
 
+        eq14 = [0.0]
+
         def record(sv):
             ke = mech.kinetic_energy(sv.p)
             e = ke + float(np.sum(sv.p.real("m") * sv.p.real("e")))
             mom = np.sum(sv.p.real("m")[:, None] * sv.p.real("v"), axis=0)
-            hist.append((sv.stats.t, ke / ke0, (e - e0) / ke0, float(np.abs(mom - mom0).max() / abs(mom0[1]))))
+            # the seed's eq. (14): a first-order step adds dt^2/2 sum m a^2 to the kinetic energy
+            eq14[0] += 0.5 * sv.stats.dt ** 2 * float(np.sum(sv.p.real("m")[:, None] * sv.p.real("dvdt") ** 2))
+            hist.append((sv.stats.t, ke / ke0, (e - e0) / ke0, float(np.abs(mom - mom0).max() / abs(mom0[1])),
+                         eq14[0] / ke0))
         s.run(t_frac * 2 * R / V, callback=record)
     return np.array(hist), s, tm.s
 
@@ -364,6 +369,8 @@ def case_m8(quick=False):
             for N in (6, 10, 14):
                 hist, s, w = drop_impact(V, N, integ)
                 r.levels.append(Level(N, 4e-6 / N, {"energy_err": float(np.abs(hist[:, 2]).max()),
+                                                    "energy_err_end": float(hist[-1, 2]),
+                                                    "eq14_term": float(hist[-1, 4]),
                                                     "ke_left": float(hist[-1, 1]),
                                                     "momentum_err": float(hist[:, 3].max())},
                                       w, s.p.n_real, s.stats.steps))
@@ -374,9 +381,13 @@ def case_m8(quick=False):
                       "free bodies, antisymmetric pair forces: round-off"),
             ]
             if integ == "euler":
-                r.expected_failure = ("'euler' advances rho, s and e with rates of the old state (forward Euler) while "
-                                      "x takes the new velocity: for an undamped elastic oscillation its amplification "
-                                      "|1 + i omega dt| > 1, so the ringing substrate gains energy step by step (worst "
-                                      "in the long 100 m/s run); a symplectic update of the stress is to come")
+                r.checks.append(Check("|energy error - seed eq. (14) term| / term (finest)",
+                                      abs(r.levels[-1].errors["energy_err_end"] - r.levels[-1].errors["eq14_term"])
+                                      / r.levels[-1].errors["eq14_term"], "<=", 0.01,
+                                      "the first-order scheme's whole energy error is the dt^2/2 sum m a^2 of the seed's "
+                                      "eq. (14), summed over the steps (1 %: the first and last steps' rates)"))
+                r.expected_failure = ("the seed's first-order scheme: each step adds dt^2/2 sum m a^2 (its eq. 14), always "
+                                      "positive; the ringing substrate makes it grow past 4 % of the impact energy over "
+                                      "the long 100 m/s run (the seed quotes 4 % for the first moments after impact)")
             out.append(r)
     return out
