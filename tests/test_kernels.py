@@ -37,7 +37,9 @@ def test_gradient_is_derivative_of_w(name, dim):
 
 @settings(max_examples=60, deadline=None)
 @given(name=st.sampled_from(NAMES), dim=st.sampled_from(DIMS), h=st.floats(1e-7, 10.0),
-       q=st.floats(0.0, 4.0), seed=st.integers(0, 2 ** 31))
+       # q = 0 exactly, or >= 1e-6: subnormal separations (~1e-315 m) lose relative precision in the
+       # test's own rotation, not in the kernel
+       q=st.one_of(st.just(0.0), st.floats(1e-6, 4.0)), seed=st.integers(0, 2 ** 31))
 def test_support_symmetry_antisymmetry(name, dim, h, q, seed):
     k = KERNELS[name]
     rng = np.random.default_rng(seed)
