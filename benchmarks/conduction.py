@@ -39,6 +39,22 @@ def _ceiling():
     return None, None
 
 
+def ceiling_rate(ceil, x_unit, repeats, seed=0):
+    """particle-loops/s of the ceiling's sweep on positions ``x_unit`` (lattice spacing 1, h = 1.3),
+    timed now, in this process and with the current thread count."""
+    rng = np.random.default_rng(seed)
+    x = np.ascontiguousarray(x_unit, dtype=np.float64)
+    n = x.shape[0]
+    off, nbr = ceil._neighbours(x, 1.3)
+    m = np.ones(n)
+    sig = rng.random((n, 6))
+    q = rng.random((n, 3))
+    acc = np.zeros((n, 3))
+    de = np.zeros(n)
+    ceil.sweep(x, m, m, sig, q, off, nbr, 1.3, acc, de)
+    return n / _median_time(lambda: ceil.sweep(x, m, m, sig, q, off, nbr, 1.3, acc, de), repeats)
+
+
 def _median_time(fn, repeats):
     ts = []
     for _ in range(repeats):
@@ -75,16 +91,7 @@ def throughput(nside=47, repeats=7):
             numba.set_num_threads(threads)
             row = {"threads": threads}
             if ceil is not None:
-                off, nbr = ceil._neighbours(solvers["pairwise"][0].p.x, 1.3)
-                m = np.ones(n)
-                sig = rng.random((n, 6))
-                q = rng.random((n, 3))
-                acc = np.zeros((n, 3))
-                de = np.zeros(n)
-                xx = solvers["pairwise"][0].p.x
-                ceil.sweep(xx, m, m, sig, q, off, nbr, 1.3, acc, de)
-                row["ceiling_loops_per_s"] = n / _median_time(
-                    lambda: ceil.sweep(xx, m, m, sig, q, off, nbr, 1.3, acc, de), repeats)
+                row["ceiling_loops_per_s"] = ceiling_rate(ceil, solvers["pairwise"][0].p.x, repeats)
             for scheme, (s, setup) in solvers.items():
                 dt = 1e-30                       # the step's cost does not depend on dt
                 s.run(s.stats.t + dt, dt=dt)     # warm

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .conduction import _ceiling, _median_time
+from .conduction import _ceiling, _median_time, ceiling_rate
 
 
 def _scene(kind, p, kern, h, mats):
@@ -76,16 +76,7 @@ def run(nside=47, repeats=5):
             numba.set_num_threads(threads)
             row = {"threads": threads}
             if ceil is not None:
-                off, nbr = ceil._neighbours(x / dx, 1.3)
-                m = np.ones(n)
-                sig = rng.random((n, 6))
-                q = rng.random((n, 3))
-                acc = np.zeros((n, 3))
-                de = np.zeros(n)
-                xx = np.ascontiguousarray(x / dx)
-                ceil.sweep(xx, m, m, sig, q, off, nbr, 1.3, acc, de)
-                row["ceiling_loops_per_s"] = n / _median_time(lambda: ceil.sweep(xx, m, m, sig, q, off, nbr, 1.3, acc, de),
-                                                              repeats)
+                row["ceiling_loops_per_s"] = ceiling_rate(ceil, x / dx, repeats)
             for kind, s in solvers.items():
                 dt = 1e-16
                 s.step(dt)                       # warm (compiled, caches filled)
