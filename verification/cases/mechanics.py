@@ -391,3 +391,68 @@ def case_m8(quick=False):
                                       "the long 100 m/s run (the seed quotes 4 % for the first moments after impact)")
             out.append(r)
     return out
+
+
+def taylor_bar(N, V=200.0, t_end=80e-6):
+    """Two identical 36NHTU bars (plane strain, 7.6 mm x 25.4 mm) meeting head-on at +-V: the plane of
+    symmetry is a rigid, frictionless wall for each (a Taylor impact).  Returns final L_f, X, the
+    mushroom width and the energy error, read off bar A's particles."""
+    mat, _ = seed_material()
+    W, L0 = 7.6e-3, 25.4e-3
+    dx = L0 / N
+    xa = lattice([0.0, 0.0], [W, L0], dx)
+    xa[:, 0] -= W / 2
+    x = np.concatenate([xa, xa * [1, -1]])
+    bar_a = np.r_[np.ones(len(xa), bool), np.zeros(len(xa), bool)]
+    p = make_particles(x, dx * dx, [mat], 0, 300.0, 2)
+    p["v"] = np.zeros((p.n, 3))
+    p["v"][:, 1] = np.where(bar_a, -V, V)
+    kern = KERNELS["quintic"]
+    h = kern.h_factor * dx
+    mech = REGISTRY.get("mechanics", "seed")(kern, h, 2, Domain.open(), [mat], eos="mie-gruneisen", alpha=1.0,
+                                              beta=2.0)
+    with Timer() as tm:
+        s = Solver(p, [mech], kernel=kern, h=h, integrator="heun")
+        ke0 = mech.kinetic_energy(s.p)
+        e0 = ke0 + float(np.sum(s.p.m * s.p.e))
+        s.run(t_end)
+    A = s.p.real("x")[bar_a]
+    Lf = float(A[:, 1].max() - A[:, 1].min()) + dx            # particle extent: centres +- dx/2
+    # the undeformed length X, read as Taylor read it, off the profile: from the free end down to the
+    # first slice (one spacing thick) whose width exceeds the original width by 1 %
+    top = A[:, 1].max() + dx / 2
+    X = Lf
+    for k in range(int(np.ceil(Lf / dx))):
+        sl = (A[:, 1] <= top - k * dx) & (A[:, 1] > top - (k + 1) * dx)
+        if sl.any() and (A[sl, 0].max() - A[sl, 0].min() + dx) > 1.01 * W:
+            X = k * dx
+            break
+    width = float(A[:, 0].max() - A[:, 0].min() + dx)
+    energy = (mech.kinetic_energy(s.p) + float(np.sum(s.p.m * s.p.e)) - e0) / ke0
+    return {"Lf": Lf, "X": X, "width": width, "energy_err": energy, "L0": L0, "W": W,
+            "ke_left": mech.kinetic_energy(s.p) / ke0}, s, tm.s
+
+
+@register("case", "M7", doc="Taylor bar of a perfectly plastic material: Taylor's (1948) yield estimate recovers Y0")
+def case_m7(quick=False):
+    mat, _ = seed_material()
+    V = 200.0
+    r = Result("M7", "heun/quintic", "plane-strain Taylor bar, 36NHTU (Y0 = 1.2 GPa), 200 m/s, t = 80 us",
+               "Taylor (1948): Y = rho V^2 (L0 - X) / (2 (L0 - L_f) ln(L0 / X))")
+    for N in ((40, 60) if quick else (40, 60, 80)):
+        m, s, w = taylor_bar(N, V)
+        Y = mat.density * V ** 2 * (m["L0"] - m["X"]) / (2 * (m["L0"] - m["Lf"]) * np.log(m["L0"] / m["X"]))
+        r.levels.append(Level(N, m["L0"] / N, {"Y_rel": Y / mat.yield_stress, "Lf_over_L0": m["Lf"] / m["L0"],
+                                               "X_over_L0": m["X"] / m["L0"], "mushroom_over_W": m["width"] / m["W"],
+                                               "energy_err": m["energy_err"], "ke_left": m["ke_left"]},
+                              w, s.p.n_real, s.stats.steps))
+    fin = r.levels[-1].errors
+    r.metrics["mushroom_width_m"] = fin["mushroom_over_W"] * 7.6e-3
+    r.checks = [
+        Check("|Y_Taylor / Y0 - 1| (finest)", abs(fin["Y_rel"] - 1.0), "<=", 0.15,
+              "issue tolerance: Taylor's 1D estimate recovers Y within 15 % (in plane strain the bar's axial "
+              "yield under the z constraint is up to 2/sqrt(3) Y = 1.155 Y, so an estimate above Y is expected)"),
+        Check("|energy error| / KE0 (every level)", max(abs(lv.errors["energy_err"]) for lv in r.levels), "<=", 1e-2,
+              "Heun at CFL 0.3 with artificial viscosity: energy is kept to well under 1 % of the impact energy"),
+    ]
+    return [r]
