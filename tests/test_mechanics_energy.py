@@ -39,3 +39,11 @@ def test_plastic_impact_conserves_energy():
     assert abs(e - e0) <= 1e-3 * ke0             # measured 3e-4 at this resolution
     mom = np.sum(s.p.m[:, None] * s.p["v"], axis=0)
     assert np.all(np.abs(mom) <= 1e-9 * np.sum(s.p.m) * V)
+    b = mech.energy_budget(s.p)
+    assert b["kinetic_J"] == ke
+    # the kinetic energy lost went into the bars: plastic work and the shock's artificial viscosity
+    # are positive and together no more than the internal energy gained (the rest is elastic ringing)
+    gained = b["internal_J"] - (e0 - ke0)
+    assert b["plastic_J"] > 0.3 * ke0 and b["artificial_viscosity_J"] > 0
+    assert b["plastic_J"] + b["artificial_viscosity_J"] <= 1.02 * gained
+    assert b["viscous_J"] == 0.0                       # no melt here

@@ -133,6 +133,7 @@ class Mechanics:
         self.Y = np.array([m.yield_stress if m.yield_stress is not None else np.inf for m in materials])
         self.mu = np.array([m.viscosity or 0.0 for m in materials])
         self.strength, self.alpha, self.beta, self.cfl = bool(strength), float(alpha), float(beta), float(cfl)
+        self.budget = {"plastic_J": 0.0, "viscous_J": 0.0, "artificial_viscosity_J": 0.0}
         if self.strength and np.any(self.G <= 0):
             from ..errors import InputError
             raise InputError("an elastic-plastic solid needs a shear_modulus", key="shear_modulus", unit="Pa")
@@ -162,8 +163,33 @@ class Mechanics:
                         p["drhodt"], p["dSdt"], p["dedt_mech"], p["de_av"])
 
     def post_step(self, p, dt):
+        nr = p.n_real
+        V = p.m[:nr] / p.rho[:nr]
+        b = self.budget
+        b["artificial_viscosity_J"] += dt * float(np.sum(p.m[:nr] * p["de_av"][:nr]))
+        mu = self.mu[p.mat[:nr]]
+        liquid = (mu > 0) & ((not self.strength) | (("f" in p) & (p["phase"][:nr] == 2)))
+        if liquid.any():
+            L = p["L"][:nr][liquid]
+            D = 0.5 * (L.reshape(-1, 3, 3) + L.reshape(-1, 3, 3).transpose(0, 2, 1))
+            Dd = D - np.trace(D, axis1=1, axis2=2)[:, None, None] / 3 * np.eye(3)
+            b["viscous_J"] += dt * float(np.sum(V[liquid] * 2 * mu[liquid] * np.sum(Dd * Dd, axis=(1, 2))))
         if self.strength:
-            plastic_return(p["S"], p.mat, p["phase"], self.G, self.Y, p.n_real, "f" in p, p["eps_p"])
+            before = p["eps_p"][:nr].copy()
+            plastic_return(p["S"], p.mat, p["phase"], self.G, self.Y, nr, "f" in p, p["eps_p"])
+            b["plastic_J"] += float(np.sum(V * self.Y[p.mat[:nr]] * (p["eps_p"][:nr] - before)))
+
+    def energy_budget(self, p) -> dict:
+        """Energies now (J, per unit length in 2D, per unit area in 1D) and the work dissipated so far:
+        kinetic, internal (thermal + latent + stored), the elastic (deviatoric) part of the stored
+        energy, and the running plastic, viscous and artificial-viscosity dissipation."""
+        nr = p.n_real
+        V = p.m[:nr] / p.rho[:nr]
+        S = p["S"][:nr]
+        G = np.where(self.G[p.mat[:nr]] > 0, self.G[p.mat[:nr]], np.inf)
+        s2 = np.sum(S[:, :3] ** 2, axis=1) + 2 * np.sum(S[:, 3:] ** 2, axis=1)
+        return {"kinetic_J": self.kinetic_energy(p), "internal_J": float(np.sum(p.m[:nr] * p.e[:nr])),
+                "elastic_deviatoric_J": float(np.sum(V * s2 / (4 * G))), **self.budget}
 
     def stable_dt(self, p, nl):
         nr = p.n_real
