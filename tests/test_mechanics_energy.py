@@ -47,3 +47,22 @@ def test_plastic_impact_conserves_energy():
     assert b["plastic_J"] > 0.3 * ke0 and b["artificial_viscosity_J"] > 0
     assert b["plastic_J"] + b["artificial_viscosity_J"] <= 1.02 * gained
     assert b["viscous_J"] == 0.0                       # no melt here
+
+
+def test_fixed_particles_stay_put():
+    """Clamped ('fixed') particles keep zero velocity and their positions while the rest moves."""
+    mat = load_material(ROOT / "materials" / "36NHTU.yaml")
+    dx = 1e-6
+    x = lattice([0.0, 0.0], [20e-6, 4e-6], dx)
+    p = make_particles(x, dx * dx, [mat], 0, 300.0, 2)
+    p["fixed"] = x[:, 0] < 4e-6
+    p["v"] = np.zeros((p.n, 3))
+    p["v"][~p["fixed"], 1] = 5.0
+    kern = KERNELS["cubic"]
+    mech = REGISTRY.get("mechanics", "seed")(kern, 1.3 * dx, 2, Domain.open(), [mat], eos="mie-gruneisen")
+    s = Solver(p, [mech], kernel=kern, h=1.3 * dx, integrator="heun")
+    s.run(2e-9)
+    fx = s.p["fixed"][:s.p.n_real]
+    assert np.all(s.p.real("v")[fx] == 0.0)
+    assert np.array_equal(s.p.real("x")[fx], np.c_[x, np.zeros(len(x))][fx])
+    assert np.abs(s.p.real("x")[~fx] - np.c_[x, np.zeros(len(x))][~fx]).max() > 0

@@ -161,6 +161,9 @@ class Mechanics:
                        p["de_av"])
         mechanics_rates(p.rho, p["sig"], p["S"], p["L"], p.mat, p["phase"], self.G, nr, has_phase, self.strength,
                         p["drhodt"], p["dSdt"], p["dedt_mech"], p["de_av"])
+        if "fixed" in p:                 # clamped particles: held in place, their stress still evolves
+            fx = p["fixed"][:nr]
+            p["dvdt"][:nr][fx] = 0.0
 
     def post_step(self, p, dt):
         nr = p.n_real
@@ -177,7 +180,9 @@ class Mechanics:
         if self.strength:
             before = p["eps_p"][:nr].copy()
             plastic_return(p["S"], p.mat, p["phase"], self.G, self.Y, nr, "f" in p, p["eps_p"])
-            b["plastic_J"] += float(np.sum(V * self.Y[p.mat[:nr]] * (p["eps_p"][:nr] - before)))
+            dep = p["eps_p"][:nr] - before
+            yielded = dep > 0
+            b["plastic_J"] += float(np.sum(V[yielded] * self.Y[p.mat[:nr]][yielded] * dep[yielded]))
 
     def energy_budget(self, p) -> dict:
         """Energies now (J, per unit length in 2D, per unit area in 1D) and the work dissipated so far:
