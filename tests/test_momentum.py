@@ -34,30 +34,36 @@ def _cloud(seed, n, dim, isotropic):
     return x, v, m, rho, sig, cs, h
 
 
-def _sweep(x, v, m, rho, sig, cs, h, dim, kernel, alpha, beta):
+def _sweep(x, v, m, rho, sig, cs, h, dim, kernel, alpha, beta, art=0.0):
+    from sphv.mechanics.momentum import artificial_stress_tensor
     k = KERNELS[kernel]
     nl = build(x, k.support * h)
     n = x.shape[0]
+    R = np.zeros((n, 6))
+    if art > 0:
+        artificial_stress_tensor(sig, rho, art, n, R)
+    art_n = 4.0 if art > 0 else 0.0
     dvdt = np.zeros((n, 3))
     L = np.zeros((n, 9))
     eav = np.zeros(n)
     momentum_sweep(x, v, m, rho, sig, cs, n, nl.off, nl.nbr, Domain.open().length, k.kid, dim, h,
-                   k.norm(dim, h) / h ** 2, alpha, beta, dvdt, L, eav)
+                   k.norm(dim, h) / h ** 2, alpha, beta, dvdt, L, eav, R, art_n, 0.5)
     return dvdt, L, eav
 
 
 @settings(max_examples=50, deadline=None)
 @given(seed=st.integers(0, 2 ** 31), n=st.integers(2, 300), dim=st.sampled_from([1, 2, 3]),
-       kernel=st.sampled_from(sorted(KERNELS)), isotropic=st.booleans(), av=st.booleans())
-def test_momentum_and_energy_balance(seed, n, dim, kernel, isotropic, av):
+       kernel=st.sampled_from(sorted(KERNELS)), isotropic=st.booleans(), av=st.booleans(), art=st.booleans())
+def test_momentum_and_energy_balance(seed, n, dim, kernel, isotropic, av, art):
+    """With artificial viscosity and Monaghan's artificial stress too (its work is booked in e)."""
     x, v, m, rho, sig, cs, h = _cloud(seed, n, dim, isotropic)
     alpha, beta = (1.0, 2.0) if av else (0.0, 0.0)
-    dvdt, L, eav = _sweep(x, v, m, rho, sig, cs, h, dim, kernel, alpha, beta)
+    dvdt, L, eav = _sweep(x, v, m, rho, sig, cs, h, dim, kernel, alpha, beta, 0.3 if art else 0.0)
     force = m[:, None] * dvdt
     fscale = np.abs(force).sum() + 1e-300
     # M1: linear momentum
     assert np.all(np.abs(force.sum(0)) <= 1e-12 * fscale)
-    if isotropic:     # central pair forces: angular momentum too
+    if isotropic and not art:     # central pair forces: angular momentum too
         torque = np.cross(x, force).sum(0)
         tscale = (np.linalg.norm(x, axis=1)[:, None] * np.abs(force)).sum() + 1e-300
         assert np.all(np.abs(torque) <= 1e-12 * tscale)

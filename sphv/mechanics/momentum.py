@@ -20,15 +20,45 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from ..kernels import kernel_fac
+from ..kernels import kernel_fac, kernel_w
 from ..neighbours import _min_image
+
+
+@njit(parallel=True, cache=True)
+def artificial_stress_tensor(sig, rho, eps, n_real, R):
+    """Monaghan (2000) / Gray et al. (2001): in the principal frame of each particle's stress,
+    R'_aa = -eps sigma'_aa / rho^2 where sigma'_aa is tensile (> 0), else 0; rotated back."""
+    for i in prange(n_real):
+        A = np.empty((3, 3))
+        A[0, 0] = sig[i, 0]
+        A[1, 1] = sig[i, 1]
+        A[2, 2] = sig[i, 2]
+        A[0, 1] = A[1, 0] = sig[i, 3]
+        A[0, 2] = A[2, 0] = sig[i, 4]
+        A[1, 2] = A[2, 1] = sig[i, 5]
+        w, Q = np.linalg.eigh(A)
+        r = np.zeros(3)
+        for a in range(3):
+            if w[a] > 0.0:
+                r[a] = -eps * w[a] / (rho[i] * rho[i])
+        B = Q @ np.diag(r) @ Q.T
+        R[i, 0] = B[0, 0]
+        R[i, 1] = B[1, 1]
+        R[i, 2] = B[2, 2]
+        R[i, 3] = B[0, 1]
+        R[i, 4] = B[0, 2]
+        R[i, 5] = B[1, 2]
 
 
 @njit(parallel=True, fastmath=True, cache=True)
 def momentum_sweep(x, v, m, rho, sig, cs, n_real, off, nbr, length, kid, dim, h, s, alpha, beta,
-                   dvdt, L, de_av):
+                   dvdt, L, de_av, R, art_n, w_dp):
+    """``R``: artificial-stress tensors (zeros to switch it off), ``art_n`` its exponent, ``w_dp``
+    the kernel shape at the particle spacing; the term adds m_b (R_a + R_b) f^n . grad W to the
+    acceleration (f = w(q)/w_dp) and its work to de_av, so eq. (13) still balances."""
     ih = 1.0 / h
     eta2 = 0.01 * h * h
+    use_r = art_n > 0.0
     for i in prange(n_real):
         a0 = 0.0
         a1 = 0.0
@@ -68,6 +98,21 @@ def momentum_sweep(x, v, m, rho, sig, cs, n_real, off, nbr, length, kid, dim, h,
             g[6] += vj * u2 * w0
             g[7] += vj * u2 * w1
             g[8] += vj * u2 * w2
+            if use_r:
+                fn = (kernel_w(kid, dim, np.sqrt(r2) * ih) / w_dp) ** art_n * m[j]
+                rxx = (R[i, 0] + R[j, 0]) * fn
+                ryy = (R[i, 1] + R[j, 1]) * fn
+                rzz = (R[i, 2] + R[j, 2]) * fn
+                rxy = (R[i, 3] + R[j, 3]) * fn
+                rxz = (R[i, 4] + R[j, 4]) * fn
+                ryz = (R[i, 5] + R[j, 5]) * fn
+                b0 = rxx * w0 + rxy * w1 + rxz * w2
+                b1 = rxy * w0 + ryy * w1 + ryz * w2
+                b2 = rxz * w0 + ryz * w1 + rzz * w2
+                a0 += b0
+                a1 += b1
+                a2 += b2
+                eav += 0.5 * (u0 * b0 + u1 * b1 + u2 * b2)
             if alpha > 0.0 or beta > 0.0:
                 vr = -(u0 * d0 + u1 * d1 + u2 * d2)          # v_ij . x_ij
                 if vr < 0.0:

@@ -23,7 +23,8 @@ import numpy as np
 from numba import njit, prange
 
 from ..registry import REGISTRY, Param, register
-from .momentum import momentum_sweep
+from ..kernels import kernel_w
+from .momentum import artificial_stress_tensor, momentum_sweep
 
 
 @njit(parallel=True, cache=True)
@@ -113,6 +114,9 @@ def plastic_return(S, mat, phase, G, Y, n, has_phase, eps_p):
     Param("alpha", 1.0, "1", "Monaghan artificial viscosity, linear term"),
     Param("beta", 2.0, "1", "Monaghan artificial viscosity, quadratic term"),
     Param("cfl", 0.3, "1", "Courant number of the time step h / (c + |v|)"),
+    Param("artificial_stress", 0.0, "1", "Monaghan's artificial stress epsilon against the tensile instability "
+          "(0.3 in Gray et al. 2001; 0 switches it off)"),
+    Param("artificial_stress_exponent", 4.0, "1", "exponent n of f = W(r)/W(dp), dp = h / (the kernel's h/dx)"),
 ])
 class Mechanics:
     """The seed's symmetrised SPH mechanics: EOS, elastic-plastic solid, viscous melt, eq. (11)."""
@@ -122,7 +126,7 @@ class Mechanics:
     evolves = (("v", "dvdt"), ("x", "v"), ("rho", "drhodt"), ("S", "dSdt"), ("e", "dedt_mech"))
 
     def __init__(self, kernel, h, dim, domain, materials, eos="linear", strength=True, alpha=1.0, beta=2.0,
-                 cfl=0.3):
+                 cfl=0.3, artificial_stress=0.0, artificial_stress_exponent=4.0):
         self.kernel, self.h, self.dim = kernel, float(h), int(dim)
         self.length = domain.length
         self.s = kernel.norm(self.dim, self.h) / self.h ** 2
@@ -134,13 +138,17 @@ class Mechanics:
         self.mu = np.array([m.viscosity or 0.0 for m in materials])
         self.strength, self.alpha, self.beta, self.cfl = bool(strength), float(alpha), float(beta), float(cfl)
         self.budget = {"plastic_J": 0.0, "viscous_J": 0.0, "artificial_viscosity_J": 0.0}
+        self.art_eps = float(artificial_stress)
+        self.art_n = float(artificial_stress_exponent) if self.art_eps > 0 else 0.0
+        self.w_dp = float(kernel_w.py_func(kernel.kid, self.dim, 1.0 / kernel.h_factor))
         if self.strength and np.any(self.G <= 0):
             from ..errors import InputError
             raise InputError("an elastic-plastic solid needs a shear_modulus", key="shear_modulus", unit="Pa")
 
     def allocate(self, p):
         """The state and work fields this module owns, created before the solver checks them."""
-        for name, shape in (("v", (3,)), ("S", (6,)), ("sig", (6,)), ("L", (9,)), ("dvdt", (3,)), ("dSdt", (6,))):
+        for name, shape in (("v", (3,)), ("S", (6,)), ("sig", (6,)), ("L", (9,)), ("dvdt", (3,)), ("dSdt", (6,)),
+                            ("R_art", (6,))):
             p.add(name, shape)
         for name in ("P", "cs", "drhodt", "dedt_mech", "de_av", "eps_p"):
             p.add(name)
@@ -156,9 +164,11 @@ class Mechanics:
         has_phase = "f" in p
         assemble_stress(p.rho, p.e, p["e0"], p.mat, p["phase"], self.eosc, self.G, self.mu, p["S"], p["L"], nr,
                         p["P"], p["cs"], p["sig"], has_phase, self.strength)
+        if self.art_eps > 0:
+            artificial_stress_tensor(p["sig"], p.rho, self.art_eps, nr, p["R_art"])
         momentum_sweep(p.x, p["v"], p.m, p.rho, p["sig"], p["cs"], nr, nl.off, nl.nbr, self.length,
                        self.kernel.kid, self.dim, self.h, self.s, self.alpha, self.beta, p["dvdt"], p["L"],
-                       p["de_av"])
+                       p["de_av"], p["R_art"], self.art_n, self.w_dp)
         mechanics_rates(p.rho, p["sig"], p["S"], p["L"], p.mat, p["phase"], self.G, nr, has_phase, self.strength,
                         p["drhodt"], p["dSdt"], p["dedt_mech"], p["de_av"])
         if "fixed" in p:                 # clamped particles: held in place, their stress still evolves
