@@ -47,7 +47,7 @@ def test_support_symmetry_antisymmetry(name, dim, h, q, seed):
     u /= np.linalg.norm(u)
     x = q * h * u
     w = k.w(np.linalg.norm(x), h, dim)
-    if q >= k.support:
+    if np.linalg.norm(x) / h >= k.support:     # the rounded separation decides (q = 2 may land just inside)
         assert w == 0.0 and np.all(k.grad(x, h, dim) == 0.0)
     else:
         assert w >= 0.0
