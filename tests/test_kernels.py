@@ -54,9 +54,13 @@ def test_support_symmetry_antisymmetry(name, dim, h, q, seed):
     # radial symmetry: W and |grad W| depend on |x| only
     R = np.linalg.qr(rng.standard_normal((dim, dim)))[0]
     y = R @ x
-    assert np.isclose(k.w(np.linalg.norm(y), h, dim), w, rtol=1e-12, atol=0)
+    # absolute slack relative to the kernel's own scale: at the support edge a rotation can move the
+    # rounded |x| across q = support, between 0 and a value ~1e-80 of the peak
+    w_scale = float(k.w(0.0, h, dim))
+    assert np.isclose(k.w(np.linalg.norm(y), h, dim), w, rtol=1e-12, atol=1e-12 * w_scale)
     g = k.grad(x, h, dim)
-    assert np.allclose(k.grad(y, h, dim), R @ g, rtol=1e-10, atol=1e-12 * (abs(g).max() + 1e-300))
+    g_scale = w_scale / h
+    assert np.allclose(k.grad(y, h, dim), R @ g, rtol=1e-10, atol=1e-12 * g_scale)
     # antisymmetry of the gradient
     assert np.array_equal(k.grad(-x, h, dim), -g)
     # it points inwards (W decreases with r)
