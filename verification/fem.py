@@ -119,7 +119,7 @@ def body_energy(basis, rc, u):
 def slab_sine(dim, L, rho_c, k, amp, t_end, n, nsteps):
     """Sine mode in the slab/square [0, L]^dim with T - T_w = 0 on the boundary (P1, BDF2).
     Returns (relative RMS nodal error against the exact decay, nodes)."""
-    from skfem import MeshLine, MeshTri, condense, solve
+    from skfem import MeshLine, MeshTri
     if dim == 1:
         mesh = MeshLine(np.linspace(0.0, L, n + 1))
         from skfem import ElementLineP1 as E

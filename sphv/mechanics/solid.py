@@ -23,6 +23,8 @@ import numpy as np
 from numba import njit, prange
 
 from ..registry import REGISTRY, Param, register
+from ..eos import eos_pressure as _p
+from ..eos import eos_sound_speed as _c
 from ..kernels import kernel_w
 from .momentum import artificial_stress_tensor, momentum_sweep
 
@@ -32,7 +34,6 @@ def assemble_stress(rho, e, e0, mat, phase, eosc, G, mu, S, L, n, P, cs, sig, ha
     for i in prange(n):
         c = eosc[mat[i]]
         from_e = e[i] - e0[i]
-        # inline pressure/sound speed (see sphv.eos)
         P[i] = _p(c, rho[i], from_e)
         cs[i] = _c(c, rho[i], from_e)
         liquid = (not strength) or (has_phase and phase[i] == 2)
@@ -52,9 +53,6 @@ def assemble_stress(rho, e, e0, mat, phase, eosc, G, mu, S, L, n, P, cs, sig, ha
             sig[i, 3] = S[i, 3]
             sig[i, 4] = S[i, 4]
             sig[i, 5] = S[i, 5]
-
-
-from ..eos import eos_pressure as _p, eos_sound_speed as _c  # noqa: E402  (njit functions used above)
 
 
 @njit(parallel=True, cache=True)
