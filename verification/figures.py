@@ -53,7 +53,7 @@ def plot_results(results, out: Path) -> list[Path]:
                 a2.loglog(d, e0 * (d / d[0]) ** p, "k" + style, lw=0.8, label=f"order {p}")
         a1.set_title(f"{case}: {rs[0].title}", fontsize=9)
         a2.set_xlabel("dx (m)")
-        a2.set_ylabel("relative L2 error")
+        a2.set_ylabel("relative error (the case's L2 metric)")
         a2.set_title("convergence", fontsize=9)
         for a in (a1, a2):
             if a.lines:

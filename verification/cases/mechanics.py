@@ -77,6 +77,11 @@ def case_m3(quick=False):
                                       w, s.p.n_real, s.stats.steps))
             r.metrics["c_L"] = cL
             r.metrics["lattice_first_moment"] = _lattice_moment(KERNELS[kern])
+            xs = s.p.real("x")[:, 0]
+            kw = 2 * np.pi / WAVELENGTH
+            r.profile = {"x": xs, "sph": s.p.real("v")[:, 0],
+                         "ref": V0 * np.sin(kw * xs) * np.cos(cL * kw * s.stats.t),
+                         "xlabel": "x (m)", "ylabel": "v_x (m/s) at t = 0.6 T"}
             r.checks = [
                 Check("|c/c_L - 1| (finest)", abs(r.levels[-1].errors["speed_err"]), "<=", 0.02,
                       "issue tolerance: the wave speed within 2 %"),
@@ -140,6 +145,10 @@ def case_m5(quick=False):
             r.levels.append(Level(N, WAVELENGTH / N, {"L2": l2, "rate_err": rate_err}, w, s.p.n_real, s.stats.steps))
         mom = _lattice_moment(KERNELS[kern])
         r.metrics["lattice_first_moment"] = mom
+        xs = s.p.real("x")[:, 0]
+        r.profile = {"x": xs, "sph": s.p.real("v")[:, 1],
+                     "ref": V0 * np.sin(2 * np.pi / WAVELENGTH * xs) * np.exp(-1.0),
+                     "xlabel": "x (m)", "ylabel": "v_y (m/s) after one decay time"}
         r.checks = [
             Check("|decay rate / nu k^2 - 1| (finest)", abs(r.levels[-1].errors["rate_err"]), "<=", 0.01,
                   "a second-order operator resolves a 128-particle wave's decay to well under 1 %"),
