@@ -120,11 +120,13 @@ def run_cases(names, quick: bool, out: Path | None, echo=print) -> list[Result]:
     warm_up()
     echo(f"  compile / warm-up: {time.perf_counter() - t0:.1f} s")
     results = []
-    for name in names:
-        fn = REGISTRY.get("case", name)
+    for k, name in enumerate(names, 1):
+        plug = REGISTRY.plugin("case", name)
+        echo(f"  [{k}/{len(names)}] {name}: {plug.doc} ...")
         t0 = time.perf_counter()
-        rs = fn(quick=quick)
-        echo(f"  {name}: {len(rs)} variants in {time.perf_counter() - t0:.1f} s")
+        rs = plug.obj(quick=quick)
+        nfail = sum(r.status == "FAIL" for r in rs)
+        echo(f"        {len(rs)} variants in {time.perf_counter() - t0:.1f} s" + (f", {nfail} FAIL" if nfail else ""))
         results.extend(rs)
     if out is not None:
         write_report(results, out, quick)
