@@ -72,7 +72,7 @@ def cmd_verify(args) -> int:
         REGISTRY.plugin("case", c, key="--case")
     out = Path(args.out)
     con.print(f"sphv verify: cases {', '.join(cases)} ({'quick' if args.quick else 'full'} set) -> {out}/")
-    results = run_cases(cases, args.quick, out, echo=con.print)
+    results = run_cases(cases, args.quick, out, echo=lambda text: con.print(escape(text)))
     tab = Table(title="sphv verify", show_lines=False)
     for col in ("case", "variant", "status", "levels", "L2 finest", "order", "wall s"):
         tab.add_column(col)
