@@ -11,27 +11,9 @@ from sphv.neighbours import Domain, build
 
 
 def _cloud(seed, n, dim, isotropic):
-    rng = np.random.default_rng(seed)
-    x = np.zeros((n, 3))
-    x[:, :dim] = rng.random((n, dim)) * 1e-5
-    dx = 1e-5 / n ** (1 / dim)
-    h = 1.3 * dx
-    v = np.zeros((n, 3))
-    v[:, :dim] = rng.normal(0, 100.0, (n, dim))
-    m = rng.uniform(0.5, 1.5, n) * 7870 * dx ** dim
-    rho = rng.uniform(7000, 9000, n)
-    sig = np.zeros((n, 6))
-    P = rng.normal(0, 1e9, n)
-    sig[:, :3] = -P[:, None]
-    if not isotropic:                       # random deviatoric parts in the used plane/axes
-        S = rng.normal(0, 5e8, (n, 6))
-        if dim < 3:
-            S[:, [2, 4, 5]] = 0.0
-        if dim < 2:
-            S[:, [1, 3]] = 0.0
-        sig += S
-    cs = rng.uniform(3000, 6000, n)
-    return x, v, m, rho, sig, cs, h
+    """The random clouds of verification case M1/M2 (one definition for both)."""
+    from verification.cases.mechanics import _random_cloud
+    return _random_cloud(seed, n, dim, isotropic)
 
 
 def _sweep(x, v, m, rho, sig, cs, h, dim, kernel, alpha, beta, art=0.0):

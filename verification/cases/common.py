@@ -5,7 +5,7 @@ import numpy as np
 
 from sphv.boundaries import Wall
 from sphv.kernels import KERNELS
-from sphv.materials import load_material, material_from_dict
+from sphv.materials import load_material
 from sphv.neighbours import Domain
 from sphv.particles import lattice, make_particles
 from sphv.solver import thermal_solver
@@ -30,16 +30,11 @@ def variants(quick: bool):
 
 
 def seed_material():
+    """The shipped 36NHTU drop and iron substrate materials (materials/ of the checkout); a missing or
+    broken file is an InputError, never silently replaced."""
     from pathlib import Path
     here = Path(__file__).resolve().parents[2] / "materials"
-    try:
-        return load_material(here / "36NHTU.yaml"), load_material(here / "iron.yaml")
-    except Exception:   # installed without the materials folder: the same values inline
-        steel = material_from_dict({"name": "36NHTU", "density": "7870 kg/m^3", "heat_capacity": "560 J/(kg*K)",
-                                    "conductivity": "28 W/(m*K)"})
-        iron = material_from_dict({"name": "iron", "density": "7870 kg/m^3", "heat_capacity": "447 J/(kg*K)",
-                                   "conductivity": "80.2 W/(m*K)"})
-        return steel, iron
+    return load_material(here / "36NHTU.yaml"), load_material(here / "iron.yaml")
 
 
 def norms(T, Tref, vol, scale) -> dict:

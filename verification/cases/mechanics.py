@@ -328,10 +328,7 @@ def drop_impact(V, N, integrator, t_frac=1.0):
     Full thermo-mechanics: MG EOS, Newtonian melt, elastic-plastic iron, artificial viscosity,
     pairwise conduction, enthalpy phase change.  Runs for t_frac * D / V; returns the energy and
     momentum history."""
-    from sphv.materials import load_material
-    from pathlib import Path
-    root = Path(__file__).resolve().parents[2] / "materials"
-    steel, iron = load_material(root / "36NHTU.yaml"), load_material(root / "iron.yaml")
+    steel, iron = seed_material()
     R = 4e-6
     dx = R / N
     blk = lattice([-3 * R, -2 * R], [3 * R, 0.0], dx)
