@@ -111,3 +111,88 @@ def update_gradient(p: Particles, name: str) -> None:
         return
     f = p.fields[name]
     f[p.n_real:] = g.vsign * f[g.src]
+
+
+@dataclass(frozen=True)
+class Symmetry:
+    """A mirror symmetry plane x[axis] = position for moving particles (a quarter of an axisymmetric
+    impact with two of them).  ``side``: 'lo' keeps the particles at x > position, 'hi' those below.
+    The solver re-creates the mirror ghosts at each neighbour rebuild (every particle within the
+    list's reach of the plane, and ghosts of ghosts at the corner of two planes) and refreshes them
+    from their sources at each evaluation: scalars copied, the normal component of vectors flipped,
+    tensor component ij multiplied by s_i s_j.  Across the plane the normal velocity is then
+    antisymmetric and the shear stress on it zero: a frictionless, insulated, impermeable wall."""
+    axis: int
+    position: float = 0.0
+    side: str = "lo"
+
+    def __post_init__(self):
+        if self.side not in ("lo", "hi"):
+            raise InputError(f"unknown symmetry side '{self.side}'", key="side", expected="lo or hi")
+        if self.axis not in (0, 1, 2):
+            raise InputError(f"symmetry axis {self.axis}", key="axis", expected="0, 1 or 2")
+
+
+@dataclass
+class MirrorMap(GhostMap):
+    """A GhostMap (a = 1, b = 0, vsign = the reflection) with the position offset of each ghost:
+    x_g = vsign * x_src + offset."""
+    offset: np.ndarray = None
+
+
+def add_mirrors(p: Particles, planes, reach: float) -> None:
+    """Replace ``p``'s ghosts (in place) by the mirror images of its real particles behind ``planes``
+    within ``reach``, and fill their fields with :func:`sync_mirrors`."""
+    nr = p.n_real
+    x = p.fields["x"][:nr]
+    src = [np.arange(nr)]
+    sign = [np.ones((nr, 3))]
+    off = [np.zeros((nr, 3))]
+    for pl in planes:
+        S = np.concatenate(sign)
+        O = np.concatenate(off)
+        I = np.concatenate(src)
+        X = S * x[I] + O
+        d = X[:, pl.axis] - pl.position
+        near = (np.abs(d) < reach) & ((d >= 0) if pl.side == "lo" else (d <= 0))
+        s2 = S[near].copy()
+        o2 = O[near].copy()
+        s2[:, pl.axis] *= -1.0
+        o2[:, pl.axis] = 2.0 * pl.position - o2[:, pl.axis]
+        src.append(I[near])
+        sign.append(s2)
+        off.append(o2)
+    g_src = np.concatenate(src[1:]).astype(np.int64)
+    ng = g_src.size
+    gm = MirrorMap(g_src, np.ones(ng), np.zeros(ng), np.concatenate(sign[1:]), np.concatenate(off[1:]))
+    for k, v in p.fields.items():
+        p.fields[k] = np.concatenate([v[:nr], v[:nr][g_src]])
+    p.ghosts = gm
+    sync_mirrors(p)
+
+
+def sync_mirrors(p: Particles, names=None) -> None:
+    """Refresh the mirror ghosts' fields from their sources: positions reflected, vectors (n, 3) by
+    the sign, symmetric tensors (n, 6: xx yy zz xy xz yz) and full tensors (n, 9) by s_i s_j."""
+    g = p.ghosts
+    if not isinstance(g, MirrorMap) or g.n == 0:
+        return
+    nr = p.n_real
+    s = g.vsign
+    s6 = np.c_[np.ones((g.n, 3)), s[:, 0] * s[:, 1], s[:, 0] * s[:, 2], s[:, 1] * s[:, 2]]
+    s9 = (s[:, :, None] * s[:, None, :]).reshape(-1, 9)
+    for k in (names or p.fields):
+        f = p.fields[k]
+        if f.shape[0] != p.n:
+            continue
+        src = f[g.src]
+        if k == "x":
+            f[nr:] = s * src + g.offset
+        elif f.ndim == 2 and f.shape[1] == 3:
+            f[nr:] = s * src
+        elif f.ndim == 2 and f.shape[1] == 6:
+            f[nr:] = s6 * src
+        elif f.ndim == 2 and f.shape[1] == 9:
+            f[nr:] = s9 * src
+        else:
+            f[nr:] = src

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import neighbours
-from .boundaries import Wall, add_ghosts, update_scalar
+from .boundaries import Symmetry, Wall, add_ghosts, add_mirrors, sync_mirrors, update_scalar
 from .errors import InputError, SimulationError
 from .particles import Particles
 from .registry import REGISTRY
@@ -40,15 +40,21 @@ class Solver:
     particles with their initial velocities, a homogeneous deformation for an affine field).
     ``skin``: neighbour lists reach (1 + skin) times the kernel support and are rebuilt when a
     particle has moved more than half the skin since the last build (nothing moves: never).
+    ``symmetry``: :class:`~sphv.boundaries.Symmetry` planes for moving particles (mirror ghosts
+    re-created at each rebuild, refreshed at each evaluation).
     """
 
     def __init__(self, particles: Particles, modules, *, kernel, h, domain=None, walls=(),
-                 integrator="euler", phase="none", phase_options=None, skin=0.2, frozen=()):
+                 integrator="euler", phase="none", phase_options=None, skin=0.2, frozen=(),
+                 symmetry=()):
         self.kernel, self.h = kernel, float(h)
         self.domain = domain or neighbours.Domain.open()
         self.skin = float(skin)
         self.radius = kernel.support * self.h
         self.walls = list(walls)
+        self.symmetry = list(symmetry)
+        if self.walls and self.symmetry:
+            raise InputError("a scene has either mirror-ghost walls (fixed particles) or symmetry planes, not both")
         self.p = add_ghosts(particles, self.walls, self.radius) if self.walls else particles.copy()
         self.modules = list(modules)
         self.integrator = REGISTRY.get("integrator", integrator)() if isinstance(integrator, str) else integrator
@@ -69,6 +75,9 @@ class Solver:
         self._check()
         self.rebuild()
         self.evaluate(self.p)
+        self._mech = next((m for m in self.modules if hasattr(m, "kinetic_energy")), None)
+        self.E0 = self.total_energy()
+        self.KE0 = self._mech.kinetic_energy(self.p) if self._mech is not None else 0.0
 
     def _check(self):
         """Every field a module reads exists or is written before it; no field has two writers."""
@@ -96,17 +105,33 @@ class Solver:
     def moves(self) -> bool:
         return any(y == "x" for y, _ in self.evolve)
 
-    def rebuild(self):
+    def rebuild(self, x_at=None):
+        """New neighbour lists (and mirror ghosts) for the current positions, or, on a restart, for
+        the real positions ``x_at`` of the last build, so the lists and the geometry the modules
+        prepare are the ones the interrupted run had."""
         t0 = _time.perf_counter()
         reach = self.radius * (1.0 + self.skin) if self.moves else self.radius
+        nr = self.p.n_real
+        x_now = None
+        if x_at is not None:
+            x_now = self.p.fields["x"][:nr].copy()
+            self.p.fields["x"][:nr] = x_at
+        if self.symmetry:
+            add_mirrors(self.p, self.symmetry, reach)
         self.nl = neighbours.build(self.p.x, reach, self.domain, self.p.n_real)
-        self._x_built = self.p.x.copy() if self.moves else None
+        self._x_built = self.p.real("x").copy() if self.moves else None
         for mod in self.modules:
             mod.prepare(self.p, self.nl)
+        if x_now is not None:
+            self.p.fields["x"][:nr] = x_now
+            if self.symmetry:
+                sync_mirrors(self.p, ("x",))
         self.stats.neighbour_s += _time.perf_counter() - t0
 
     def evaluate(self, p):
         self.phase.update(p)
+        if self.symmetry:
+            sync_mirrors(p)
         update_scalar(p, "T", True)
         if self.phase.changes_k:
             update_scalar(p, "k", False)
@@ -120,6 +145,19 @@ class Solver:
     def energy(self) -> float:
         """Internal energy of the real particles, J (sum m e)."""
         return float(np.sum(self.p.real("m") * self.p.real("e")))
+
+    def total_energy(self) -> float:
+        """Kinetic plus internal (thermal, latent, stored elastic) energy of the real particles, J
+        (per unit length in 2D).  Fixed particles do no work (v = 0), so it is invariant."""
+        ke = self._mech.kinetic_energy(self.p) if getattr(self, "_mech", None) is not None else 0.0
+        return ke + self.energy()
+
+    def energy_error(self) -> float:
+        """The relative total-energy error of the seed's eqs. (13)-(14): (E - E0) / KE0, the change of
+        kinetic + internal energy since the start as a fraction of the initial kinetic energy (of the
+        initial internal energy when nothing moved at the start)."""
+        ref = self.KE0 if self.KE0 > 0 else abs(self.E0)
+        return (self.total_energy() - self.E0) / ref if ref > 0 else 0.0
 
     def run(self, t_end: float, dt: float | None = None, callback=None, check_every: int = 50):
         """Step to ``t_end`` (s). The last step is shortened to land on it."""
@@ -139,6 +177,7 @@ class Solver:
             st.dt = dt
             if st.steps % check_every == 0 or st.t >= t_end * (1 - 1e-14):
                 self._check_finite()
+                st.history.append({"step": st.steps, "t": st.t, "dt": dt, "energy_error": self.energy_error()})
             if callback is not None:
                 callback(self)
         st.wall_s += _time.perf_counter() - t0
@@ -153,7 +192,7 @@ class Solver:
             if post is not None:
                 post(self.p, dt)
         if self._x_built is not None:
-            moved = np.max(np.abs(self.p.real("x") - self._x_built[:self.p.n_real])) if self.p.n_real else 0.0
+            moved = np.max(np.abs(self.p.real("x") - self._x_built)) if self.p.n_real else 0.0
             if moved > 0.5 * self.skin * self.radius / np.sqrt(3.0):
                 self.rebuild()
         self.evaluate(self.p)

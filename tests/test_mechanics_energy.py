@@ -37,6 +37,10 @@ def test_plastic_impact_conserves_energy():
     assert s.p["eps_p"].max() > 0.1               # it did yield
     assert ke < 0.2 * ke0                        # most of the kinetic energy went into the bars
     assert abs(e - e0) <= 1e-3 * ke0             # measured 3e-4 at this resolution
+    # the solver's logged diagnostic is the same number, and was logged through the run
+    assert s.energy_error() == (e - s.E0) / s.KE0 and s.KE0 == ke0
+    assert len(s.stats.history) >= s.stats.steps // 50
+    assert max(abs(hh["energy_error"]) for hh in s.stats.history) <= 1e-3
     mom = np.sum(s.p.m[:, None] * s.p["v"], axis=0)
     assert np.all(np.abs(mom) <= 1e-9 * np.sum(s.p.m) * V)
     b = mech.energy_budget(s.p)

@@ -81,3 +81,43 @@ def test_uniform_stress_gives_no_interior_force_on_a_lattice():
                         np.full(n, 5000.0), 1.3 * dx, dim, "cubic", 1.0, 2.0)
     inner = np.all((x2 > 4e-6) & (x2 < 16e-6), axis=1)
     assert np.abs(dvdt[inner]).max() <= 1e-9 * np.abs(dvdt).max()
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2 ** 31), n=st.integers(2, 300), dim=st.sampled_from([1, 2, 3]),
+       kernel=st.sampled_from(sorted(KERNELS)), eps=st.floats(0.01, 1.0))
+def test_xsph_keeps_the_mass_centre_velocity(seed, n, dim, kernel, eps):
+    """XSPH's correction is antisymmetric in m_a m_b: sum m xdot = sum m v to round-off, and a
+    uniform velocity is left unchanged."""
+    from sphv.mechanics.momentum import xsph_velocity
+    x, v, m, rho, _, _, h = _cloud(seed, n, dim, True)
+    k = KERNELS[kernel]
+    nl = build(x, k.support * h)
+    out = np.zeros((n, 3))
+    args = (n, nl.off, nl.nbr, Domain.open().length, k.kid, dim, h, k.norm(dim, h), eps, out)
+    xsph_velocity(x, v, m, rho, *args)
+    scale = np.sum(m[:, None] * np.abs(v), axis=0).max()
+    assert np.abs(np.sum(m[:, None] * (out - v), axis=0)).max() <= 1e-12 * scale
+    u = np.tile([3.0, -2.0, 1.0], (n, 1))
+    xsph_velocity(x, u, m, rho, *args)
+    assert np.array_equal(out, u)
+
+
+def test_melt_pressure_floor():
+    """The cavitation floor clips the melt's tension and leaves the solid's and compression alone."""
+    from sphv.mechanics.solid import assemble_stress
+    from sphv.eos import LINEAR
+    rho = np.array([7000.0, 7000.0, 8000.0, 7000.0])
+    n = rho.size
+    e = np.zeros(n)
+    mat = np.zeros(n, np.int32)
+    phase = np.array([2, 2, 2, 0], np.int8)          # liquid, liquid, liquid, solid
+    eosc = np.array([[LINEAR, 7800.0, 1e11, 0.0, 0.0]])
+    P, cs = np.zeros(n), np.zeros(n)
+    sig = np.zeros((n, 6))
+    zero = np.zeros(1)
+    assemble_stress(rho, e, e, mat, phase, eosc, zero, zero, np.zeros((n, 6)), np.zeros((n, 9)), n, P, cs, sig,
+                    True, True, -1e9)
+    P_free = 1e11 * (rho / 7800.0 - 1.0)
+    assert P_free[0] < -1e9
+    np.testing.assert_allclose(P, [-1e9, -1e9, P_free[2], P_free[3]], rtol=1e-15)

@@ -137,3 +137,28 @@ def stress_power(sig, L, rho, n_real, out):
         out[i] = (sig[i, 0] * L[i, 0] + sig[i, 1] * L[i, 4] + sig[i, 2] * L[i, 8]
                   + sig[i, 3] * (L[i, 1] + L[i, 3]) + sig[i, 4] * (L[i, 2] + L[i, 6])
                   + sig[i, 5] * (L[i, 5] + L[i, 7])) / rho[i]
+
+
+@njit(parallel=True, fastmath=True, cache=True)
+def xsph_velocity(x, v, m, rho, n_real, off, nbr, length, kid, dim, h, norm, eps, out):
+    """XSPH (Monaghan 1989): xdot_a = v_a + eps sum_b m_b / rhobar_ab (v_b - v_a) W_ab.  The
+    correction is pairwise antisymmetric in m_a m_b, so it moves the centre of mass at the mean
+    velocity (sum m xdot = sum m v)."""
+    ih = 1.0 / h
+    for i in prange(n_real):
+        a0 = 0.0
+        a1 = 0.0
+        a2 = 0.0
+        for p in range(off[i], off[i + 1]):
+            j = nbr[p]
+            d0 = _min_image(x[i, 0] - x[j, 0], length[0])
+            d1 = _min_image(x[i, 1] - x[j, 1], length[1])
+            d2 = _min_image(x[i, 2] - x[j, 2], length[2])
+            w = norm * kernel_w(kid, dim, np.sqrt(d0 * d0 + d1 * d1 + d2 * d2) * ih)
+            c = 2.0 * m[j] * w / (rho[i] + rho[j])
+            a0 += c * (v[j, 0] - v[i, 0])
+            a1 += c * (v[j, 1] - v[i, 1])
+            a2 += c * (v[j, 2] - v[i, 2])
+        out[i, 0] = v[i, 0] + eps * a0
+        out[i, 1] = v[i, 1] + eps * a1
+        out[i, 2] = v[i, 2] + eps * a2

@@ -26,17 +26,19 @@ from ..registry import REGISTRY, Param, register
 from ..eos import eos_pressure as _p
 from ..eos import eos_sound_speed as _c
 from ..kernels import kernel_w
-from .momentum import artificial_stress_tensor, momentum_sweep
+from .momentum import artificial_stress_tensor, momentum_sweep, xsph_velocity
 
 
 @njit(parallel=True, cache=True)
-def assemble_stress(rho, e, e0, mat, phase, eosc, G, mu, S, L, n, P, cs, sig, has_phase, strength):
+def assemble_stress(rho, e, e0, mat, phase, eosc, G, mu, S, L, n, P, cs, sig, has_phase, strength, p_floor):
     for i in prange(n):
         c = eosc[mat[i]]
         from_e = e[i] - e0[i]
         P[i] = _p(c, rho[i], from_e)
         cs[i] = _c(c, rho[i], from_e)
         liquid = (not strength) or (has_phase and phase[i] == 2)
+        if liquid and P[i] < p_floor:      # cavitation: the melt cannot carry more tension
+            P[i] = p_floor
         if liquid:
             tr = (L[i, 0] + L[i, 4] + L[i, 8]) / 3.0
             m2 = 2.0 * mu[mat[i]]
@@ -115,16 +117,28 @@ def plastic_return(S, mat, phase, G, Y, n, has_phase, eps_p):
     Param("artificial_stress", 0.0, "1", "Monaghan's artificial stress epsilon against the tensile instability "
           "(0.3 in Gray et al. 2001; 0 switches it off)"),
     Param("artificial_stress_exponent", 4.0, "1", "exponent n of f = W(r)/W(dp), dp = h / (the kernel's h/dx)"),
+    Param("melt_min_pressure", None, "Pa", "cavitation / spall floor: the melt's pressure is held at or above this "
+          "(negative: the tension the melt can carry); None switches it off (the seed has none)"),
+    Param("xsph", 0.0, "1", "XSPH epsilon (Monaghan 1989): particles move with v + eps sum m_b/rhobar (v_b - v_a) W; "
+          "0 switches it off (it then no longer conserves energy exactly)"),
+    Param("accel_factor", 0.25, "1", "acceleration limit of the time step: dt <= accel_factor sqrt(h / max|a|)"),
 ])
 class Mechanics:
     """The seed's symmetrised SPH mechanics: EOS, elastic-plastic solid, viscous melt, eq. (11)."""
 
     reads = ("x", "v", "m", "rho", "e", "mat")
     writes = ("dvdt", "drhodt", "dSdt", "dedt_mech", "sig", "P", "cs", "L")
-    evolves = (("v", "dvdt"), ("x", "v"), ("rho", "drhodt"), ("S", "dSdt"), ("e", "dedt_mech"))
 
     def __init__(self, kernel, h, dim, domain, materials, eos="linear", strength=True, alpha=1.0, beta=2.0,
-                 cfl=0.3, artificial_stress=0.0, artificial_stress_exponent=4.0):
+                 cfl=0.3, artificial_stress=0.0, artificial_stress_exponent=4.0, melt_min_pressure=None, xsph=0.0,
+                 accel_factor=0.25):
+        self.xsph = float(xsph)
+        self.p_floor = -np.inf if melt_min_pressure is None else float(melt_min_pressure)
+        self.accel_factor = float(accel_factor)
+        self.evolves = (("v", "dvdt"), ("x", "xdot" if self.xsph > 0 else "v"), ("rho", "drhodt"), ("S", "dSdt"),
+                        ("e", "dedt_mech"))
+        if self.xsph > 0:
+            self.writes = self.writes + ("xdot",)
         self.kernel, self.h, self.dim = kernel, float(h), int(dim)
         self.length = domain.length
         self.s = kernel.norm(self.dim, self.h) / self.h ** 2
@@ -146,7 +160,7 @@ class Mechanics:
     def allocate(self, p):
         """The state and work fields this module owns, created before the solver checks them."""
         for name, shape in (("v", (3,)), ("S", (6,)), ("sig", (6,)), ("L", (9,)), ("dvdt", (3,)), ("dSdt", (6,)),
-                            ("R_art", (6,))):
+                            ("R_art", (6,)), *((("xdot", (3,)),) if self.xsph > 0 else ())):
             p.add(name, shape)
         for name in ("P", "cs", "drhodt", "dedt_mech", "de_av", "eps_p"):
             p.add(name)
@@ -160,18 +174,24 @@ class Mechanics:
     def compute(self, p, nl):
         nr = p.n_real
         has_phase = "f" in p
-        assemble_stress(p.rho, p.e, p["e0"], p.mat, p["phase"], self.eosc, self.G, self.mu, p["S"], p["L"], nr,
-                        p["P"], p["cs"], p["sig"], has_phase, self.strength)
+        # over ghosts too (mirror ghosts carry their sources' reflected state, so theirs is the reflected stress)
+        assemble_stress(p.rho, p.e, p["e0"], p.mat, p["phase"], self.eosc, self.G, self.mu, p["S"], p["L"], p.n,
+                        p["P"], p["cs"], p["sig"], has_phase, self.strength, self.p_floor)
         if self.art_eps > 0:
-            artificial_stress_tensor(p["sig"], p.rho, self.art_eps, nr, p["R_art"])
+            artificial_stress_tensor(p["sig"], p.rho, self.art_eps, p.n, p["R_art"])
         momentum_sweep(p.x, p["v"], p.m, p.rho, p["sig"], p["cs"], nr, nl.off, nl.nbr, self.length,
                        self.kernel.kid, self.dim, self.h, self.s, self.alpha, self.beta, p["dvdt"], p["L"],
                        p["de_av"], p["R_art"], self.art_n, self.w_dp)
         mechanics_rates(p.rho, p["sig"], p["S"], p["L"], p.mat, p["phase"], self.G, nr, has_phase, self.strength,
                         p["drhodt"], p["dSdt"], p["dedt_mech"], p["de_av"])
+        if self.xsph > 0:
+            xsph_velocity(p.x, p["v"], p.m, p.rho, nr, nl.off, nl.nbr, self.length, self.kernel.kid, self.dim, self.h,
+                          self.kernel.norm(self.dim, self.h), self.xsph, p["xdot"])
         if "fixed" in p:                 # clamped particles: held in place, their stress still evolves
             fx = p["fixed"][:nr]
             p["dvdt"][:nr][fx] = 0.0
+            if self.xsph > 0:
+                p["xdot"][:nr][fx] = 0.0
 
     def post_step(self, p, dt):
         nr = p.n_real
@@ -211,7 +231,20 @@ class Mechanics:
         mu = self.mu[p.mat[:nr]]
         if np.any(mu > 0):
             dt = min(dt, 0.125 * np.min(p.rho[:nr][mu > 0] / mu[mu > 0]) * self.h ** 2)
+        amax = float(np.sqrt(np.max(np.sum(p["dvdt"][:nr] ** 2, axis=1)))) if nr else 0.0
+        if amax > 0 and self.accel_factor > 0:
+            dt = min(dt, self.accel_factor * np.sqrt(self.h / amax))
         return dt
+
+    def stable_dt_parts(self, p) -> dict:
+        """Each limit of the time step separately (s): acoustic CFL, viscous, acceleration."""
+        nr = p.n_real
+        speed = p["cs"][:nr] + np.linalg.norm(p["v"][:nr], axis=1)
+        mu = self.mu[p.mat[:nr]]
+        amax = float(np.sqrt(np.max(np.sum(p["dvdt"][:nr] ** 2, axis=1))))
+        return {"acoustic": self.cfl * self.h / speed.max(),
+                "viscous": 0.125 * np.min(p.rho[:nr][mu > 0] / mu[mu > 0]) * self.h ** 2 if np.any(mu > 0) else np.inf,
+                "acceleration": self.accel_factor * np.sqrt(self.h / amax) if amax > 0 else np.inf}
 
     def kinetic_energy(self, p):
         nr = p.n_real
