@@ -160,7 +160,8 @@ class Solver:
         return (self.total_energy() - self.E0) / ref if ref > 0 else 0.0
 
     def run(self, t_end: float, dt: float | None = None, callback=None, check_every: int = 50):
-        """Step to ``t_end`` (s). The last step is shortened to land on it."""
+        """Step to ``t_end`` (s). The last step is shortened to land on it.  ``callback(solver)`` runs
+        after every step; a true return value stops the run there (a stop criterion)."""
         dt_auto = dt is None
         dt_max = self.stable_dt() if dt_auto else float(dt)
         if not np.isfinite(dt_max) or dt_max <= 0:
@@ -178,8 +179,8 @@ class Solver:
             if st.steps % check_every == 0 or st.t >= t_end * (1 - 1e-14):
                 self._check_finite()
                 st.history.append({"step": st.steps, "t": st.t, "dt": dt, "energy_error": self.energy_error()})
-            if callback is not None:
-                callback(self)
+            if callback is not None and callback(self):
+                break
         st.wall_s += _time.perf_counter() - t0
         return self.p
 

@@ -121,3 +121,24 @@ def test_melt_pressure_floor():
     P_free = 1e11 * (rho / 7800.0 - 1.0)
     assert P_free[0] < -1e9
     np.testing.assert_allclose(P, [-1e9, -1e9, P_free[2], P_free[3]], rtol=1e-15)
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2 ** 31), plane=st.booleans())
+def test_artificial_stress_tensor_against_eigh(seed, plane):
+    """The closed-form in-plane branch and the 3D branch agree with NumPy's eigen-decomposition."""
+    from sphv.mechanics.momentum import artificial_stress_tensor
+    rng = np.random.default_rng(seed)
+    n = 50
+    sig = rng.normal(0, 1e9, (n, 6))
+    if plane:
+        sig[:, 4:] = 0.0
+    rho = rng.uniform(7000, 8000, n)
+    R = np.zeros((n, 6))
+    artificial_stress_tensor(sig, rho, 0.3, n, R)
+    for i in range(n):
+        A = sig[i, [0, 3, 4, 3, 1, 5, 4, 5, 2]].reshape(3, 3)
+        w, Q = np.linalg.eigh(A)
+        B = Q @ np.diag(np.where(w > 0, -0.3 * w / rho[i] ** 2, 0.0)) @ Q.T
+        np.testing.assert_allclose(R[i], B[[0, 1, 2, 0, 0, 1], [0, 1, 2, 1, 2, 2]], rtol=0, atol=1e-13 * np.abs(A).max()
+                                   / rho[i] ** 2)

@@ -24,11 +24,33 @@ from ..kernels import kernel_fac, kernel_w
 from ..neighbours import _min_image
 
 
+@njit(cache=True, inline="always")
+def _tension(w, eps, rho):
+    return -eps * w / (rho * rho) if w > 0.0 else 0.0
+
+
 @njit(parallel=True, cache=True)
 def artificial_stress_tensor(sig, rho, eps, n_real, R):
     """Monaghan (2000) / Gray et al. (2001): in the principal frame of each particle's stress,
-    R'_aa = -eps sigma'_aa / rho^2 where sigma'_aa is tensile (> 0), else 0; rotated back."""
+    R'_aa = -eps sigma'_aa / rho^2 where sigma'_aa is tensile (> 0), else 0; rotated back.
+    In-plane stress (xz = yz = 0: every 1D/2D state) takes the closed-form 2x2 rotation, zz being
+    principal; a general 3D stress the symmetric eigen-decomposition."""
     for i in prange(n_real):
+        if sig[i, 4] == 0.0 and sig[i, 5] == 0.0:
+            a, b, c = sig[i, 0], sig[i, 1], sig[i, 3]
+            th = 0.5 * np.arctan2(2.0 * c, a - b)
+            cs, sn = np.cos(th), np.sin(th)
+            s1 = a * cs * cs + 2.0 * c * sn * cs + b * sn * sn
+            s2 = a * sn * sn - 2.0 * c * sn * cs + b * cs * cs
+            r1 = _tension(s1, eps, rho[i])
+            r2 = _tension(s2, eps, rho[i])
+            R[i, 0] = r1 * cs * cs + r2 * sn * sn
+            R[i, 1] = r1 * sn * sn + r2 * cs * cs
+            R[i, 2] = _tension(sig[i, 2], eps, rho[i])
+            R[i, 3] = (r1 - r2) * sn * cs
+            R[i, 4] = 0.0
+            R[i, 5] = 0.0
+            continue
         A = np.empty((3, 3))
         A[0, 0] = sig[i, 0]
         A[1, 1] = sig[i, 1]
@@ -38,9 +60,8 @@ def artificial_stress_tensor(sig, rho, eps, n_real, R):
         A[1, 2] = A[2, 1] = sig[i, 5]
         w, Q = np.linalg.eigh(A)
         r = np.zeros(3)
-        for a in range(3):
-            if w[a] > 0.0:
-                r[a] = -eps * w[a] / (rho[i] * rho[i])
+        for k in range(3):
+            r[k] = _tension(w[k], eps, rho[i])
         B = Q @ np.diag(r) @ Q.T
         R[i, 0] = B[0, 0]
         R[i, 1] = B[1, 1]
