@@ -2,7 +2,9 @@
 
     sphv verify [--quick] [--case C1 --case C2 ...] [--out DIR]   run the verification harness
     sphv list [KIND]                                            registered plug-ins, parameters, units
-    sphv explain FILE.yaml                                      validate a material file, print it in SI
+    sphv explain FILE.yaml                                      validate a material or scene file, print it in SI
+    sphv run MATERIAL.yaml [--velocity V,..] [--resolution N,..] [--scene FILE] [--out DIR] [--restart CKPT]
+                                                                the drop-impact study (sphv.impact)
     sphv bench conduction|stefan [--quick] [--out DIR]          benchmarks
 
 Bad input gives one message (file, key, expected value and unit) and exit code 2, no traceback.
@@ -42,11 +44,44 @@ def cmd_list(args) -> int:
     return 0
 
 
+def _is_scene(path) -> bool:
+    import yaml
+    try:
+        data = yaml.safe_load(Path(path).read_text())
+    except Exception:
+        return False
+    return isinstance(data, dict) and bool({"drop", "substrate", "geometry", "stop"} & set(data))
+
+
+def _print_scene(con, sc):
+    from rich.markup import escape
+
+    from .scene import _UNITS, explain
+    ex = explain(sc)
+    con.print(f"[bold]scene {sc.name}[/bold]  ({escape(sc.source)}, valid)")
+    d = ex["scene"]
+    for sec in ("drop", "substrate", "physics", "stop", "thermal_stage", "output"):
+        items = []
+        for k, v in d[sec].items():
+            unit = _UNITS.get(f"{sec}.{k}")
+            items.append(f"{k} = {v:.4g} {unit}" if unit else f"{k} = {v}")
+        con.print(f"  {sec:14s} " + escape(", ".join(items)))
+    con.print(f"  {'geometry':14s} {sc.geometry} ({sc.dim}D)")
+    con.print(f"  spacing dx = {ex['dx_m']:.4g} m, h = {ex['h_m']:.4g} m; particles {ex['particles']} "
+              f"(drop {ex['drop_particles']}, substrate {ex['substrate_particles']}); Re = {ex['reynolds']:.0f}")
+    con.print(f"  estimates: time step {ex['time_step_s']:.3g} s, impact stage ~{ex['impact_time_estimate_s'] * 1e9:.0f} ns "
+              f"= {ex['steps_estimate']} steps, ~{ex['cost_estimate_s']:.0f} s on this machine (rough)")
+
+
 def cmd_explain(args) -> int:
     from rich.markup import escape
 
     from .materials import PROPERTIES, load_material
     from .units import ureg
+    if _is_scene(args.file):
+        from .scene import load_scene
+        _print_scene(_console(), load_scene(args.file))
+        return 0
     mat = load_material(args.file)
     con = _console()
     con.print(f"[bold]{mat.name}[/bold]  ({args.file}, valid)")
@@ -105,6 +140,92 @@ def cmd_bench(args) -> int:
     return 0
 
 
+def _list(text, unit, key):
+    from .units import to_si
+    out = []
+    for part in str(text).split(","):
+        part = part.strip()
+        try:
+            out.append(float(part) if unit is None else to_si(part if any(c.isalpha() for c in part) else f"{part} {unit}",
+                                                                unit))
+        except ValueError as exc:
+            raise InputError(str(exc), key=key, unit=unit) from None
+    return out
+
+
+def cmd_run(args) -> int:
+    import json
+
+    from rich.table import Table
+
+    from .impact import resume, run_scene
+    from .scene import load_scene, explain
+    con = _console()
+    echo = (lambda text: None) if args.quiet else (lambda text: con.print(text, highlight=False))
+    if args.restart:
+        summ = resume(args.restart, out=args.out, quiet=args.quiet, echo=echo)
+        _summary_table(con, [summ], args.quiet)
+        return 0
+    if args.target is None and args.scene is None:
+        raise InputError("give a material file (sphv run materials/36NHTU.yaml) or --scene FILE")
+    scene_file, material = args.scene, args.target
+    if material is not None and _is_scene(material):
+        scene_file, material = material, None
+    over = {}
+    if args.geometry:
+        over["geometry"] = args.geometry
+    base = load_scene(scene_file, material=material, overrides=over)
+    vels = _list(args.velocity, "m/s", "--velocity") if args.velocity else [base.drop.velocity]
+    ppds = [int(v) for v in _list(args.resolution, None, "--resolution")] if args.resolution else \
+        [base.drop.particles_per_diameter]
+    scenes = []
+    for V in vels:
+        for n in ppds:
+            o = dict(over, **{"drop.velocity": f"{V!r} m/s", "drop.particles_per_diameter": n})
+            sc = load_scene(scene_file, material=material, overrides=o)
+            scenes.append(sc.model_copy(update={"name": f"{base.name}-v{V:g}-n{n}"}))
+    if args.explain:
+        for sc in scenes:
+            _print_scene(con, sc)
+        return 0
+    out = Path(args.out)
+    rows, finals = [], []
+    for i, sc in enumerate(scenes):
+        folder = out if len(scenes) == 1 else out / f"v{sc.drop.velocity:g}_n{sc.drop.particles_per_diameter}"
+        ex = explain(sc)
+        echo(f"[{i + 1}/{len(scenes)}] {sc.name}: {ex['particles']} particles, dx = {sc.dx * 1e6:.3g} um, "
+             f"{sc.geometry} -> {folder}/")
+        summ = run_scene(sc, folder, quiet=args.quiet, echo=echo)
+        summ["reynolds_per_velocity"] = ex["reynolds"] / sc.drop.velocity
+        summ["folder"] = str(folder)
+        rows.append(summ)
+    if len(scenes) > 1:
+        from .plots import study_figure
+        (out / "study.json").write_text(json.dumps(rows, indent=1, default=float))
+        study_figure(rows, out)
+    _summary_table(con, rows, args.quiet)
+    if len(scenes) > 1 and not args.quiet:
+        con.print(f"study: {out / 'study.json'}, {out / 'study.png'}")
+    return 0
+
+
+def _summary_table(con, rows, quiet):
+    from rich.table import Table
+    tab = Table(title="sphv run: drop impact")
+    cols = ("V m/s", "n/D", "particles", "crystallized", "detached", "melt left", "D_max/D0", "h_splat um",
+            "max |dE|", "impact ns", "thermal ns", "wall s", "p-steps/s")
+    for c in cols:
+        tab.add_column(c)
+    for r in rows:
+        tab.add_row(f"{r['velocity_m_s']:g}", str(r["particles_per_diameter"]), str(r["particles"]),
+                    f"{r['crystallized_fraction']:.3f}", f"{r['detached_fraction']:.3f}",
+                    f"{r['melt_on_substrate_fraction']:.3f}", f"{r['spread_factor_max']:.2f}",
+                    f"{r['splat_thickness_m'] * 1e6:.2f}", f"{r['energy_error_max']:.2e}",
+                    f"{r['impact_time_s'] * 1e9:.1f}", f"{(r['thermal_time_s'] or 0) * 1e9:.0f}",
+                    f"{sum(r['wall_s'].values()):.1f}", f"{r['impact_particle_steps_per_s']:.3g}")
+    con.print(tab)
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="sphv", description="Verification-first SPH for thermo-mechanics with phase change")
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -119,6 +240,17 @@ def build_parser() -> argparse.ArgumentParser:
     ex = sub.add_parser("explain", help="validate a material file and print its values in SI")
     ex.add_argument("file")
     ex.set_defaults(fn=cmd_explain)
+    r = sub.add_parser("run", help="the drop-impact and crystallization study (default: the seed's case at 150 m/s)")
+    r.add_argument("target", nargs="?", help="the drop's material file (materials/36NHTU.yaml) or a scene file")
+    r.add_argument("--scene", help="scene YAML (see sphv/scene.py); default: the built-in seed scene")
+    r.add_argument("--velocity", help="impact velocity, m/s; a comma list runs a study, e.g. 100,150,200")
+    r.add_argument("--resolution", help="particles per drop diameter (even, >= 8); a comma list runs a study")
+    r.add_argument("--geometry", choices=("quarter", "full", "2d"), help="override the scene's geometry")
+    r.add_argument("--out", default="runs/drop", help="output folder (frames, checkpoint, summary, figures)")
+    r.add_argument("--restart", help="resume from a checkpoint.npz")
+    r.add_argument("--explain", action="store_true", help="print the resolved scene(s) and estimates; run nothing")
+    r.add_argument("--quiet", action="store_true", help="no progress bar or messages (the table still prints)")
+    r.set_defaults(fn=cmd_run)
     b = sub.add_parser("bench", help="run a benchmark")
     b.add_argument("name", help="conduction, stefan or mechanics")
     b.add_argument("--quick", action="store_true")
@@ -134,6 +266,12 @@ def main(argv=None) -> int:
     except SphvError as exc:
         print(f"sphv: error: {exc}", file=sys.stderr)
         return exc.exit_code
+    except Exception as exc:
+        from .impact import Interrupted
+        if isinstance(exc, Interrupted):
+            print(f"sphv: {exc}", file=sys.stderr)
+            return exc.exit_code
+        raise
     except KeyboardInterrupt:
         print("sphv: interrupted", file=sys.stderr)
         return 130

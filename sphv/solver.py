@@ -42,11 +42,14 @@ class Solver:
     particle has moved more than half the skin since the last build (nothing moves: never).
     ``symmetry``: :class:`~sphv.boundaries.Symmetry` planes for moving particles (mirror ghosts
     re-created at each rebuild, refreshed at each evaluation).
+    ``restart``: a :meth:`state` dictionary: the solver resumes exactly where that state was taken
+    (same neighbour lists, rates, counters and energy reference), so a resumed run matches an
+    uninterrupted one bit for bit.
     """
 
     def __init__(self, particles: Particles, modules, *, kernel, h, domain=None, walls=(),
                  integrator="euler", phase="none", phase_options=None, skin=0.2, frozen=(),
-                 symmetry=()):
+                 symmetry=(), restart=None):
         self.kernel, self.h = kernel, float(h)
         self.domain = domain or neighbours.Domain.open()
         self.skin = float(skin)
@@ -73,11 +76,33 @@ class Solver:
             if alloc is not None:
                 alloc(self.p)
         self._check()
-        self.rebuild()
-        self.evaluate(self.p)
         self._mech = next((m for m in self.modules if hasattr(m, "kinetic_energy")), None)
-        self.E0 = self.total_energy()
-        self.KE0 = self._mech.kinetic_energy(self.p) if self._mech is not None else 0.0
+        if restart is None:
+            self.rebuild()
+            self.evaluate(self.p)
+            self.E0 = self.total_energy()
+            self.KE0 = self._mech.kinetic_energy(self.p) if self._mech is not None else 0.0
+        else:                       # the saved rates belong to the saved state: no re-evaluation
+            self.rebuild(x_at=restart["x_built"])
+            st = restart["stats"]
+            self.stats = RunStats(st["steps"], st["evaluations"], st["t"], st["dt"], st["wall_s"], st["neighbour_s"],
+                                  list(st["history"]))
+            self.E0, self.KE0 = restart["E0"], restart["KE0"]
+            for mod, ms in zip(self.modules, restart["modules"]):
+                if hasattr(mod, "set_state"):
+                    mod.set_state(ms)
+
+    def state(self) -> dict:
+        """Everything a restart needs besides the scene: the real particles' fields (rates included),
+        the positions of the last neighbour build, counters, the energy reference, module state."""
+        nr = self.p.n_real
+        st = self.stats
+        return {"fields": {k: v[:nr].copy() for k, v in self.p.fields.items()},
+                "x_built": None if self._x_built is None else self._x_built.copy(),
+                "stats": {"steps": st.steps, "evaluations": st.evaluations, "t": st.t, "dt": st.dt,
+                          "wall_s": st.wall_s, "neighbour_s": st.neighbour_s, "history": list(st.history)},
+                "E0": self.E0, "KE0": self.KE0,
+                "modules": [mod.state() if hasattr(mod, "state") else {} for mod in self.modules]}
 
     def _check(self):
         """Every field a module reads exists or is written before it; no field has two writers."""

@@ -29,7 +29,7 @@ def _sweep(x, v, m, rho, sig, cs, h, dim, kernel, alpha, beta, art=0.0):
     L = np.zeros((n, 9))
     eav = np.zeros(n)
     momentum_sweep(x, v, m, rho, sig, cs, n, nl.off, nl.nbr, Domain.open().length, k.kid, dim, h,
-                   k.norm(dim, h) / h ** 2, alpha, beta, dvdt, L, eav, R, art_n, 0.5)
+                   k.norm(dim, h) / h ** 2, alpha, beta, dvdt, L, eav, R, art_n, 0.5, np.ones(n))
     return dvdt, L, eav
 
 

@@ -73,10 +73,12 @@ def artificial_stress_tensor(sig, rho, eps, n_real, R):
 
 @njit(parallel=True, fastmath=True, cache=True)
 def momentum_sweep(x, v, m, rho, sig, cs, n_real, off, nbr, length, kid, dim, h, s, alpha, beta,
-                   dvdt, L, de_av, R, art_n, w_dp):
+                   dvdt, L, de_av, R, art_n, w_dp, fav):
     """``R``: artificial-stress tensors (zeros to switch it off), ``art_n`` its exponent, ``w_dp``
     the kernel shape at the particle spacing; the term adds m_b (R_a + R_b) f^n . grad W to the
-    acceleration (f = w(q)/w_dp) and its work to de_av, so eq. (13) still balances."""
+    acceleration (f = w(q)/w_dp) and its work to de_av, so eq. (13) still balances.  ``fav``: a
+    per-particle factor on the artificial viscosity (ones; the Balsara switch), applied to a pair
+    as (fav_a + fav_b) / 2, so the pair term stays symmetric."""
     ih = 1.0 / h
     eta2 = 0.01 * h * h
     use_r = art_n > 0.0
@@ -138,7 +140,8 @@ def momentum_sweep(x, v, m, rho, sig, cs, n_real, off, nbr, length, kid, dim, h,
                 vr = -(u0 * d0 + u1 * d1 + u2 * d2)          # v_ij . x_ij
                 if vr < 0.0:
                     mu = h * vr / (r2 + eta2)
-                    pi = (-alpha * 0.5 * (cs[i] + cs[j]) * mu + beta * mu * mu) / (0.5 * (rho[i] + rho[j]))
+                    pi = (0.5 * (fav[i] + fav[j]) * (-alpha * 0.5 * (cs[i] + cs[j]) * mu + beta * mu * mu)
+                          / (0.5 * (rho[i] + rho[j])))
                     a0 -= m[j] * pi * w0
                     a1 -= m[j] * pi * w1
                     a2 -= m[j] * pi * w2
@@ -183,3 +186,16 @@ def xsph_velocity(x, v, m, rho, n_real, off, nbr, length, kid, dim, h, norm, eps
         out[i, 0] = v[i, 0] + eps * a0
         out[i, 1] = v[i, 1] + eps * a1
         out[i, 2] = v[i, 2] + eps * a2
+
+
+@njit(parallel=True, cache=True)
+def balsara(L, cs, h, n, out):
+    """Balsara (1995) switch |div v| / (|div v| + |curl v| + 1e-4 c / h) from the velocity gradient:
+    1 in compression (shocks), near 0 in shear and rotation (the spreading melt)."""
+    for i in prange(n):
+        div = abs(L[i, 0] + L[i, 4] + L[i, 8])
+        c0 = L[i, 7] - L[i, 5]
+        c1 = L[i, 2] - L[i, 6]
+        c2 = L[i, 3] - L[i, 1]
+        curl = np.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
+        out[i] = div / (div + curl + 1e-4 * cs[i] / h)

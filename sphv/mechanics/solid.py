@@ -26,7 +26,7 @@ from ..registry import REGISTRY, Param, register
 from ..eos import eos_pressure as _p
 from ..eos import eos_sound_speed as _c
 from ..kernels import kernel_w
-from .momentum import artificial_stress_tensor, momentum_sweep, xsph_velocity
+from .momentum import artificial_stress_tensor, balsara, momentum_sweep, xsph_velocity
 
 
 @njit(parallel=True, cache=True)
@@ -121,6 +121,8 @@ def plastic_return(S, mat, phase, G, Y, n, has_phase, eps_p):
           "(negative: the tension the melt can carry); None switches it off (the seed has none)"),
     Param("xsph", 0.0, "1", "XSPH epsilon (Monaghan 1989): particles move with v + eps sum m_b/rhobar (v_b - v_a) W; "
           "0 switches it off (it then no longer conserves energy exactly)"),
+    Param("balsara", False, "1", "Balsara switch on the artificial viscosity (off in shear and rotation, on in "
+          "compression): keeps the shock capturing without the viscosity it adds to a spreading melt"),
     Param("accel_factor", 0.25, "1", "acceleration limit of the time step: dt <= accel_factor sqrt(h / max|a|)"),
 ])
 class Mechanics:
@@ -131,7 +133,8 @@ class Mechanics:
 
     def __init__(self, kernel, h, dim, domain, materials, eos="linear", strength=True, alpha=1.0, beta=2.0,
                  cfl=0.3, artificial_stress=0.0, artificial_stress_exponent=4.0, melt_min_pressure=None, xsph=0.0,
-                 accel_factor=0.25):
+                 accel_factor=0.25, balsara=False):
+        self.balsara = bool(balsara)
         self.xsph = float(xsph)
         self.p_floor = -np.inf if melt_min_pressure is None else float(melt_min_pressure)
         self.accel_factor = float(accel_factor)
@@ -164,6 +167,7 @@ class Mechanics:
             p.add(name, shape)
         for name in ("P", "cs", "drhodt", "dedt_mech", "de_av", "eps_p"):
             p.add(name)
+        p.add("f_av", fill=1.0)
         if "e0" not in p:
             p["e0"] = p.e.copy()
         p.add("phase", dtype=np.int8)
@@ -179,9 +183,12 @@ class Mechanics:
                         p["P"], p["cs"], p["sig"], has_phase, self.strength, self.p_floor)
         if self.art_eps > 0:
             artificial_stress_tensor(p["sig"], p.rho, self.art_eps, p.n, p["R_art"])
+        fav = p["f_av"]
+        if self.balsara:
+            balsara(p["L"], p["cs"], self.h, p.n, fav)
         momentum_sweep(p.x, p["v"], p.m, p.rho, p["sig"], p["cs"], nr, nl.off, nl.nbr, self.length,
                        self.kernel.kid, self.dim, self.h, self.s, self.alpha, self.beta, p["dvdt"], p["L"],
-                       p["de_av"], p["R_art"], self.art_n, self.w_dp)
+                       p["de_av"], p["R_art"], self.art_n, self.w_dp, fav)
         mechanics_rates(p.rho, p["sig"], p["S"], p["L"], p.mat, p["phase"], self.G, nr, has_phase, self.strength,
                         p["drhodt"], p["dSdt"], p["dedt_mech"], p["de_av"])
         if self.xsph > 0:
@@ -211,6 +218,12 @@ class Mechanics:
             dep = p["eps_p"][:nr] - before
             yielded = dep > 0
             b["plastic_J"] += float(np.sum(V[yielded] * self.Y[p.mat[:nr]][yielded] * dep[yielded]))
+
+    def state(self) -> dict:
+        return {"budget": dict(self.budget)}
+
+    def set_state(self, state: dict) -> None:
+        self.budget.update(state.get("budget", {}))
 
     def energy_budget(self, p) -> dict:
         """Energies now (J, per unit length in 2D, per unit area in 1D) and the work dissipated so far:

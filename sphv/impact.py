@@ -1,0 +1,328 @@
+"""``sphv run``: the drop-impact and crystallization study, end to end.
+
+Two stages, each paying only for the physics it needs:
+
+1. *impact*: full thermo-mechanics (EOS, viscous melt, elastic-plastic solid, conduction, phase
+   change) with the acoustic time step, until the fastest particle attached to the substrate is
+   slower than ``stop.max_speed`` (the seed's 50 m/s) or ``stop.max_time``;
+2. *thermal* (optional): conduction and phase change only, positions frozen, with the diffusion time
+   step, until every attached drop particle has crystallized or ``thermal_stage.max_time``.
+
+Outputs in the run folder: ``particles.pvd`` + ``frames/*.vtu`` (ParaView), ``checkpoint.npz``
+(``sphv run --restart``), ``summary.json``, ``history.json`` and the figures ``cross_section.png``,
+``energy.png``, ``spread.png``.  Ctrl-C writes a checkpoint and stops cleanly; a run that blows up
+stops with the step, time and particle and keeps the last good checkpoint and the frames.
+"""
+from __future__ import annotations
+
+import json
+import signal
+import time
+from contextlib import contextmanager
+from pathlib import Path
+
+import numpy as np
+
+from .errors import SimulationError
+from .output import FrameWriter, load_checkpoint, save_checkpoint
+from .particles import Particles
+from .scene import Scene, build, explain, scene_from_dict, scene_to_dict
+from .solver import Solver
+from .splat import attached_mask, measures
+
+MEASURE_EVERY = 10          # steps between splat measures (connectivity, stop criterion) in the impact stage
+
+
+class Interrupted(Exception):
+    """Ctrl-C during a run: a checkpoint was written."""
+
+    exit_code = 130
+
+    def __init__(self, checkpoint):
+        self.checkpoint = checkpoint
+        super().__init__(f"interrupted; checkpoint written to {checkpoint} (resume with sphv run --restart {checkpoint})")
+
+
+@contextmanager
+def _sigint_flag():
+    """Turn Ctrl-C into a flag the step loop checks between steps (the state is then consistent)."""
+    flag = {"hit": False}
+
+    def handler(signum, frame):
+        flag["hit"] = True
+    try:
+        old = signal.signal(signal.SIGINT, handler)
+    except ValueError:                      # not the main thread
+        old = None
+    try:
+        yield flag
+    finally:
+        if old is not None:
+            signal.signal(signal.SIGINT, old)
+
+
+class _Progress:
+    def __init__(self, quiet, label, total):
+        self.quiet = quiet
+        self.bar = None
+        if not quiet:
+            from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+            self.bar = Progress(TextColumn("[bold]{task.description}"), BarColumn(),
+                                TextColumn("t {task.fields[t]} / {task.fields[T]}"),
+                                TextColumn("dt {task.fields[dt]}"), TextColumn("|v|max {task.fields[v]}"),
+                                TextColumn("dE {task.fields[dE]}"), TimeElapsedColumn(), TextColumn("ETA"),
+                                TimeRemainingColumn(), transient=False)
+            self.bar.start()
+            self.task = self.bar.add_task(label, total=total, t="0", T=f"{total * 1e9:.0f} ns", dt="-", v="-", dE="-")
+
+    def update(self, t, dt, vmax, de):
+        if self.bar is not None:
+            self.bar.update(self.task, completed=t, t=f"{t * 1e9:.1f} ns", dt=f"{dt:.2e} s",
+                            v=f"{vmax:.0f} m/s", dE=f"{de:+.2e}")
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.stop()
+
+
+class ImpactRun:
+    """One scene's run in folder ``out``; :meth:`run` returns the summary."""
+
+    def __init__(self, scene: Scene, out, *, quiet=False, echo=print):
+        self.sc, self.out, self.quiet, self.echo = scene, Path(out), quiet, echo
+        self.out.mkdir(parents=True, exist_ok=True)
+        self.history = []
+        self.stage = "impact"
+        self.wall = {"impact": 0.0, "thermal": 0.0}
+        self.next_frame = 0.0
+        self.meta_extra = {}
+
+    # ----------------------------------------------------------------------------------------------
+    def _meta(self, writer):
+        return {"scene": scene_to_dict(self.sc), "stage": self.stage, "frames": writer.frames, "history": self.history,
+                "wall": self.wall, "next_frame": self.next_frame, **self.meta_extra}
+
+    def _checkpoint(self, solver, writer):
+        solver._check_finite()                  # never overwrite the last good checkpoint with a bad state
+        return save_checkpoint(self.out / "checkpoint.npz", solver.state(), self._meta(writer))
+
+    def run(self, restart=None) -> dict:
+        sc = self.sc
+        p, modules, kw, mats = build(sc)
+        self.mats = mats
+        state = None
+        if restart is not None:
+            state, meta = restart
+            self.stage, self.history, self.wall = meta["stage"], meta["history"], meta["wall"]
+            self.next_frame, frames = meta["next_frame"], meta["frames"]
+            self.meta_extra = {k: v for k, v in meta.items() if k not in ("scene", "stage", "frames", "history", "wall",
+                                                                           "next_frame")}
+        else:
+            frames = []
+            (self.out / "scene.json").write_text(json.dumps(explain(sc), indent=1, default=float))
+        writer = FrameWriter(self.out, frames)
+        self.dx, self.dim = sc.dx, sc.dim
+        if self.stage == "impact":
+            if state is not None:
+                p = Particles(sc.dim, state["fields"], len(state["fields"]["x"]), None, list(mats))
+            solver = Solver(p, modules, restart=state, **kw)
+            self._impact(solver, writer)
+            state = None
+            impact_p = solver.p
+            self.impact_solver = solver
+        else:
+            impact_p = Particles(sc.dim, state["fields"], len(state["fields"]["x"]), None, list(mats))
+            if self.stage == "thermal-start":      # checkpoint taken between the stages: a fresh thermal solver
+                state = None
+        if sc.thermal_stage.enabled and sc.physics.thermal:
+            ts = self._thermal_solver(impact_p, modules, kw, state)
+            self._thermal(ts, writer)
+            final = ts
+        else:
+            final = getattr(self, "impact_solver", None)
+        return self._summary(final, writer)
+
+    # ----------------------------------------------------------------------------------------------
+    def _impact(self, s: Solver, writer):
+        sc = self.sc
+        dim, dx = sc.dim, sc.dx
+        is_drop = s.p.real("mat") == 0
+        half = 0.5 * sc.substrate.width
+        D = sc.drop.diameter
+        box_lo = np.r_[[-half - 20 * D] * (dim - 1), -sc.substrate.thickness - 2 * D]
+        box_hi = np.r_[[half + 20 * D] * (dim - 1), 20 * D]
+        dt0 = s.stable_dt()
+        bar = _Progress(self.quiet, f"impact V={sc.drop.velocity:g} m/s", sc.stop.max_time)
+        info = {"vmax": sc.drop.velocity, "dE": 0.0, "stop": None}
+        t_start = time.perf_counter()
+        wall0 = self.wall["impact"]
+
+        def measure(sv):
+            m, att = measures(sv.p, dim, dx, D)
+            m.update(t=sv.stats.t, step=sv.stats.steps, dt=sv.stats.dt, energy_error=sv.energy_error(),
+                     ke_over_ke0=sv._mech.kinetic_energy(sv.p) / sv.KE0, stage="impact")
+            self.history.append(m)
+            return m, att
+
+        if not self.history:
+            m, att = measure(s)
+            writer.write(s.p, 0.0, att)
+            self.next_frame = sc.output.frame_every
+
+        with _sigint_flag() as sig:
+            def cb(sv):
+                st = sv.stats
+                if st.dt < 1e-3 * dt0:
+                    i = int(np.argmax(np.linalg.norm(sv.p.real("dvdt"), axis=1)))
+                    raise SimulationError(f"time step collapsed to {st.dt:.3e} s (from {dt0:.3e} s)", step=st.steps,
+                                          time=st.t, particle=i)
+                out = np.any((sv.p.real("x")[:, :dim] < box_lo) | (sv.p.real("x")[:, :dim] > box_hi), axis=1)
+                if out.any():
+                    raise SimulationError("a particle left the domain (20 drop diameters around the substrate)",
+                                          step=st.steps, time=st.t, particle=int(np.flatnonzero(out)[0]))
+                stop = False
+                if st.steps % MEASURE_EVERY == 0 or st.t >= sc.stop.max_time * (1 - 1e-12) or sig["hit"]:
+                    m, att = measure(sv)
+                    info["vmax"], info["dE"] = m["max_speed_attached"], m["energy_error"]
+                    bar.update(st.t, st.dt, info["vmax"], info["dE"])
+                    if m["max_speed_attached"] < sc.stop.max_speed and is_drop.any():
+                        info["stop"] = "max_speed"
+                        stop = True
+                    if st.t >= self.next_frame or stop:
+                        writer.write(sv.p, st.t, att)
+                        while self.next_frame <= st.t:
+                            self.next_frame += sc.output.frame_every
+                if st.steps % sc.output.checkpoint_every == 0 or sig["hit"]:
+                    self.wall["impact"] = wall0 + time.perf_counter() - t_start
+                    ck = self._checkpoint(sv, writer)
+                    if sig["hit"]:
+                        bar.close()
+                        raise Interrupted(ck)
+                return stop
+            try:
+                s.run(sc.stop.max_time, callback=cb)
+            finally:
+                bar.close()
+                self.wall["impact"] = wall0 + time.perf_counter() - t_start
+        if info["stop"] is None:
+            m, att = measure(s)
+            writer.write(s.p, s.stats.t, att)
+            info["stop"] = "max_time"
+        self.meta_extra["impact_stop"] = info["stop"]
+        self.meta_extra["impact_steps"] = s.stats.steps
+        self.meta_extra["impact_particle_steps_per_s"] = s.p.n_real * s.stats.steps / max(self.wall["impact"], 1e-9)
+        self.meta_extra["impact_energy_budget"] = s._mech.energy_budget(s.p)
+        self.meta_extra["impact_time_s"] = s.stats.t
+        self.meta_extra["impact_summary"] = self._final_measures(s)
+        if not self.quiet:
+            self.echo(f"impact stage: stopped by {info['stop']} at t = {s.stats.t * 1e9:.1f} ns after {s.stats.steps} "
+                      f"steps ({self.wall['impact']:.1f} s)")
+        self.stage = "thermal-start"
+        self.next_frame = s.stats.t + sc.thermal_stage.max_time / max(sc.output.thermal_frames, 1)
+        self._checkpoint(s, writer)
+
+    def _final_measures(self, s):
+        m, _ = measures(s.p, self.dim, self.dx, self.sc.drop.diameter)
+        return m
+
+    # ----------------------------------------------------------------------------------------------
+    def _thermal_solver(self, p_imp, modules, kw, state):
+        nr = p_imp.n_real
+        fields = {k: v[:nr].copy() for k, v in p_imp.fields.items()} if state is None else state["fields"]
+        p = Particles(self.sc.dim, fields, nr, None, list(self.mats))
+        thermal = [m for m in modules if not hasattr(m, "kinetic_energy")]
+        kw = dict(kw)
+        kw["integrator"] = "euler"          # conduction alone: forward Euler at its own stable step
+        return Solver(p, thermal, restart=state, **kw)
+
+    def _thermal(self, s: Solver, writer):
+        sc = self.sc
+        tmax = sc.thermal_stage.max_time
+        t_base = self.meta_extra.get("impact_time_s", 0.0)
+        is_drop = s.p.real("mat") == 0
+        att = attached_mask(s.p.real("x")[:, :sc.dim], is_drop, 1.5 * sc.dx)
+        ad = att & is_drop
+        every = tmax / max(sc.output.thermal_frames, 1)
+        self.stage = "thermal"
+        nxt = [self.next_frame - t_base]
+        bar = _Progress(self.quiet, "thermal", tmax)
+        t_start = time.perf_counter()
+        wall0 = self.wall["thermal"]
+        info = {"stop": "max_time"}
+        with _sigint_flag() as sig:
+            def cb(sv):
+                st = sv.stats
+                liquid = sv.p.real("f")[ad].max() if ad.any() else 0.0
+                stop = bool(liquid <= 0.0)
+                if st.steps % 20 == 0 or stop:
+                    bar.update(st.t, st.dt, 0.0, 0.0)
+                if st.t >= nxt[0] or stop:
+                    m, _ = measures(sv.p, sc.dim, sc.dx, sc.drop.diameter, att)
+                    m.update(t=t_base + st.t, step=st.steps, dt=st.dt, stage="thermal")
+                    self.history.append(m)
+                    if sc.output.thermal_frames:
+                        writer.write(sv.p, t_base + st.t, att)
+                    while nxt[0] <= st.t:
+                        nxt[0] += every
+                    self.next_frame = t_base + nxt[0]
+                if st.steps % sc.output.checkpoint_every == 0 or sig["hit"]:
+                    self.wall["thermal"] = wall0 + time.perf_counter() - t_start
+                    ck = self._checkpoint(sv, writer)
+                    if sig["hit"]:
+                        bar.close()
+                        raise Interrupted(ck)
+                if stop:
+                    info["stop"] = "crystallized"
+                return stop
+            try:
+                s.run(tmax, callback=cb)
+            finally:
+                bar.close()
+                self.wall["thermal"] = wall0 + time.perf_counter() - t_start
+        self.meta_extra["thermal_stop"] = info["stop"]
+        self.meta_extra["thermal_time_s"] = s.stats.t
+        self.meta_extra["thermal_steps"] = s.stats.steps
+        if not self.quiet:
+            self.echo(f"thermal stage: stopped ({info['stop']}) after {s.stats.t * 1e9:.0f} ns, {s.stats.steps} steps "
+                      f"({self.wall['thermal']:.1f} s)")
+        self._checkpoint(s, writer)
+
+    # ----------------------------------------------------------------------------------------------
+    def _summary(self, final: Solver, writer) -> dict:
+        from .plots import run_figures
+        sc = self.sc
+        imp = [h for h in self.history if h["stage"] == "impact"]
+        fin, _ = measures(final.p, sc.dim, sc.dx, sc.drop.diameter)
+        e = self.meta_extra
+        summ = {
+            "name": sc.name, "velocity_m_s": sc.drop.velocity, "particles_per_diameter": sc.drop.particles_per_diameter,
+            "geometry": sc.geometry, "particles": int(final.p.n_real),
+            "crystallized_fraction": fin["crystallized_fraction"], "detached_fraction": fin["detached_fraction"],
+            "melt_on_substrate_fraction": fin["melt_on_substrate_fraction"],
+            "crystallized_fraction_end_of_impact": e.get("impact_summary", {}).get("crystallized_fraction"),
+            "spread_factor_max": max(h["spread_factor"] for h in imp),
+            "spread_factor_end": fin["spread_factor"], "splat_thickness_m": fin["splat_thickness_m"],
+            "energy_error_max": max(abs(h["energy_error"]) for h in imp),
+            "impact_time_s": e.get("impact_time_s"), "impact_stop": e.get("impact_stop"),
+            "impact_steps": e.get("impact_steps"), "thermal_time_s": e.get("thermal_time_s"),
+            "thermal_stop": e.get("thermal_stop"), "simulated_time_s": (e.get("impact_time_s") or 0)
+            + (e.get("thermal_time_s") or 0), "wall_s": dict(self.wall),
+            "impact_particle_steps_per_s": e.get("impact_particle_steps_per_s"),
+            "energy_budget_J": e.get("impact_energy_budget"), "frames": len(writer.frames),
+        }
+        (self.out / "summary.json").write_text(json.dumps(summ, indent=1, default=float))
+        (self.out / "history.json").write_text(json.dumps(self.history, default=float))
+        run_figures(final.p, sc, self.history, self.out)
+        return summ
+
+
+def run_scene(scene: Scene, out, *, quiet=False, echo=print) -> dict:
+    return ImpactRun(scene, out, quiet=quiet, echo=echo).run()
+
+
+def resume(checkpoint, *, out=None, quiet=False, echo=print) -> dict:
+    state, meta = load_checkpoint(checkpoint)
+    sd = meta["scene"]
+    sc = scene_from_dict(sd, sd.get("source", str(checkpoint)), sd.get("base_dir"))
+    out = Path(out) if out else Path(checkpoint).resolve().parent
+    return ImpactRun(sc, out, quiet=quiet, echo=echo).run(restart=(state, meta))

@@ -1,0 +1,100 @@
+"""Run output: particle frames ParaView opens (VTU, one per frame, indexed by a PVD collection) and
+checkpoints (NumPy .npz with the solver state and the run's metadata as JSON).
+
+Frame fields (point data, SI): temperature (K), phase (0 solid, 1 mushy, 2 liquid), liquid_fraction,
+velocity (m/s, 3-vector), pressure (Pa), von_mises (Pa, sqrt(3 J2) of the deviatoric stress),
+plastic_strain, density (kg/m^3), material (0 drop, 1 substrate), attached (1: connected to the
+substrate).  Checkpoints are written to a temporary file and renamed, so the last good one
+survives a crash or Ctrl-C while writing.
+"""
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from xml.sax.saxutils import quoteattr
+
+import meshio
+import numpy as np
+
+
+def von_mises(S):
+    S = np.asarray(S)
+    J2 = 0.5 * np.sum(S[:, :3] ** 2, axis=1) + np.sum(S[:, 3:] ** 2, axis=1)
+    return np.sqrt(3.0 * J2)
+
+
+def frame_data(p, attached=None) -> dict:
+    nr = p.n_real
+    r = lambda k: p.fields[k][:nr]       # noqa: E731
+    out = {"temperature": r("T"), "velocity": r("v"), "density": r("rho"), "material": r("mat").astype(np.int32)}
+    if "f" in p:
+        out["liquid_fraction"] = r("f")
+    if "phase" in p:
+        out["phase"] = r("phase").astype(np.int32)
+    for key, name in (("P", "pressure"), ("eps_p", "plastic_strain")):
+        if key in p:
+            out[name] = r(key)
+    if "S" in p:
+        out["von_mises"] = von_mises(r("S"))
+    if attached is not None:
+        out["attached"] = attached.astype(np.int32)
+    return {k: np.ascontiguousarray(v, dtype=np.float64 if v.dtype.kind == "f" else np.int32) for k, v in out.items()}
+
+
+class FrameWriter:
+    """Writes ``DIR/frames/frame_NNNNN.vtu`` and keeps ``DIR/particles.pvd`` up to date."""
+
+    def __init__(self, out: Path, frames=None):
+        self.out = Path(out)
+        (self.out / "frames").mkdir(parents=True, exist_ok=True)
+        self.frames = list(frames or [])       # (time, relative file name)
+
+    def write(self, p, t: float, attached=None) -> Path:
+        i = len(self.frames)
+        name = f"frames/frame_{i:05d}.vtu"
+        pts = np.ascontiguousarray(p.fields["x"][:p.n_real], dtype=np.float64)
+        cells = [("vertex", np.arange(len(pts), dtype=np.int64)[:, None])]
+        meshio.write(self.out / name, meshio.Mesh(pts, cells, point_data=frame_data(p, attached)), binary=True)
+        self.frames.append((float(t), name))
+        self._pvd()
+        return self.out / name
+
+    def _pvd(self):
+        rows = "\n".join(f'    <DataSet timestep="{t:.9e}" group="" part="0" file={quoteattr(f)}/>'
+                         for t, f in self.frames)
+        text = ('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n'
+                f"  <Collection>\n{rows}\n  </Collection>\n</VTKFile>\n")
+        tmp = self.out / "particles.pvd.tmp"
+        tmp.write_text(text)
+        os.replace(tmp, self.out / "particles.pvd")
+
+
+def save_checkpoint(path: Path, state: dict, meta: dict) -> Path:
+    """Solver ``state`` (see :meth:`sphv.solver.Solver.state`) and JSON-able ``meta``, atomically."""
+    path = Path(path)
+    arrays = {f"field:{k}": v for k, v in state["fields"].items()}
+    if state["x_built"] is not None:
+        arrays["x_built"] = state["x_built"]
+    rest = {k: v for k, v in state.items() if k not in ("fields", "x_built")}
+    arrays["meta"] = np.frombuffer(json.dumps({"solver": rest, "run": meta}).encode(), dtype=np.uint8)
+    tmp = path.with_name(path.name + ".tmp.npz")
+    np.savez(tmp, **arrays)
+    os.replace(tmp, path)
+    return path
+
+
+def load_checkpoint(path) -> tuple[dict, dict]:
+    from .errors import InputError
+    path = Path(path)
+    if not path.is_file():
+        raise InputError("checkpoint not found", file=str(path))
+    try:
+        with np.load(path) as z:
+            meta = json.loads(bytes(z["meta"]).decode())
+            fields = {k[6:]: z[k].copy() for k in z.files if k.startswith("field:")}
+            x_built = z["x_built"].copy() if "x_built" in z.files else None
+    except (ValueError, KeyError, OSError) as exc:
+        raise InputError(f"not an sphv checkpoint ({exc.__class__.__name__})", file=str(path)) from None
+    state = {"fields": fields, "x_built": x_built, **meta["solver"]}
+    return state, meta["run"]

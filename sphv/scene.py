@@ -1,0 +1,346 @@
+"""Drop-impact scenes: a YAML description (units in the values, validated like the materials) and
+the particle set and solver modules it builds.
+
+A scene file (every key optional; the defaults are the seed's case at 150 m/s, preview resolution):
+
+    name: seed-150
+    drop:
+      material: 36NHTU.yaml            # relative to the scene file (or the materials/ folder)
+      diameter: 8 um
+      temperature: 1380 K
+      velocity: 150 m/s                # straight down, -z (-y in 2D)
+      particles_per_diameter: 12       # resolution: spacing dx = diameter / particles_per_diameter
+      gap: 0 um                        # from the drop's lowest point to the substrate surface (z = 0)
+    substrate:
+      material: iron.yaml
+      temperature: 300 K               # the seed gives none
+      width: 32 um                     # full width of the square (2D: of the strip) block
+      thickness: 6 um
+      bottom: fixed                    # fixed: the lowest layers (one kernel support) are clamped; free
+    geometry: quarter                  # quarter: 3D with symmetry planes x = 0, y = 0; full: 3D; 2d: plane strain
+    physics:
+      kernel: quintic                  # lattice first moment 1 at h = dx: no gradient bias (see M3/M5)
+      integrator: heun
+      thermal: pairwise
+      phase: enthalpy
+      mechanics: {eos: mie-gruneisen, balsara: true}   # options of the 'seed' mechanics module
+                                       # (sphv list mechanics); Balsara: no artificial viscosity in shear
+    stop:
+      max_speed: 50 m/s                # the seed's criterion, over the particles attached to the substrate
+      max_time: 300 ns                 # cap of the impact stage
+    thermal_stage:
+      enabled: true                    # then conduction + phase change only, until the attached drop is solid
+      max_time: 3 us
+    output:
+      frame_every: 10 ns               # particle frames (VTU + PVD) during the impact
+      thermal_frames: 10               # frames over the thermal stage
+      checkpoint_every: 250            # steps
+
+Detached fragments fly on for ever (there is no air): the stop criterion and the splat measures use
+only the particles *attached* to the substrate, i.e. connected to it through a chain of particles
+closer than 1.5 dx (see :mod:`sphv.splat`).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+from .errors import InputError
+from .materials import load_material
+from .units import to_si
+
+MATERIALS_DIR = Path(__file__).resolve().parents[1] / "materials"
+MIN_PPD = 8
+
+
+def _q(unit: str, *, positive=True, nonneg=False):
+    def check(cls, v):
+        out = to_si(v, unit)
+        if positive and not out > 0:
+            raise ValueError(f"got {v!r}; must be positive")
+        if nonneg and out < 0:
+            raise ValueError(f"got {v!r}; must be >= 0")
+        return out
+    return classmethod(check)
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class DropSpec(_Strict):
+    material: str = "36NHTU.yaml"
+    diameter: float = "8 um"
+    temperature: float = "1380 K"
+    velocity: float = "150 m/s"
+    particles_per_diameter: int = 12
+    gap: float = "0 um"
+    _d = field_validator("diameter", mode="before")(_q("m"))
+    _t = field_validator("temperature", mode="before")(_q("K"))
+    _v = field_validator("velocity", mode="before")(_q("m/s"))
+    _g = field_validator("gap", mode="before")(_q("m", positive=False, nonneg=True))
+
+    @field_validator("particles_per_diameter")
+    @classmethod
+    def _ppd(cls, v):
+        if v < MIN_PPD:
+            raise ValueError(f"got {v}; at least {MIN_PPD} particles per diameter are needed to resolve a drop "
+                             "(fewer leaves no interior particle beyond one kernel support)")
+        if v % 2:
+            raise ValueError(f"got {v}; must be even, so the lattice is symmetric about the drop's axis")
+        return v
+
+
+class SubstrateSpec(_Strict):
+    material: str = "iron.yaml"
+    temperature: float = "300 K"
+    width: float = "32 um"
+    thickness: float = "6 um"
+    bottom: Literal["fixed", "free"] = "fixed"
+    _t = field_validator("temperature", mode="before")(_q("K"))
+    _w = field_validator("width", "thickness", mode="before")(_q("m"))
+
+
+class PhysicsSpec(_Strict):
+    kernel: str = "quintic"
+    integrator: str = "heun"
+    thermal: str | None = "pairwise"
+    thermal_options: dict[str, Any] = Field(default_factory=dict)
+    phase: str = "enthalpy"
+    mechanics: dict[str, Any] = Field(default_factory=lambda: {"eos": "mie-gruneisen", "balsara": True})
+
+
+class StopSpec(_Strict):
+    max_speed: float = "50 m/s"
+    max_time: float = "300 ns"
+    _s = field_validator("max_speed", mode="before")(_q("m/s"))
+    _t = field_validator("max_time", mode="before")(_q("s"))
+
+
+class ThermalStageSpec(_Strict):
+    enabled: bool = True
+    max_time: float = "3 us"
+    _t = field_validator("max_time", mode="before")(_q("s"))
+
+
+class OutputSpec(_Strict):
+    frame_every: float = "10 ns"
+    thermal_frames: int = Field(10, ge=0)
+    checkpoint_every: int = Field(250, ge=1)
+    _f = field_validator("frame_every", mode="before")(_q("s"))
+
+
+class Scene(_Strict):
+    name: str = "drop-impact"
+    drop: DropSpec = Field(default_factory=DropSpec)
+    substrate: SubstrateSpec = Field(default_factory=SubstrateSpec)
+    geometry: Literal["quarter", "full", "2d"] = "quarter"
+    physics: PhysicsSpec = Field(default_factory=PhysicsSpec)
+    stop: StopSpec = Field(default_factory=StopSpec)
+    thermal_stage: ThermalStageSpec = Field(default_factory=ThermalStageSpec)
+    output: OutputSpec = Field(default_factory=OutputSpec)
+    source: str = "<built-in default scene>"
+    base_dir: str = str(MATERIALS_DIR)
+
+    @property
+    def dim(self) -> int:
+        return 2 if self.geometry == "2d" else 3
+
+    @property
+    def dx(self) -> float:
+        return self.drop.diameter / self.drop.particles_per_diameter
+
+
+def scene_to_dict(sc: Scene) -> dict:
+    """The scene as a scene file would write it: every dimensional value with its SI unit."""
+    d = sc.model_dump()
+    for key, unit in _UNITS.items():
+        sec, name = key.split(".")
+        d[sec][name] = f"{d[sec][name]!r} {unit}"
+    return d
+
+
+def scene_from_dict(data: dict | None, source: str = "<built-in default scene>", base_dir=None) -> Scene:
+    data = dict(data or {})
+    if not isinstance(data, dict):
+        raise InputError("a scene file must be a mapping", file=source, expected="YAML mapping")
+    data.setdefault("source", source)
+    data.setdefault("base_dir", str(base_dir or MATERIALS_DIR))
+    for sec in ("drop", "substrate", "physics", "stop", "thermal_stage", "output"):
+        data.setdefault(sec, {})
+    try:
+        sc = Scene.model_validate(_with_unit_defaults(data))
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        key = ".".join(str(p) for p in err["loc"]) or None
+        kind = err["type"]
+        if kind == "extra_forbidden":
+            msg = "unknown key"
+        elif kind == "missing":
+            msg = "required key is missing"
+        else:
+            msg = err["msg"].removeprefix("Value error, ")
+        raise InputError(msg, file=source, key=key, unit=_UNITS.get(key)) from None
+    _check_physics(sc)
+    return sc
+
+
+#: The SI unit of each dimensional scene key (for messages and ``sphv explain``).
+_UNITS = {"drop.diameter": "m", "drop.temperature": "K", "drop.velocity": "m/s", "drop.gap": "m",
+          "substrate.temperature": "K", "substrate.width": "m", "substrate.thickness": "m",
+          "stop.max_speed": "m/s", "stop.max_time": "s", "thermal_stage.max_time": "s", "output.frame_every": "s"}
+
+
+def _with_unit_defaults(data):
+    """Fill the defaults (written with their units) so every value passes the same validators."""
+    out = {k: (dict(v) if isinstance(v, dict) else v) for k, v in data.items()}
+    for model, sec in ((DropSpec, "drop"), (SubstrateSpec, "substrate"), (StopSpec, "stop"),
+                       (ThermalStageSpec, "thermal_stage"), (OutputSpec, "output")):
+        if not isinstance(out.get(sec), dict):
+            continue
+        for name, f in model.model_fields.items():
+            if name not in out[sec] and isinstance(f.default, str) and f"{sec}.{name}" in _UNITS:
+                out[sec][name] = f.default
+    return out
+
+
+def _check_physics(sc: Scene):
+    from .registry import REGISTRY
+    ph = sc.physics
+    REGISTRY.plugin("kernel", ph.kernel, key="physics.kernel", source=sc.source)
+    REGISTRY.plugin("integrator", ph.integrator, key="physics.integrator", source=sc.source)
+    REGISTRY.plugin("phase", ph.phase, key="physics.phase", source=sc.source)
+    if ph.thermal:
+        REGISTRY.plugin("thermal", ph.thermal, key="physics.thermal", source=sc.source).options(
+            ph.thermal_options, source=sc.source)
+    REGISTRY.plugin("mechanics", "seed").options(ph.mechanics, source=sc.source)
+    REGISTRY.plugin("eos", ph.mechanics.get("eos", "linear"), key="physics.mechanics.eos", source=sc.source)
+    d, s = sc.drop, sc.substrate
+    for key, T in (("drop.temperature", d.temperature), ("substrate.temperature", s.temperature)):
+        if not 1.0 <= T <= 1e4:
+            raise InputError(f"{T:g} K is not a physical temperature for this model", file=sc.source, key=key,
+                             expected="1 K to 10 000 K", unit="K")
+    if s.width < 1.5 * d.diameter:
+        raise InputError(f"a {s.width:.3g} m wide substrate under a {d.diameter:.3g} m drop leaves no room to "
+                         "spread", file=sc.source, key="substrate.width", expected=">= 1.5 drop diameters", unit="m")
+    if s.thickness < 3 * sc.dx:
+        raise InputError("the substrate must be at least three particle spacings thick", file=sc.source,
+                         key="substrate.thickness", expected=f">= {3 * sc.dx:.3g} m", unit="m")
+
+
+def load_scene(path=None, *, material=None, overrides: dict | None = None) -> Scene:
+    """The scene in ``path`` (or the built-in default), with ``material`` as the drop's material file
+    and ``overrides`` ({"drop.velocity": "200 m/s", ...}) applied on top."""
+    if path is None:
+        data, source, base = {}, "<built-in default scene>", None
+        if material is not None:
+            base = Path(material).resolve().parent
+    else:
+        p = Path(path)
+        if not p.is_file():
+            raise InputError("scene file not found", file=str(path))
+        try:
+            data = yaml.safe_load(p.read_text()) or {}
+        except yaml.YAMLError as exc:
+            raise InputError(f"not valid YAML ({exc.__class__.__name__})", file=str(path)) from None
+        source, base = str(path), p.resolve().parent
+        if not isinstance(data, dict):
+            raise InputError("a scene file must be a mapping", file=source, expected="YAML mapping")
+    data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in data.items()}
+    if material is not None:
+        data.setdefault("drop", {})["material"] = str(Path(material).resolve())
+    for key, val in (overrides or {}).items():
+        sec, _, name = key.partition(".")
+        data.setdefault(sec, {})[name] = val
+    return scene_from_dict(data, source, base)
+
+
+def resolve_material(sc: Scene, which: str):
+    spec = getattr(sc, which)
+    p = Path(spec.material)
+    for cand in ((p,) if p.is_absolute() else (Path(sc.base_dir) / p, MATERIALS_DIR / p)):
+        if cand.is_file():
+            return load_material(cand)
+    raise InputError(f"material file '{spec.material}' not found (looked beside the scene and in {MATERIALS_DIR})",
+                     file=sc.source, key=f"{which}.material")
+
+
+def positions(sc: Scene):
+    """Particle centres of the substrate and the drop for the scene's geometry; (x, is_drop)."""
+    from .particles import lattice
+    dim, dx = sc.dim, sc.dx
+    R = 0.5 * sc.drop.diameter
+    half = np.round(0.5 * sc.substrate.width / dx) * dx          # a whole number of spacings, symmetric
+    thick = np.round(sc.substrate.thickness / dx) * dx
+    lat = dim - 1
+    blk = lattice([-half] * lat + [-thick], [half] * lat + [0.0], dx)
+    z0 = sc.drop.gap
+    drop = lattice([-R] * lat + [z0], [R] * lat + [z0 + 2 * R], dx)
+    centre = np.r_[np.zeros(lat), z0 + R]
+    drop = drop[np.linalg.norm(drop - centre, axis=1) < R]
+    if sc.geometry == "quarter":
+        blk = blk[(blk[:, 0] > 0) & (blk[:, 1] > 0)]
+        drop = drop[(drop[:, 0] > 0) & (drop[:, 1] > 0)]
+    x = np.concatenate([blk, drop])
+    return x, np.r_[np.zeros(len(blk), bool), np.ones(len(drop), bool)], thick
+
+
+def build(sc: Scene):
+    """Particles, modules and solver keyword arguments for a scene (nothing is run)."""
+    from .boundaries import Symmetry
+    from .neighbours import Domain
+    from .particles import make_particles
+    from .registry import REGISTRY
+    steel, sub = resolve_material(sc, "drop"), resolve_material(sc, "substrate")
+    if sub.melting_temperature is not None and sc.substrate.temperature >= sub.melting_temperature:
+        raise InputError(f"{sc.substrate.temperature:g} K is at or above the substrate's melting temperature "
+                         f"{sub.melting_temperature:g} K", file=sc.source, key="substrate.temperature", unit="K")
+    dim, dx = sc.dim, sc.dx
+    x, is_drop, thick = positions(sc)
+    mat = np.where(is_drop, 0, 1).astype(np.int32)
+    T0 = np.where(is_drop, sc.drop.temperature, sc.substrate.temperature)
+    p = make_particles(x, dx ** dim, [steel, sub], mat, T0, dim)
+    p["v"] = np.zeros((p.n, 3))
+    p["v"][is_drop, dim - 1] = -sc.drop.velocity
+    kern = REGISTRY.get("kernel", sc.physics.kernel)
+    h = kern.h_factor * dx
+    if sc.substrate.bottom == "fixed":
+        p["fixed"] = (~is_drop) & (x[:, dim - 1] < -thick + kern.support * h)
+    dom = Domain.open()
+    mech = REGISTRY.plugin("mechanics", "seed")
+    modules = [mech.obj(kern, h, dim, dom, [steel, sub], **mech.options(sc.physics.mechanics, source=sc.source))]
+    if sc.physics.thermal:
+        th = REGISTRY.plugin("thermal", sc.physics.thermal)
+        modules.append(th.obj(kern, h, dim, dom, **th.options(sc.physics.thermal_options, source=sc.source)))
+    sym = [Symmetry(0, 0.0, "lo"), Symmetry(1, 0.0, "lo")] if sc.geometry == "quarter" else []
+    kw = dict(kernel=kern, h=h, domain=dom, integrator=sc.physics.integrator, phase=sc.physics.phase,
+              symmetry=sym)
+    return p, modules, kw, (steel, sub)
+
+
+def explain(sc: Scene) -> dict:
+    """The resolved scene in SI plus estimates: particle counts, time step, impact time, cost."""
+    from .registry import REGISTRY
+    steel, sub = resolve_material(sc, "drop"), resolve_material(sc, "substrate")
+    x, is_drop, _ = positions(sc)
+    kern = REGISTRY.get("kernel", sc.physics.kernel)
+    h = kern.h_factor * sc.dx
+    c = max(m.sound_speed or np.sqrt((m.bulk_modulus or m.youngs_modulus) / m.density) for m in (steel, sub))
+    cfl = REGISTRY.plugin("mechanics", "seed").options(sc.physics.mechanics)["cfl"]
+    dt = cfl * h / (c + sc.drop.velocity)
+    t_imp = min(sc.stop.max_time, 3 * sc.drop.diameter / sc.drop.velocity)
+    evals = REGISTRY.get("integrator", sc.physics.integrator).evaluations
+    n = len(x)
+    # measured throughput of the full thermo-mechanical step on this 2-core machine (sphv bench mechanics),
+    # scaled by the neighbour count of the kernel: a rough guide only
+    nbr = {2: np.pi, 3: 4.0 / 3.0 * np.pi}[sc.dim] * (kern.support * kern.h_factor * 1.2) ** sc.dim
+    rate = 3.0e5 * 113.0 / nbr if sc.dim == 3 else 3.0e5 * 113.0 / nbr / 2
+    return {"scene": sc.model_dump(exclude={"base_dir"}), "dx_m": sc.dx, "h_m": h, "particles": n,
+            "drop_particles": int(is_drop.sum()), "substrate_particles": int((~is_drop).sum()),
+            "time_step_s": dt, "impact_time_estimate_s": t_imp, "steps_estimate": int(t_imp / dt),
+            "cost_estimate_s": n * t_imp / dt * evals / rate,
+            "reynolds": steel.density * sc.drop.velocity * sc.drop.diameter / (steel.viscosity or np.inf)}

@@ -1,0 +1,54 @@
+"""Splat measures of a drop-impact state.
+
+*Attached*: a particle connected to the substrate through a chain of particles each closer than
+``link`` (1.5 dx) to the next (connected components of that graph; the substrate is the component
+of its particles).  Detached fragments never come back (there is no air), so the seed's stop
+criterion, max |v| < 50 m/s, is taken over the attached particles.
+
+* crystallized fraction: sum over attached drop particles of m (1 - f) / drop mass (f: liquid fraction);
+* detached fraction: mass of drop particles not attached / drop mass;
+* spread factor D / D0: twice the largest distance of an attached drop particle from the impact
+  axis (plus dx, the particle's own extent), over the drop diameter; in 2D the full width;
+* splat thickness: the height of the attached drop above the substrate surface (z = 0) at the
+  axis (the drop particles within 1 dx of the axis), plus dx/2.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+from scipy.spatial import cKDTree
+
+
+def attached_mask(x, is_drop, link):
+    n = len(x)
+    pairs = cKDTree(x).query_pairs(link, output_type="ndarray")
+    g = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    _, lab = connected_components(g, directed=False)
+    sub_labels = np.unique(lab[~is_drop])
+    return np.isin(lab, sub_labels)
+
+
+def measures(p, dim, dx, drop_diameter, attached=None) -> dict:
+    nr = p.n_real
+    x = p.fields["x"][:nr, :dim]
+    is_drop = p.fields["mat"][:nr] == 0
+    if attached is None:
+        attached = attached_mask(x, is_drop, 1.5 * dx)
+    m = p.fields["m"][:nr]
+    f = p.fields["f"][:nr] if "f" in p else np.ones(nr)
+    drop_mass = m[is_drop].sum()
+    ad = attached & is_drop
+    lat = x[:, :dim - 1]
+    r = np.linalg.norm(lat, axis=1)
+    spread = (2 * r[ad].max() + dx) / drop_diameter if ad.any() else 0.0
+    axis = ad & (r < dx)
+    thick = float(x[axis, dim - 1].max() + 0.5 * dx) if axis.any() else 0.0
+    v = p.fields["v"][:nr]
+    speed = np.linalg.norm(v, axis=1)
+    return {"crystallized_fraction": float(np.sum(m[ad] * (1 - f[ad])) / drop_mass),
+            "melt_on_substrate_fraction": float(np.sum(m[ad] * f[ad]) / drop_mass),
+            "detached_fraction": float(m[is_drop & ~attached].sum() / drop_mass),
+            "spread_factor": float(spread), "splat_thickness_m": thick,
+            "max_speed_attached": float(speed[attached].max()) if attached.any() else 0.0,
+            "max_speed_all": float(speed.max())}, attached
