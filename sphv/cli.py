@@ -212,10 +212,10 @@ def cmd_run(args) -> int:
 def _summary_table(con, rows, quiet):
     from rich.table import Table
     tab = Table(title="sphv run: drop impact")
-    cols = ("V m/s", "n/D", "particles", "crystallized", "detached", "melt left", "D_max/D0", "h_splat um",
-            "max |dE|", "impact ns", "thermal ns", "wall s", "p-steps/s")
+    cols = ("V m/s", "n/D", "particles", "crystal-\nlized", "detached", "melt\nleft", "D_max\n/D0", "splat\nh um",
+            "max\n|dE|", "impact\nns", "thermal\nns", "wall s", "particle-\nsteps/s")
     for c in cols:
-        tab.add_column(c)
+        tab.add_column(c, no_wrap=True)
     for r in rows:
         tab.add_row(f"{r['velocity_m_s']:g}", str(r["particles_per_diameter"]), str(r["particles"]),
                     f"{r['crystallized_fraction']:.3f}", f"{r['detached_fraction']:.3f}",

@@ -88,8 +88,9 @@ class _Progress:
 class ImpactRun:
     """One scene's run in folder ``out``; :meth:`run` returns the summary."""
 
-    def __init__(self, scene: Scene, out, *, quiet=False, echo=print):
+    def __init__(self, scene: Scene, out, *, quiet=False, echo=print, interrupt_at=None):
         self.sc, self.out, self.quiet, self.echo = scene, Path(out), quiet, echo
+        self.interrupt_at = interrupt_at        # (stage, step): act as if Ctrl-C came then (tests)
         self.out.mkdir(parents=True, exist_ok=True)
         self.history = []
         self.stage = "impact"
@@ -172,6 +173,8 @@ class ImpactRun:
         with _sigint_flag() as sig:
             def cb(sv):
                 st = sv.stats
+                if self.interrupt_at == ("impact", st.steps):
+                    sig["hit"] = True
                 if st.dt < 1e-3 * dt0:
                     i = int(np.argmax(np.linalg.norm(sv.p.real("dvdt"), axis=1)))
                     raise SimulationError(f"time step collapsed to {st.dt:.3e} s (from {dt0:.3e} s)", step=st.steps,
@@ -252,6 +255,8 @@ class ImpactRun:
         with _sigint_flag() as sig:
             def cb(sv):
                 st = sv.stats
+                if self.interrupt_at == ("thermal", st.steps):
+                    sig["hit"] = True
                 liquid = sv.p.real("f")[ad].max() if ad.any() else 0.0
                 stop = bool(liquid <= 0.0)
                 if st.steps % 20 == 0 or stop:
@@ -316,8 +321,8 @@ class ImpactRun:
         return summ
 
 
-def run_scene(scene: Scene, out, *, quiet=False, echo=print) -> dict:
-    return ImpactRun(scene, out, quiet=quiet, echo=echo).run()
+def run_scene(scene: Scene, out, *, quiet=False, echo=print, interrupt_at=None) -> dict:
+    return ImpactRun(scene, out, quiet=quiet, echo=echo, interrupt_at=interrupt_at).run()
 
 
 def resume(checkpoint, *, out=None, quiet=False, echo=print) -> dict:

@@ -255,7 +255,10 @@ def load_scene(path=None, *, material=None, overrides: dict | None = None) -> Sc
         data.setdefault("drop", {})["material"] = str(Path(material).resolve())
     for key, val in (overrides or {}).items():
         sec, _, name = key.partition(".")
-        data.setdefault(sec, {})[name] = val
+        if name:
+            data.setdefault(sec, {})[name] = val
+        else:
+            data[key] = val
     return scene_from_dict(data, source, base)
 
 

@@ -84,6 +84,14 @@ class Solver:
             self.KE0 = self._mech.kinetic_energy(self.p) if self._mech is not None else 0.0
         else:                       # the saved rates belong to the saved state: no re-evaluation
             self.rebuild(x_at=restart["x_built"])
+            # what the modules prepared at that build from the then state (M_lap from the then rho)
+            nr = self.p.n_real
+            for k, v in restart["fields"].items():
+                self.p.fields[k][:nr] = v
+            if self.symmetry:
+                sync_mirrors(self.p)
+            elif self.p.ghosts is not None and "M_lap" in self.p:
+                self.p["M_lap"][nr:] = self.p["M_lap"][self.p.ghosts.src]
             st = restart["stats"]
             self.stats = RunStats(st["steps"], st["evaluations"], st["t"], st["dt"], st["wall_s"], st["neighbour_s"],
                                   list(st["history"]))
@@ -141,6 +149,7 @@ class Solver:
         if x_at is not None:
             x_now = self.p.fields["x"][:nr].copy()
             self.p.fields["x"][:nr] = x_at
+        self._guard_extent(reach)
         if self.symmetry:
             add_mirrors(self.p, self.symmetry, reach)
         self.nl = neighbours.build(self.p.x, reach, self.domain, self.p.n_real)
@@ -222,6 +231,23 @@ class Solver:
             if moved > 0.5 * self.skin * self.radius / np.sqrt(3.0):
                 self.rebuild()
         self.evaluate(self.p)
+
+    def _guard_extent(self, reach):
+        """Before a cell list is built: finite positions, and a bounding box that does not need
+        vastly more cells than there are particles (a blow-up flings particles far away)."""
+        x = self.p.real("x")
+        bad = ~np.isfinite(x).all(axis=1)
+        st = self.stats
+        if bad.any():
+            raise SimulationError("a particle position is not finite", step=st.steps, time=st.t,
+                                  particle=int(np.flatnonzero(bad)[0]))
+        if len(x) == 0:
+            return
+        ext = (x.max(axis=0) - x.min(axis=0)) / reach + 1.0
+        if np.prod(ext[:self.p.dim]) > 1e3 * len(x) + 1e7:
+            far = int(np.argmax(np.abs(x - np.median(x, axis=0)).max(axis=1)))
+            raise SimulationError(f"particles spread over {np.prod(ext[:self.p.dim]):.3g} neighbour cells (a blow-up?); "
+                                  f"the farthest is at {x[far, :self.p.dim]} m", step=st.steps, time=st.t, particle=far)
 
     def _check_finite(self):
         for y, _ in self.evolve:

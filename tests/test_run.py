@@ -1,0 +1,136 @@
+"""`sphv run`: a smoke run of the default scene at a tiny resolution, restart equivalence, output
+read back with VTK's own readers, bad input and a blow-up."""
+import json
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sphv.impact import Interrupted, resume, run_scene
+from sphv.output import load_checkpoint
+from sphv.scene import load_scene
+
+ROOT = Path(__file__).resolve().parents[1]
+MAT = str(ROOT / "materials" / "36NHTU.yaml")
+
+
+def _sphv(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "sphv.cli", *args], capture_output=True, text=True, cwd=cwd)
+
+
+def _tiny(**over):
+    o = {"drop.particles_per_diameter": 8, "geometry": "2d", "stop.max_time": "6 ns",
+         "thermal_stage.max_time": "200 ns", "output.checkpoint_every": 25, "output.frame_every": "2 ns"}
+    o.update(over)
+    return load_scene(None, material=MAT, overrides=o)
+
+
+@pytest.fixture(scope="module")
+def smoke(tmp_path_factory):
+    """The README's main command, on the default (quarter 3D) scene at 8 particles per diameter."""
+    out = tmp_path_factory.mktemp("smoke")
+    r = _sphv("run", MAT, "--resolution", "8", "--quiet", "--out", str(out), cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    return out, r
+
+
+def test_smoke_outputs(smoke):
+    out, r = smoke
+    s = json.loads((out / "summary.json").read_text())
+    assert "crystal" in r.stdout and "detached" in r.stdout          # the printed table
+    for f in ("particles.pvd", "checkpoint.npz", "cross_section.png", "energy.png", "spread.png", "history.json",
+              "scene.json"):
+        assert (out / f).is_file(), f
+    assert s["impact_stop"] in ("max_speed", "max_time") and s["thermal_stop"] in ("crystallized", "max_time")
+    assert 0 <= s["crystallized_fraction"] <= 1 and 0 <= s["detached_fraction"] <= 1
+    assert abs(s["crystallized_fraction"] + s["melt_on_substrate_fraction"] + s["detached_fraction"] - 1) < 1e-12
+    assert s["spread_factor_max"] > 1.0
+    assert s["energy_error_max"] <= 0.04                 # the seed's criterion
+    assert s["impact_time_s"] > 0 and s["frames"] >= 3
+
+
+def test_frames_read_with_vtk(smoke):
+    """ParaView's readers: the PVD collection lists the frames; each VTU has the particle fields."""
+    vtk = pytest.importorskip("vtk")
+    out, _ = smoke
+    root = ET.parse(out / "particles.pvd").getroot()
+    sets = root.findall("./Collection/DataSet")
+    times = [float(d.get("timestep")) for d in sets]
+    assert len(sets) >= 3 and times == sorted(times)
+    # (VTK's PyPI wheel has no PVD reader, ParaView's vtkPVDReader; the collection is plain XML, read above)
+    n = None
+    for d in sets:
+        r = vtk.vtkXMLUnstructuredGridReader()
+        r.SetFileName(str(out / d.get("file")))
+        r.Update()
+        g = r.GetOutput()
+        pd = g.GetPointData()
+        names = {pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays())}
+        assert {"temperature", "phase", "liquid_fraction", "velocity", "pressure", "von_mises", "plastic_strain",
+                "material"} <= names
+        n = n or g.GetNumberOfPoints()
+        assert g.GetNumberOfPoints() == n > 0
+        assert pd.GetArray("velocity").GetNumberOfComponents() == 3
+        T = np.array([pd.GetArray("temperature").GetValue(i) for i in range(n)])
+        assert 250 < T.min() and T.max() < 2000
+
+
+@pytest.mark.parametrize("stage,step", [("impact", 50), ("thermal", 3)])
+def test_restart_matches_uninterrupted(tmp_path, stage, step):
+    sc = _tiny()
+    full = run_scene(sc, tmp_path / "full", quiet=True)
+    with pytest.raises(Interrupted):
+        run_scene(sc, tmp_path / "cut", quiet=True, interrupt_at=(stage, step))
+    st, meta = load_checkpoint(tmp_path / "cut" / "checkpoint.npz")
+    assert meta["stage"] == stage and st["stats"]["steps"] == step
+    resumed = resume(tmp_path / "cut" / "checkpoint.npz", quiet=True)
+    a, _ = load_checkpoint(tmp_path / "full" / "checkpoint.npz")
+    b, _ = load_checkpoint(tmp_path / "cut" / "checkpoint.npz")
+    assert a["stats"]["steps"] == b["stats"]["steps"] and a["stats"]["t"] == b["stats"]["t"]
+    for k in ("x", "v", "e", "rho", "S", "T", "f", "eps_p"):
+        assert np.array_equal(a["fields"][k], b["fields"][k]), k
+    for k in ("crystallized_fraction", "detached_fraction", "spread_factor_max", "energy_error_max", "impact_steps",
+              "frames"):
+        assert full[k] == resumed[k], k
+
+
+def _write(tmp_path, text):
+    f = tmp_path / "scene.yaml"
+    f.write_text(text)
+    return str(f)
+
+
+@pytest.mark.parametrize("text,key", [
+    ("physics:\n  kernel: cubik\n", "physics.kernel"),
+    ("physics:\n  mechanics: {eos: ideal-gas}\n", "physics.mechanics.eos"),
+    ("drop:\n  gap: -1 um\n", "drop.gap"),
+    ("drop:\n  particles_per_diameter: 6\n", "drop.particles_per_diameter"),
+    ("drop:\n  temperature: -5 K\n", "drop.temperature"),
+    ("substrate:\n  temperature: 2500 K\n", "substrate.temperature"),
+    ("drop:\n  velocity: 150\n", "drop.velocity"),
+    ("stop:\n  max_speed: 50 K\n", "stop.max_speed"),
+    ("drop:\n  colour: red\n", "drop.colour"),
+])
+def test_bad_scene_input(tmp_path, text, key):
+    f = _write(tmp_path, text)
+    r = _sphv("run", MAT, "--scene", f, "--out", str(tmp_path / "o"), "--quiet", cwd=ROOT)
+    assert r.returncode == 2, r.stderr
+    assert "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert f in r.stderr and key in r.stderr
+
+
+def test_blow_up_keeps_checkpoint_and_frames(tmp_path):
+    """An unstable time step (CFL 3) blows up: the message names step, time and particle, exit code 3,
+    and the last good checkpoint and the frames written so far stay readable."""
+    f = _write(tmp_path, "physics:\n  mechanics: {eos: mie-gruneisen, cfl: 3.0, accel_factor: 0}\n"
+               "geometry: 2d\ndrop:\n  particles_per_diameter: 8\noutput:\n  checkpoint_every: 5\n"
+               "  frame_every: 0.2 ns\n")
+    r = _sphv("run", MAT, "--scene", f, "--out", str(tmp_path / "o"), "--quiet", cwd=ROOT)
+    assert r.returncode == 3, r.stderr
+    assert "step" in r.stderr and "particle" in r.stderr and "t = " in r.stderr and "Traceback" not in r.stderr
+    st, meta = load_checkpoint(tmp_path / "o" / "checkpoint.npz")
+    assert all(np.isfinite(v).all() for v in st["fields"].values() if v.dtype.kind == "f")
+    assert (tmp_path / "o" / "particles.pvd").is_file() and len(meta["frames"]) >= 1
