@@ -135,7 +135,7 @@ def cmd_bench(args) -> int:
     try:
         mod = importlib.import_module(f"benchmarks.{args.name}")
     except ModuleNotFoundError:
-        raise InputError(f"unknown benchmark '{args.name}'; available: conduction, stefan, mechanics", key="bench") from None
+        raise InputError(f"unknown benchmark '{args.name}'; available: conduction, stefan, mechanics, impact", key="bench") from None
     mod.main(quick=args.quick, out=Path(args.out))
     return 0
 
@@ -156,7 +156,6 @@ def _list(text, unit, key):
 def cmd_run(args) -> int:
     import json
 
-    from rich.table import Table
 
     from .impact import resume, run_scene
     from .scene import load_scene, explain
@@ -199,10 +198,14 @@ def cmd_run(args) -> int:
         summ["reynolds_per_velocity"] = ex["reynolds"] / sc.drop.velocity
         summ["folder"] = str(folder)
         rows.append(summ)
+        from .output import load_checkpoint
+        from .particles import Particles
+        st, _ = load_checkpoint(folder / "checkpoint.npz")
+        finals.append((Particles(sc.dim, st["fields"], len(st["fields"]["x"]), None, []), sc))
     if len(scenes) > 1:
         from .plots import study_figure
         (out / "study.json").write_text(json.dumps(rows, indent=1, default=float))
-        study_figure(rows, out)
+        study_figure(rows, out, finals)
     _summary_table(con, rows, args.quiet)
     if len(scenes) > 1 and not args.quiet:
         con.print(f"study: {out / 'study.json'}, {out / 'study.png'}")
@@ -252,7 +255,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--quiet", action="store_true", help="no progress bar or messages (the table still prints)")
     r.set_defaults(fn=cmd_run)
     b = sub.add_parser("bench", help="run a benchmark")
-    b.add_argument("name", help="conduction, stefan or mechanics")
+    b.add_argument("name", help="conduction, stefan, mechanics or impact")
     b.add_argument("--quick", action="store_true")
     b.add_argument("--out", default="reports/bench")
     b.set_defaults(fn=cmd_bench)

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import neighbours
-from .boundaries import Symmetry, Wall, add_ghosts, add_mirrors, sync_mirrors, update_scalar
+from .boundaries import Wall, add_ghosts, add_mirrors, sync_mirrors, update_scalar
 from .errors import InputError, SimulationError
 from .particles import Particles
 from .registry import REGISTRY
@@ -60,6 +60,9 @@ class Solver:
             raise InputError("a scene has either mirror-ghost walls (fixed particles) or symmetry planes, not both")
         self.p = add_ghosts(particles, self.walls, self.radius) if self.walls else particles.copy()
         self.modules = list(modules)
+        for mod in self.modules:           # a module may take over another's pair loop (fused sweeps)
+            if hasattr(mod, "fuse"):
+                mod.fuse(self.modules)
         self.integrator = REGISTRY.get("integrator", integrator)() if isinstance(integrator, str) else integrator
         if isinstance(phase, str):
             plug = REGISTRY.plugin("phase", phase)

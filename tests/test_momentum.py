@@ -28,8 +28,10 @@ def _sweep(x, v, m, rho, sig, cs, h, dim, kernel, alpha, beta, art=0.0):
     dvdt = np.zeros((n, 3))
     L = np.zeros((n, 9))
     eav = np.zeros(n)
+    zn = np.zeros(1)
     momentum_sweep(x, v, m, rho, sig, cs, n, nl.off, nl.nbr, Domain.open().length, k.kid, dim, h,
-                   k.norm(dim, h) / h ** 2, alpha, beta, dvdt, L, eav, R, art_n, 0.5, np.ones(n))
+                   k.norm(dim, h) / h ** 2, alpha, beta, dvdt, L, eav, R, art_n, 0.5, np.ones(n),
+                   False, zn, zn, zn, 0.0, zn)
     return dvdt, L, eav
 
 

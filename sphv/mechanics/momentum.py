@@ -73,12 +73,14 @@ def artificial_stress_tensor(sig, rho, eps, n_real, R):
 
 @njit(parallel=True, fastmath=True, cache=True)
 def momentum_sweep(x, v, m, rho, sig, cs, n_real, off, nbr, length, kid, dim, h, s, alpha, beta,
-                   dvdt, L, de_av, R, art_n, w_dp, fav):
+                   dvdt, L, de_av, R, art_n, w_dp, fav, heat, T, kc, M, eta2c, dedt_th):
     """``R``: artificial-stress tensors (zeros to switch it off), ``art_n`` its exponent, ``w_dp``
     the kernel shape at the particle spacing; the term adds m_b (R_a + R_b) f^n . grad W to the
     acceleration (f = w(q)/w_dp) and its work to de_av, so eq. (13) still balances.  ``fav``: a
     per-particle factor on the artificial viscosity (ones; the Balsara switch), applied to a pair
-    as (fav_a + fav_b) / 2, so the pair term stays symmetric."""
+    as (fav_a + fav_b) / 2, so the pair term stays symmetric.  ``heat``: also accumulate the pairwise
+    (Cleary-Monaghan, renormalised by ``M``) conduction rate into ``dedt_th`` in the same pass over the
+    pairs (sphv.thermal.pairwise, fused: one pair loop for the whole thermo-mechanical step)."""
     ih = 1.0 / h
     eta2 = 0.01 * h * h
     use_r = art_n > 0.0
@@ -88,6 +90,7 @@ def momentum_sweep(x, v, m, rho, sig, cs, n_real, off, nbr, length, kid, dim, h,
         a2 = 0.0
         g = np.zeros(9)
         eav = 0.0
+        q = 0.0
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
             d0 = _min_image(x[i, 0] - x[j, 0], length[0])
@@ -121,6 +124,11 @@ def momentum_sweep(x, v, m, rho, sig, cs, n_real, off, nbr, length, kid, dim, h,
             g[6] += vj * u2 * w0
             g[7] += vj * u2 * w1
             g[8] += vj * u2 * w2
+            if heat:
+                kk = kc[i] * kc[j]
+                den = (kc[i] + kc[j]) * (M[i] + M[j]) * (r2 + eta2c) * rho[j]
+                if den > 0.0:
+                    q += 8.0 * m[j] * kk * (T[i] - T[j]) * f * r2 / den
             if use_r:
                 fn = (kernel_w(kid, dim, np.sqrt(r2) * ih) / w_dp) ** art_n * m[j]
                 rxx = (R[i, 0] + R[j, 0]) * fn
@@ -152,6 +160,8 @@ def momentum_sweep(x, v, m, rho, sig, cs, n_real, off, nbr, length, kid, dim, h,
         for k in range(9):
             L[i, k] = g[k]
         de_av[i] = eav
+        if heat:
+            dedt_th[i] = q / rho[i]
 
 
 @njit(parallel=True, cache=True)

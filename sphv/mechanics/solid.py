@@ -123,6 +123,8 @@ def plastic_return(S, mat, phase, G, Y, n, has_phase, eps_p):
           "0 switches it off (it then no longer conserves energy exactly)"),
     Param("balsara", False, "1", "Balsara switch on the artificial viscosity (off in shear and rotation, on in "
           "compression): keeps the shock capturing without the viscosity it adds to a spreading melt"),
+    Param("fuse_conduction", True, "1", "with the pairwise conduction scheme (same kernel and h), accumulate its rate in "
+          "the momentum sweep: one pair loop a thermo-mechanical evaluation instead of two (same result)"),
     Param("accel_factor", 0.25, "1", "acceleration limit of the time step: dt <= accel_factor sqrt(h / max|a|)"),
 ])
 class Mechanics:
@@ -133,8 +135,11 @@ class Mechanics:
 
     def __init__(self, kernel, h, dim, domain, materials, eos="linear", strength=True, alpha=1.0, beta=2.0,
                  cfl=0.3, artificial_stress=0.0, artificial_stress_exponent=4.0, melt_min_pressure=None, xsph=0.0,
-                 accel_factor=0.25, balsara=False):
+                 accel_factor=0.25, balsara=False, fuse_conduction=True):
         self.balsara = bool(balsara)
+        self.fuse_conduction = bool(fuse_conduction)
+        self.conduction = None
+        self._zero = np.zeros(1)
         self.xsph = float(xsph)
         self.p_floor = -np.inf if melt_min_pressure is None else float(melt_min_pressure)
         self.accel_factor = float(accel_factor)
@@ -175,6 +180,24 @@ class Mechanics:
     def prepare(self, p, nl):
         pass
 
+    def fuse(self, modules):
+        """Take over a pairwise conduction module's pair loop (same kernel and h): its rate is then
+        accumulated in the momentum sweep and the module's own compute does nothing."""
+        from ..thermal.pairwise import Pairwise
+        if not self.fuse_conduction:
+            return
+        for mod in modules:
+            if isinstance(mod, Pairwise) and mod.kernel is self.kernel and mod.h == self.h:
+                self.conduction = mod
+                mod.fused = True
+
+    def _heat_args(self, p):
+        c = self.conduction
+        if c is None:
+            z = self._zero
+            return False, z, z, z, 0.0, z
+        return True, p.T, p.k, p["M_lap"], c.eta2, p.add("dedt")
+
     def compute(self, p, nl):
         nr = p.n_real
         has_phase = "f" in p
@@ -188,7 +211,7 @@ class Mechanics:
             balsara(p["L"], p["cs"], self.h, p.n, fav)
         momentum_sweep(p.x, p["v"], p.m, p.rho, p["sig"], p["cs"], nr, nl.off, nl.nbr, self.length,
                        self.kernel.kid, self.dim, self.h, self.s, self.alpha, self.beta, p["dvdt"], p["L"],
-                       p["de_av"], p["R_art"], self.art_n, self.w_dp, fav)
+                       p["de_av"], p["R_art"], self.art_n, self.w_dp, fav, *self._heat_args(p))
         mechanics_rates(p.rho, p["sig"], p["S"], p["L"], p.mat, p["phase"], self.G, nr, has_phase, self.strength,
                         p["drhodt"], p["dSdt"], p["dedt_mech"], p["de_av"])
         if self.xsph > 0:

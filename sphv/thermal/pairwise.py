@@ -111,9 +111,13 @@ class Pairwise(ThermalBase):
     def __init__(self, kernel, h, dim, domain, renormalize=True, eta=0.1, dt_factor=0.5):
         super().__init__(kernel, h, dim, domain, eta, dt_factor)
         self.renormalize = bool(renormalize)
+        self.fused = False          # True: a mechanics module computes dedt in its own pair loop
+        self._dt = None             # cached stable step (see stable_dt)
+        self._dt_calls = 0
 
     def prepare(self, p, nl):
         """Geometry-dependent work, after each neighbour rebuild: the second moment M."""
+        self._dt = None
         M = p.add("M_lap", fill=1.0)
         if self.renormalize:
             second_moment(p.x, p.m, p.rho, p.n_real, nl.off, nl.nbr, *self._args(), M)
@@ -124,10 +128,19 @@ class Pairwise(ThermalBase):
 
     def compute(self, p, nl):
         out = p.add("dedt")
+        if self.fused:
+            return
         pairwise_dedt(p.x, p.m, p.rho, p.T, p.k, p["M_lap"], p.n_real, nl.off, nl.nbr, *self._args(), out)
 
     def stable_dt(self, p, nl):
+        """Half the Gershgorin bound (``dt_factor``).  A moving scene asks every step; the bound
+        (a full pair loop) is then re-evaluated at each neighbour rebuild and every 10th call, which
+        its factor-2 margin covers (it changes with positions, k and c, all slow on that scale)."""
+        self._dt_calls += 1
+        if self._dt is not None and self._dt_calls % 10:
+            return self._dt
         D = np.empty(p.n_real)
         pairwise_rowsum(p.x, p.m, p.rho, p.k, p.c, p["M_lap"], p.n_real, nl.off, nl.nbr, *self._args(), D)
         dmax = D.max() if D.size else 0.0
-        return self.dt_factor / dmax if dmax > 0 else np.inf
+        self._dt = self.dt_factor / dmax if dmax > 0 else np.inf
+        return self._dt

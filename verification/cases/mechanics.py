@@ -268,8 +268,10 @@ def _cloud_balance(seed, n, dim, kernel, isotropic):
     k = KERNELS[kernel]
     nl = build(x, k.support * h)
     dvdt, L, eav = np.zeros((n, 3)), np.zeros((n, 9)), np.zeros(n)
+    zn = np.zeros(1)
     momentum_sweep(x, v, m, rho, sig, cs, n, nl.off, nl.nbr, Domain.open().length, k.kid, dim, h,
-                   k.norm(dim, h) / h ** 2, 1.0, 2.0, dvdt, L, eav, np.zeros((n, 6)), 0.0, 1.0, np.ones(n))
+                   k.norm(dim, h) / h ** 2, 1.0, 2.0, dvdt, L, eav, np.zeros((n, 6)), 0.0, 1.0, np.ones(n),
+                   False, zn, zn, zn, 0.0, zn)
     f = m[:, None] * dvdt
     lin = float(np.abs(f.sum(0)).max() / (np.abs(f).sum() + 1e-300))
     ang = float(np.abs(np.cross(x, f).sum(0)).max() / ((np.linalg.norm(x, axis=1)[:, None] * np.abs(f)).sum() + 1e-300))
