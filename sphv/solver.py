@@ -79,6 +79,10 @@ class Solver:
             if alloc is not None:
                 alloc(self.p)
         self._check()
+        if self.moves:                      # modules whose time-step bound costs a pair loop may reuse it
+            for mod in self.modules:
+                if hasattr(mod, "dt_refresh"):
+                    mod.dt_refresh = 10
         self._mech = next((m for m in self.modules if hasattr(m, "kinetic_energy")), None)
         if restart is None:
             self.rebuild()

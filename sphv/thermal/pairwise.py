@@ -114,6 +114,7 @@ class Pairwise(ThermalBase):
         self.fused = False          # True: a mechanics module computes dedt in its own pair loop
         self._dt = None             # cached stable step (see stable_dt)
         self._dt_calls = 0
+        self.dt_refresh = 1         # re-evaluate the bound every n-th call (the solver sets 10 when particles move)
 
     def prepare(self, p, nl):
         """Geometry-dependent work, after each neighbour rebuild: the second moment M."""
@@ -134,10 +135,11 @@ class Pairwise(ThermalBase):
 
     def stable_dt(self, p, nl):
         """Half the Gershgorin bound (``dt_factor``).  A moving scene asks every step; the bound
-        (a full pair loop) is then re-evaluated at each neighbour rebuild and every 10th call, which
-        its factor-2 margin covers (it changes with positions, k and c, all slow on that scale)."""
+        (a full pair loop) is then re-evaluated at each neighbour rebuild and every ``dt_refresh``-th
+        call (10), which its factor-2 margin covers (it changes with positions, k and c, all slow on
+        that scale)."""
         self._dt_calls += 1
-        if self._dt is not None and self._dt_calls % 10:
+        if self._dt is not None and self._dt_calls % self.dt_refresh:
             return self._dt
         D = np.empty(p.n_real)
         pairwise_rowsum(p.x, p.m, p.rho, p.k, p.c, p["M_lap"], p.n_real, nl.off, nl.nbr, *self._args(), D)
