@@ -69,6 +69,8 @@ def run_figures(p, sc, history, out: Path):
     ax2.plot(ta, [h["detached_fraction"] for h in history], "r:", label="detached fraction")
     ax2.set_ylim(0, 1)
     ax.set_xscale("symlog", linthresh=max(ta[-1] / 50, 1e-3) if len(ta) else 1)
+    if len(ta):
+        ax.set_xlim(0, ta.max())
     ax.set_xlabel("t (ns)")
     ax.set_ylabel("D / D0")
     ax2.set_ylabel("mass fraction of the drop")

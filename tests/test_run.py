@@ -134,3 +134,15 @@ def test_blow_up_keeps_checkpoint_and_frames(tmp_path):
     st, meta = load_checkpoint(tmp_path / "o" / "checkpoint.npz")
     assert all(np.isfinite(v).all() for v in st["fields"].values() if v.dtype.kind == "f")
     assert (tmp_path / "o" / "particles.pvd").is_file() and len(meta["frames"]) >= 1
+
+
+def test_explain_scene(tmp_path):
+    """`sphv explain SCENE.yaml` and `sphv run --explain` print the resolved scene with units and the
+    estimates, and run nothing."""
+    f = _write(tmp_path, "name: demo\ndrop:\n  velocity: 200 m/s\n  particles_per_diameter: 10\ngeometry: full\n")
+    r = _sphv("explain", f, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    assert "velocity = 200 m/s" in r.stdout and "particles" in r.stdout and "time step" in r.stdout
+    r = _sphv("run", MAT, "--velocity", "100,200", "--explain", "--out", str(tmp_path / "o"), cwd=ROOT)
+    assert r.returncode == 0 and r.stdout.count("scene drop-impact") == 2
+    assert not (tmp_path / "o").exists()
