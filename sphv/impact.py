@@ -107,6 +107,15 @@ class ImpactRun:
         solver._check_finite()                  # never overwrite the last good checkpoint with a bad state
         return save_checkpoint(self.out / "checkpoint.npz", solver.state(), self._meta(writer))
 
+    def _maybe_checkpoint(self, sv, writer, interrupted, bar, stage, wall):
+        """Every ``checkpoint_every`` steps, and on Ctrl-C (then stop with :class:`Interrupted`)."""
+        if sv.stats.steps % self.sc.output.checkpoint_every == 0 or interrupted:
+            self.wall[stage] = wall
+            ck = self._checkpoint(sv, writer)
+            if interrupted:
+                bar.close()
+                raise Interrupted(ck)
+
     def run(self, restart=None) -> dict:
         sc = self.sc
         p, modules, kw, mats = build(sc)
@@ -195,12 +204,7 @@ class ImpactRun:
                         writer.write(sv.p, st.t, att)
                         while self.next_frame <= st.t:
                             self.next_frame += sc.output.frame_every
-                if st.steps % sc.output.checkpoint_every == 0 or sig["hit"]:
-                    self.wall["impact"] = wall0 + time.perf_counter() - t_start
-                    ck = self._checkpoint(sv, writer)
-                    if sig["hit"]:
-                        bar.close()
-                        raise Interrupted(ck)
+                self._maybe_checkpoint(sv, writer, sig["hit"], bar, "impact", wall0 + time.perf_counter() - t_start)
                 return stop
             try:
                 s.run(sc.stop.max_time, callback=cb)
@@ -270,12 +274,7 @@ class ImpactRun:
                     while nxt[0] <= st.t:
                         nxt[0] += every
                     self.next_frame = t_base + nxt[0]
-                if st.steps % sc.output.checkpoint_every == 0 or sig["hit"]:
-                    self.wall["thermal"] = wall0 + time.perf_counter() - t_start
-                    ck = self._checkpoint(sv, writer)
-                    if sig["hit"]:
-                        bar.close()
-                        raise Interrupted(ck)
+                self._maybe_checkpoint(sv, writer, sig["hit"], bar, "thermal", wall0 + time.perf_counter() - t_start)
                 if stop:
                     info["stop"] = "crystallized"
                 return stop

@@ -209,3 +209,19 @@ def balsara(L, cs, h, n, out):
         c2 = L[i, 3] - L[i, 1]
         curl = np.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
         out[i] = div / (div + curl + 1e-4 * cs[i] / h)
+
+
+@njit(parallel=True, cache=True)
+def summation_density(x, m, n_real, off, nbr, length, kid, dim, h, norm, rho):
+    """rho_a = m_a W(0) + sum_b m_b W_ab (the neighbour lists exclude the particle itself)."""
+    ih = 1.0 / h
+    w0 = norm * kernel_w(kid, dim, 0.0)
+    for i in prange(n_real):
+        acc = m[i] * w0
+        for p in range(off[i], off[i + 1]):
+            j = nbr[p]
+            d0 = _min_image(x[i, 0] - x[j, 0], length[0])
+            d1 = _min_image(x[i, 1] - x[j, 1], length[1])
+            d2 = _min_image(x[i, 2] - x[j, 2], length[2])
+            acc += m[j] * norm * kernel_w(kid, dim, np.sqrt(d0 * d0 + d1 * d1 + d2 * d2) * ih)
+        rho[i] = acc

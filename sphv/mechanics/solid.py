@@ -26,7 +26,7 @@ from ..registry import REGISTRY, Param, register
 from ..eos import eos_pressure as _p
 from ..eos import eos_sound_speed as _c
 from ..kernels import kernel_w
-from .momentum import artificial_stress_tensor, balsara, momentum_sweep, xsph_velocity
+from .momentum import artificial_stress_tensor, balsara, momentum_sweep, summation_density, xsph_velocity
 
 
 @njit(parallel=True, cache=True)
@@ -121,6 +121,8 @@ def plastic_return(S, mat, phase, G, Y, n, has_phase, eps_p):
           "(negative: the tension the melt can carry); None switches it off (the seed has none)"),
     Param("xsph", 0.0, "1", "XSPH epsilon (Monaghan 1989): particles move with v + eps sum m_b/rhobar (v_b - v_a) W; "
           "0 switches it off (it then no longer conserves energy exactly)"),
+    Param("density", "continuity", "1", "continuity (drho/dt = -rho div v, the seed's) or summation (rho = sum m W, "
+          "each evaluation; deficient at free surfaces)"),
     Param("balsara", False, "1", "Balsara switch on the artificial viscosity (off in shear and rotation, on in "
           "compression): keeps the shock capturing without the viscosity it adds to a spreading melt"),
     Param("fuse_conduction", True, "1", "with the pairwise conduction scheme (same kernel and h), accumulate its rate in "
@@ -135,7 +137,11 @@ class Mechanics:
 
     def __init__(self, kernel, h, dim, domain, materials, eos="linear", strength=True, alpha=1.0, beta=2.0,
                  cfl=0.3, artificial_stress=0.0, artificial_stress_exponent=4.0, melt_min_pressure=None, xsph=0.0,
-                 accel_factor=0.25, balsara=False, fuse_conduction=True):
+                 accel_factor=0.25, balsara=False, fuse_conduction=True, density="continuity"):
+        if density not in ("continuity", "summation"):
+            from ..errors import InputError
+            raise InputError(f"unknown density method '{density}'", key="density", expected="continuity or summation")
+        self.summation = density == "summation"
         self.balsara = bool(balsara)
         self.fuse_conduction = bool(fuse_conduction)
         self.conduction = None
@@ -145,6 +151,8 @@ class Mechanics:
         self.accel_factor = float(accel_factor)
         self.evolves = (("v", "dvdt"), ("x", "xdot" if self.xsph > 0 else "v"), ("rho", "drhodt"), ("S", "dSdt"),
                         ("e", "dedt_mech"))
+        if self.summation:
+            self.evolves = tuple(e for e in self.evolves if e[0] != "rho")
         if self.xsph > 0:
             self.writes = self.writes + ("xdot",)
         self.kernel, self.h, self.dim = kernel, float(h), int(dim)
@@ -201,6 +209,11 @@ class Mechanics:
     def compute(self, p, nl):
         nr = p.n_real
         has_phase = "f" in p
+        if self.summation:
+            summation_density(p.x, p.m, nr, nl.off, nl.nbr, self.length, self.kernel.kid, self.dim, self.h,
+                              self.kernel.norm(self.dim, self.h), p.rho)
+            if p.ghosts is not None and p.ghosts.n:
+                p.rho[nr:] = p.rho[p.ghosts.src]
         # over ghosts too (mirror ghosts carry their sources' reflected state, so theirs is the reflected stress)
         assemble_stress(p.rho, p.e, p["e0"], p.mat, p["phase"], self.eosc, self.G, self.mu, p["S"], p["L"], p.n,
                         p["P"], p["cs"], p["sig"], has_phase, self.strength, self.p_floor)

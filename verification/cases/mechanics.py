@@ -31,7 +31,7 @@ def _lattice_moment(kernel):
     return float(np.sum(j * g))
 
 
-def standing_wave(kernel, N, integrator):
+def standing_wave(kernel, N, integrator, density="continuity"):
     mat, _ = seed_material()
     G = mat.shear_modulus
     K = mat.youngs_modulus * G / (3 * (3 * G - mat.youngs_modulus))
@@ -45,7 +45,8 @@ def standing_wave(kernel, N, integrator):
     kern = KERNELS[kernel]
     h = kern.h_factor * dx
     dom = Domain.box([0.0], [WAVELENGTH], [True])
-    mech = REGISTRY.get("mechanics", "seed")(kern, h, 1, dom, [mat], eos="linear", alpha=0.0, beta=0.0)
+    mech = REGISTRY.get("mechanics", "seed")(kern, h, 1, dom, [mat], eos="linear", alpha=0.0, beta=0.0,
+                                              density=density)
     amp = []
     with Timer() as tm:
         s = Solver(p, [mech], kernel=kern, h=h, domain=dom, integrator=integrator)
@@ -67,37 +68,38 @@ def standing_wave(kernel, N, integrator):
 def case_m3(quick=False):
     out = []
     kernels = ("cubic", "quintic") if quick else tuple(sorted(KERNELS))
-    for integ in ("heun", "euler"):
-        for kern in kernels:
-            r = Result("M3", f"{integ}/{kern}", "1D periodic standing longitudinal wave, 36NHTU, linear EOS",
-                       "c_L = sqrt((K + 4G/3)/rho0) = 8435 m/s (K = 466.7 GPa from the seed's E, G)")
-            for N in (16, 32, 64, 128):
-                err, drift, s, w, cL = standing_wave(kern, N, integ)
-                r.levels.append(Level(N, WAVELENGTH / N, {"L2": abs(err), "speed_err": err, "energy_drift": drift},
-                                      w, s.p.n_real, s.stats.steps))
-            r.metrics["c_L"] = cL
-            r.metrics["lattice_first_moment"] = _lattice_moment(KERNELS[kern])
-            xs = s.p.real("x")[:, 0]
-            kw = 2 * np.pi / WAVELENGTH
-            r.profile = {"x": xs, "sph": s.p.real("v")[:, 0],
-                         "ref": V0 * np.sin(kw * xs) * np.cos(cL * kw * s.stats.t),
-                         "xlabel": "x (m)", "ylabel": "v_x (m/s) at t = 0.6 T"}
-            r.checks = [
-                Check("|c/c_L - 1| (finest)", abs(r.levels[-1].errors["speed_err"]), "<=", 0.02,
-                      "issue tolerance: the wave speed within 2 %"),
-                Check("order of the speed error", r.order(), ">=", 1.5,
-                      "a consistent SPH gradient on a lattice is second order for a smooth mode"),
-            ]
-            if integ == "heun":
-                r.checks.append(Check("|energy drift| / initial kinetic energy (finest)",
-                                      abs(r.levels[-1].errors["energy_drift"]), "<=", 1e-4,
-                                      "second-order time integration at CFL 0.3: a drift of order (omega dt)^2"))
-            mom = r.metrics["lattice_first_moment"]
-            if abs(mom - 1.0) > 1e-3:
-                r.expected_failure = (f"the kernel's lattice first moment at its default h/dx is {mom:.4f}, not 1: "
-                                      f"the SPH gradient carries that bias, so c_num tends to about {mom:.3f} c_L "
-                                      "instead of converging (as in C1 for the seed scheme)")
-            out.append(r)
+    combos = [(i, k, "continuity") for i in ("heun", "euler") for k in kernels] + [("heun", "quintic", "summation")]
+    for integ, kern, dens in combos:
+        label = f"{integ}/{kern}" + ("/summation-density" if dens == "summation" else "")
+        r = Result("M3", label, "1D periodic standing longitudinal wave, 36NHTU, linear EOS",
+                   "c_L = sqrt((K + 4G/3)/rho0) = 8435 m/s (K = 466.7 GPa from the seed's E, G)")
+        for N in (16, 32, 64, 128):
+            err, drift, s, w, cL = standing_wave(kern, N, integ, dens)
+            r.levels.append(Level(N, WAVELENGTH / N, {"L2": abs(err), "speed_err": err, "energy_drift": drift},
+                                  w, s.p.n_real, s.stats.steps))
+        r.metrics["c_L"] = cL
+        r.metrics["lattice_first_moment"] = _lattice_moment(KERNELS[kern])
+        xs = s.p.real("x")[:, 0]
+        kw = 2 * np.pi / WAVELENGTH
+        r.profile = {"x": xs, "sph": s.p.real("v")[:, 0],
+                     "ref": V0 * np.sin(kw * xs) * np.cos(cL * kw * s.stats.t),
+                     "xlabel": "x (m)", "ylabel": "v_x (m/s) at t = 0.6 T"}
+        r.checks = [
+            Check("|c/c_L - 1| (finest)", abs(r.levels[-1].errors["speed_err"]), "<=", 0.02,
+                  "issue tolerance: the wave speed within 2 %"),
+            Check("order of the speed error", r.order(), ">=", 1.5,
+                  "a consistent SPH gradient on a lattice is second order for a smooth mode"),
+        ]
+        if integ == "heun":
+            r.checks.append(Check("|energy drift| / initial kinetic energy (finest)",
+                                  abs(r.levels[-1].errors["energy_drift"]), "<=", 1e-4,
+                                  "second-order time integration at CFL 0.3: a drift of order (omega dt)^2"))
+        mom = r.metrics["lattice_first_moment"]
+        if abs(mom - 1.0) > 1e-3:
+            r.expected_failure = (f"the kernel's lattice first moment at its default h/dx is {mom:.4f}, not 1: "
+                                  f"the SPH gradient carries that bias, so c_num tends to about {mom:.3f} c_L "
+                                  "instead of converging (as in C1 for the seed scheme)")
+        out.append(r)
     return out
 
 
