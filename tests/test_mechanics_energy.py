@@ -70,3 +70,19 @@ def test_fixed_particles_stay_put():
     assert np.all(s.p.real("v")[fx] == 0.0)
     assert np.array_equal(s.p.real("x")[fx], np.c_[x, np.zeros(len(x))][fx])
     assert np.abs(s.p.real("x")[~fx] - np.c_[x, np.zeros(len(x))][~fx]).max() > 0
+
+
+def test_budget_splits_latent_heat():
+    """A melt at 1380 K holds its full latent heat: latent_J = sum m L; the parts add up."""
+    mat = load_material(ROOT / "materials" / "36NHTU.yaml")
+    dx = 1e-6
+    x = lattice([0.0, 0.0], [6e-6, 6e-6], dx)
+    p = make_particles(x, dx * dx, [mat], 0, 1380.0, 2)
+    p["v"] = np.zeros((p.n, 3))
+    kern = KERNELS["quintic"]
+    mech = REGISTRY.get("mechanics", "seed")(kern, dx, 2, Domain.open(), [mat], eos="mie-gruneisen")
+    s = Solver(p, [mech], kernel=kern, h=dx, phase="enthalpy")
+    b = mech.energy_budget(s.p)
+    assert abs(b["latent_J"] - np.sum(s.p.m) * mat.latent_heat) <= 1e-14 * b["latent_J"]
+    assert abs(b["thermal_J"] + b["latent_J"] + b["elastic_deviatoric_J"] - b["internal_J"]) <= 1e-14 * b["internal_J"]
+    assert b["fixed_boundary_work_J"] == 0.0

@@ -164,6 +164,7 @@ class Mechanics:
         self.G = np.array([m.shear_modulus or 0.0 for m in materials])
         self.Y = np.array([m.yield_stress if m.yield_stress is not None else np.inf for m in materials])
         self.mu = np.array([m.viscosity or 0.0 for m in materials])
+        self.L = np.array([m.latent_heat or 0.0 for m in materials])
         self.strength, self.alpha, self.beta, self.cfl = bool(strength), float(alpha), float(beta), float(cfl)
         self.budget = {"plastic_J": 0.0, "viscous_J": 0.0, "artificial_viscosity_J": 0.0}
         self.art_eps = float(artificial_stress)
@@ -263,15 +264,22 @@ class Mechanics:
 
     def energy_budget(self, p) -> dict:
         """Energies now (J, per unit length in 2D, per unit area in 1D) and the work dissipated so far:
-        kinetic, internal (thermal + latent + stored), the elastic (deviatoric) part of the stored
-        energy, and the running plastic, viscous and artificial-viscosity dissipation."""
+        kinetic; internal (sum m e: thermal + latent + stored), split into its latent part (sum m f L,
+        with the liquid fraction f) and the elastic (deviatoric) strain energy; the running plastic,
+        viscous and artificial-viscosity dissipation.  Fixed (clamped) particles have v = 0, so the
+        boundary does no work (``fixed_boundary_work_J`` is 0 by construction) and kinetic + internal
+        is the invariant."""
         nr = p.n_real
         V = p.m[:nr] / p.rho[:nr]
         S = p["S"][:nr]
         G = np.where(self.G[p.mat[:nr]] > 0, self.G[p.mat[:nr]], np.inf)
         s2 = np.sum(S[:, :3] ** 2, axis=1) + 2 * np.sum(S[:, 3:] ** 2, axis=1)
-        return {"kinetic_J": self.kinetic_energy(p), "internal_J": float(np.sum(p.m[:nr] * p.e[:nr])),
-                "elastic_deviatoric_J": float(np.sum(V * s2 / (4 * G))), **self.budget}
+        internal = float(np.sum(p.m[:nr] * p.e[:nr]))
+        latent = float(np.sum(p.m[:nr] * p["f"][:nr] * self.L[p.mat[:nr]])) if "f" in p else 0.0
+        elastic = float(np.sum(V * s2 / (4 * G)))
+        return {"kinetic_J": self.kinetic_energy(p), "internal_J": internal, "latent_J": latent,
+                "elastic_deviatoric_J": elastic, "thermal_J": internal - latent - elastic,
+                "fixed_boundary_work_J": 0.0, **self.budget}
 
     def stable_dt(self, p, nl):
         nr = p.n_real
