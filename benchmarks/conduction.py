@@ -34,6 +34,7 @@ def _ceiling():
         if c and Path(c).is_file():
             spec = importlib.util.spec_from_file_location("pairloop_ceiling", c)
             mod = importlib.util.module_from_spec(spec)
+            sys.modules["pairloop_ceiling"] = mod       # numba's cache must find the module again by name
             spec.loader.exec_module(mod)
             return mod, str(c)
     return None, None

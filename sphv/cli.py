@@ -198,10 +198,7 @@ def cmd_run(args) -> int:
         summ["reynolds_per_velocity"] = ex["reynolds"] / sc.drop.velocity
         summ["folder"] = str(folder)
         rows.append(summ)
-        from .output import load_checkpoint
-        from .particles import Particles
-        st, _ = load_checkpoint(folder / "checkpoint.npz")
-        finals.append((Particles(sc.dim, st["fields"], len(st["fields"]["x"]), None, []), sc))
+        finals.append((folder, sc))
     if len(scenes) > 1:
         from .plots import study_figure
         (out / "study.json").write_text(json.dumps(rows, indent=1, default=float))

@@ -60,7 +60,10 @@ class Solver:
             raise InputError("a scene has either mirror-ghost walls (fixed particles) or symmetry planes, not both")
         self.p = add_ghosts(particles, self.walls, self.radius) if self.walls else particles.copy()
         self.modules = list(modules)
-        for mod in self.modules:           # a module may take over another's pair loop (fused sweeps)
+        for mod in self.modules:           # a module may take over another's pair loop (fused sweeps),
+            if hasattr(mod, "fused"):      # within this solver only (a module object may be reused)
+                mod.fused = False
+        for mod in self.modules:
             if hasattr(mod, "fuse"):
                 mod.fuse(self.modules)
         self.integrator = REGISTRY.get("integrator", integrator)() if isinstance(integrator, str) else integrator

@@ -44,7 +44,9 @@ def test_smoke_outputs(smoke):
     for f in ("particles.pvd", "checkpoint.npz", "cross_section.png", "energy.png", "spread.png", "history.json",
               "scene.json"):
         assert (out / f).is_file(), f
-    assert s["impact_stop"] in ("max_speed", "max_time") and s["thermal_stop"] in ("crystallized", "max_time")
+    assert s["impact_stop"] in ("max_speed", "max_time")
+    # the thermal stage conducts: the splat (3 um thick on 300 K iron) freezes well within its 3 us
+    assert s["thermal_stop"] == "crystallized" and s["crystallized_fraction"] > s["crystallized_fraction_end_of_impact"]
     assert 0 <= s["crystallized_fraction"] <= 1 and 0 <= s["detached_fraction"] <= 1
     assert abs(s["crystallized_fraction"] + s["melt_on_substrate_fraction"] + s["detached_fraction"] - 1) < 1e-12
     assert s["spread_factor_max"] > 1.0
