@@ -341,7 +341,7 @@ def explain(sc: Scene) -> dict:
     # measured throughput of the full thermo-mechanical step on this 2-core machine (sphv bench mechanics),
     # scaled by the neighbour count of the kernel: a rough guide only
     nbr = {2: np.pi, 3: 4.0 / 3.0 * np.pi}[sc.dim] * (kern.support * kern.h_factor * 1.2) ** sc.dim
-    rate = 3.0e5 * 113.0 / nbr if sc.dim == 3 else 3.0e5 * 113.0 / nbr / 2
+    rate = 6.0e5 * 113.0 / nbr if sc.dim == 3 else 6.0e5 * 113.0 / nbr / 2
     return {"scene": sc.model_dump(exclude={"base_dir"}), "dx_m": sc.dx, "h_m": h, "particles": n,
             "drop_particles": int(is_drop.sum()), "substrate_particles": int((~is_drop).sum()),
             "time_step_s": dt, "impact_time_estimate_s": t_imp, "steps_estimate": int(t_imp / dt),
