@@ -141,8 +141,8 @@ class Solver:
             if r not in writer and r not in have:
                 raise InputError(f"the integrator needs the rate '{r}', which no module writes")
         if self.walls and self.moves:
-            raise InputError("mirror-ghost walls are built for fixed particles; moving particles with walls "
-                             "are not supported yet")
+            raise InputError("mirror-ghost walls (a temperature boundary) are built for fixed particles; for moving "
+                             "particles use symmetry planes (sphv.boundaries.Symmetry) or clamped particles")
 
     @property
     def moves(self) -> bool:

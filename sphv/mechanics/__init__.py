@@ -1,2 +1,2 @@
-"""Thermo-mechanics (in progress): the seed's symmetrised momentum equation (eq. 11) with Monaghan
+"""Thermo-mechanics: the seed's symmetrised momentum equation (eq. 11) with Monaghan
 artificial viscosity, and the velocity gradient that makes its energy equation (eq. 8) exact."""

@@ -1,4 +1,4 @@
-"""Constitutive updates as pure numba functions of one material point (in progress).
+"""Constitutive updates as pure numba functions of one material point.
 
 ``elastic_plastic_update``: hypoelastic deviatoric stress with the Jaumann rate and von Mises yield
 by radial return (Wilkins 1964; REFERENCES.md 5e), perfectly plastic at Y:

@@ -1,4 +1,4 @@
-"""The seed's thermo-mechanics as one solver module (registry kind ``mechanics``), in progress.
+"""The seed's thermo-mechanics as one solver module (registry kind ``mechanics``).
 
 Each evaluation, over the real particles:
   1. pressure and sound speed from the EOS of each particle's material (energy above its initial

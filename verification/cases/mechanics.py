@@ -1,5 +1,5 @@
-"""Mechanics cases (in progress: M3 here; M1/M2 are property tests in tests/test_momentum.py and M6's
-material-point core in tests/test_constitutive.py).
+"""Mechanics cases M1-M3 and M5-M8 (M4, the plate, is in plate.py); M1/M2 also run as property
+tests in tests/test_momentum.py and M6's material-point core in tests/test_constitutive.py.
 
 M3: a standing longitudinal elastic wave in a periodic 1D bar of the seed's 36NHTU (linear EOS,
 K = 466.7 GPa from E and G, elastic deviatoric stress): v = V0 sin(kx) cos(omega t) with
