@@ -148,3 +148,29 @@ def test_explain_scene(tmp_path):
     r = _sphv("run", MAT, "--velocity", "100,200", "--explain", "--out", str(tmp_path / "o"), cwd=ROOT)
     assert r.returncode == 0 and r.stdout.count("scene drop-impact") == 2
     assert not (tmp_path / "o").exists()
+
+
+def test_restart_between_stages(tmp_path, monkeypatch):
+    """A run that dies right after the impact stage resumes from the stage-switch checkpoint with a
+    fresh thermal stage and ends as the uninterrupted run does."""
+    from sphv.impact import ImpactRun
+    sc = _tiny()
+    full = run_scene(sc, tmp_path / "full", quiet=True)
+
+    class Died(Exception):
+        pass
+
+    def die(self, *a, **k):
+        raise Died()
+    with monkeypatch.context() as mp:
+        mp.setattr(ImpactRun, "_thermal", die)
+        with pytest.raises(Died):
+            run_scene(sc, tmp_path / "cut", quiet=True)
+    _, meta = load_checkpoint(tmp_path / "cut" / "checkpoint.npz")
+    assert meta["stage"] == "thermal-start"
+    resumed = resume(tmp_path / "cut" / "checkpoint.npz", quiet=True)
+    a, _ = load_checkpoint(tmp_path / "full" / "checkpoint.npz")
+    b, _ = load_checkpoint(tmp_path / "cut" / "checkpoint.npz")
+    for k in a["fields"]:
+        assert np.array_equal(a["fields"][k], b["fields"][k]), k
+    assert full["crystallized_fraction"] == resumed["crystallized_fraction"] and full["frames"] == resumed["frames"]
