@@ -220,6 +220,7 @@ class ImpactRun:
         self.meta_extra["impact_particle_steps_per_s"] = s.p.n_real * s.stats.steps / max(self.wall["impact"], 1e-9)
         self.meta_extra["impact_energy_budget"] = s._mech.energy_budget(s.p)
         self.meta_extra["impact_time_s"] = s.stats.t
+        self.meta_extra["symmetry_reflections"] = s.stats.reflections
         self.meta_extra["impact_summary"] = self._final_measures(s)
         if not self.quiet:
             self.echo(f"impact stage: stopped by {info['stop']} at t = {s.stats.t * 1e9:.1f} ns after {s.stats.steps} "
@@ -313,6 +314,7 @@ class ImpactRun:
             + (e.get("thermal_time_s") or 0), "wall_s": dict(self.wall),
             "impact_particle_steps_per_s": e.get("impact_particle_steps_per_s"),
             "energy_budget_J": e.get("impact_energy_budget"), "frames": len(writer.frames),
+            "symmetry_reflections": e.get("symmetry_reflections", 0),
         }
         (self.out / "summary.json").write_text(json.dumps(summ, indent=1, default=float))
         (self.out / "history.json").write_text(json.dumps(self.history, default=float))

@@ -28,6 +28,7 @@ class RunStats:
     wall_s: float = 0.0
     neighbour_s: float = 0.0
     history: list = field(default_factory=list)
+    reflections: int = 0
 
 
 class Solver:
@@ -104,7 +105,7 @@ class Solver:
                 self.p["M_lap"][nr:] = self.p["M_lap"][self.p.ghosts.src]
             st = restart["stats"]
             self.stats = RunStats(st["steps"], st["evaluations"], st["t"], st["dt"], st["wall_s"], st["neighbour_s"],
-                                  list(st["history"]))
+                                  list(st["history"]), st.get("reflections", 0))
             self.E0, self.KE0 = restart["E0"], restart["KE0"]
             for mod, ms in zip(self.modules, restart["modules"]):
                 if hasattr(mod, "set_state"):
@@ -118,7 +119,8 @@ class Solver:
         return {"fields": {k: v[:nr].copy() for k, v in self.p.fields.items()},
                 "x_built": None if self._x_built is None else self._x_built.copy(),
                 "stats": {"steps": st.steps, "evaluations": st.evaluations, "t": st.t, "dt": st.dt,
-                          "wall_s": st.wall_s, "neighbour_s": st.neighbour_s, "history": list(st.history)},
+                          "wall_s": st.wall_s, "neighbour_s": st.neighbour_s, "history": list(st.history),
+                          "reflections": st.reflections},
                 "E0": self.E0, "KE0": self.KE0,
                 "modules": [mod.state() if hasattr(mod, "state") else {} for mod in self.modules]}
 
@@ -236,11 +238,29 @@ class Solver:
             post = getattr(mod, "post_step", None)
             if post is not None:
                 post(self.p, dt)
+        if self.symmetry and self.moves:
+            self._reflect()
         if self._x_built is not None:
             moved = np.max(np.abs(self.p.real("x") - self._x_built)) if self.p.n_real else 0.0
             if moved > 0.5 * self.skin * self.radius / np.sqrt(3.0):
                 self.rebuild()
         self.evaluate(self.p)
+
+    def _reflect(self):
+        """A mirror plane repels only as much as the stress does: a melt in tension is pulled towards
+        its image and can cross.  A real particle found behind a plane is reflected back (position
+        and normal velocity, specularly: its kinetic energy is kept), so the symmetric system stays
+        symmetric.  The count is kept in ``stats.reflections``."""
+        x = self.p.real("x")
+        v = self.p.real("v") if "v" in self.p else None
+        for pl in self.symmetry:
+            d = x[:, pl.axis] - pl.position
+            wrong = d < 0 if pl.side == "lo" else d > 0
+            if wrong.any():
+                x[wrong, pl.axis] = 2.0 * pl.position - x[wrong, pl.axis]
+                if v is not None:
+                    v[wrong, pl.axis] *= -1.0
+                self.stats.reflections += int(wrong.sum())
 
     def _guard_extent(self, reach):
         """Before a cell list is built: finite positions, and a bounding box that does not need

@@ -79,3 +79,26 @@ def test_symmetry_plane_is_impermeable():
     assert s.p.real("x")[:, 0].min() > 0
     g = s.p.ghosts
     np.testing.assert_array_equal(s.p["v"][s.p.n_real:, 0], -s.p["v"][g.src, 0])
+
+
+def test_particle_behind_a_plane_is_reflected():
+    """Particles driven across a symmetry plane within one step come back, mirrored, with their
+    normal velocity reversed and their kinetic energy kept."""
+    mat = load_material(ROOT / "materials" / "36NHTU.yaml")
+    dx = 1e-6
+    x = lattice([0.0, 0.0], [6e-6, 6e-6], dx)
+    p = make_particles(x, dx * dx, [mat], 0, 1380.0, 2)
+    p["v"] = np.zeros((p.n, 3))
+    p["v"][:, 0] = -100.0
+    kern = KERNELS["quintic"]
+    # no artificial viscosity and a stress-free start: nothing pushes back within the first step
+    mech = REGISTRY.get("mechanics", "seed")(kern, dx, 2, Domain.open(), [mat], eos="mie-gruneisen", strength=False,
+                                              alpha=0.0, beta=0.0)
+    s = Solver(p, [mech], kernel=kern, h=dx, integrator="euler", symmetry=[Symmetry(0, 0.0, "lo")])
+    ke = mech.kinetic_energy(s.p)
+    s.step(7e-9)                           # 0.7 dx: the first column (at 0.5 dx) crosses
+    assert s.stats.reflections > 0
+    assert s.p.real("x")[:, 0].min() > 0
+    back = s.p.real("v")[:, 0] > 0
+    assert back.sum() == s.stats.reflections == 6
+    assert abs(mech.kinetic_energy(s.p) - ke) <= 1e-12 * ke
