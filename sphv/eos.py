@@ -22,6 +22,18 @@ LINEAR, TAIT, MIE_GRUNEISEN = 0, 1, 2
 
 
 @njit(cache=True, inline="always")
+def _hugoniot(c, rho):
+    """Mie-Gruneisen reference curve: eta = 1 - rho0/rho, P_H(eta) and dP_H/deta."""
+    rho0, c0, s = c[1], c[2], c[3]
+    eta = 1.0 - rho0 / rho
+    k0 = rho0 * c0 * c0
+    if eta > 0.0:
+        d = 1.0 - s * eta
+        return eta, k0 * eta / (d * d), k0 * (1.0 + s * eta) / (d * d * d)
+    return eta, k0 * eta, k0
+
+
+@njit(cache=True, inline="always")
 def eos_pressure(c, rho, de):
     kind = int(c[0])
     rho0 = c[1]
@@ -30,14 +42,8 @@ def eos_pressure(c, rho, de):
     if kind == TAIT:
         c0, gam = c[2], c[3]
         return rho0 * c0 * c0 / gam * ((rho / rho0) ** gam - 1.0)
-    c0, s, g0 = c[2], c[3], c[4]
-    eta = 1.0 - rho0 / rho
-    k0 = rho0 * c0 * c0
-    if eta > 0.0:
-        d = 1.0 - s * eta
-        ph = k0 * eta / (d * d)
-    else:
-        ph = k0 * eta
+    g0 = c[4]
+    eta, ph, _ = _hugoniot(c, rho)
     return ph * (1.0 - 0.5 * g0 * eta) + g0 * rho0 * de
 
 
@@ -50,20 +56,12 @@ def eos_sound_speed(c, rho, de):
         return np.sqrt(c[2] / rho0)
     if kind == TAIT:
         return c[2] * (rho / rho0) ** (0.5 * (c[3] - 1.0))
-    c0, s, g0 = c[2], c[3], c[4]
-    eta = 1.0 - rho0 / rho
-    k0 = rho0 * c0 * c0
+    c0, g0 = c[2], c[4]
     # dP/drho at constant de, plus (P / rho^2) dP/de (the isentropic correction)
-    if eta > 0.0:
-        d = 1.0 - s * eta
-        ph = k0 * eta / (d * d)
-        dph = k0 * (1.0 + s * eta) / (d * d * d)
-    else:
-        ph = k0 * eta
-        dph = k0
+    eta, ph, dph = _hugoniot(c, rho)
     deta = rho0 / (rho * rho)
     dp_drho = (dph * (1.0 - 0.5 * g0 * eta) - 0.5 * g0 * ph) * deta
-    p = ph * (1.0 - 0.5 * g0 * eta) + g0 * rho0 * de
+    p = eos_pressure(c, rho, de)
     c2 = dp_drho + p / (rho * rho) * g0 * rho0
     return np.sqrt(max(c2, 0.01 * c0 * c0))
 

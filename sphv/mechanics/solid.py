@@ -282,26 +282,21 @@ class Mechanics:
                 "fixed_boundary_work_J": 0.0, **self.budget}
 
     def stable_dt(self, p, nl):
-        nr = p.n_real
-        speed = p["cs"][:nr] + np.linalg.norm(p["v"][:nr], axis=1)
-        dt = self.cfl * self.h / speed.max() if nr else np.inf
-        mu = self.mu[p.mat[:nr]]
-        if np.any(mu > 0):
-            dt = min(dt, 0.125 * np.min(p.rho[:nr][mu > 0] / mu[mu > 0]) * self.h ** 2)
-        amax = float(np.sqrt(np.max(np.sum(p["dvdt"][:nr] ** 2, axis=1)))) if nr else 0.0
-        if amax > 0 and self.accel_factor > 0:
-            dt = min(dt, self.accel_factor * np.sqrt(self.h / amax))
-        return dt
+        return min(self.stable_dt_parts(p).values())
 
     def stable_dt_parts(self, p) -> dict:
-        """Each limit of the time step separately (s): acoustic CFL, viscous, acceleration."""
+        """Each limit of the time step separately (s): acoustic CFL, viscous, acceleration (inf
+        where it does not apply)."""
         nr = p.n_real
+        if nr == 0:
+            return {"acoustic": np.inf}
         speed = p["cs"][:nr] + np.linalg.norm(p["v"][:nr], axis=1)
         mu = self.mu[p.mat[:nr]]
         amax = float(np.sqrt(np.max(np.sum(p["dvdt"][:nr] ** 2, axis=1))))
         return {"acoustic": self.cfl * self.h / speed.max(),
                 "viscous": 0.125 * np.min(p.rho[:nr][mu > 0] / mu[mu > 0]) * self.h ** 2 if np.any(mu > 0) else np.inf,
-                "acceleration": self.accel_factor * np.sqrt(self.h / amax) if amax > 0 else np.inf}
+                "acceleration": self.accel_factor * np.sqrt(self.h / amax) if amax > 0 and self.accel_factor > 0
+                else np.inf}
 
     def kinetic_energy(self, p):
         nr = p.n_real
