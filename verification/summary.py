@@ -1,5 +1,6 @@
 """Markdown summary of a verification report: ``python -m verification.summary REPORT.json``;
-``--expected``: every declared expected failure (XFAIL/XPASS) with its one check, value and mechanism."""
+``--expected``: every declared expected failure (XFAIL/XPASS) with its one check, value and mechanism;
+``--failed``: every failing check."""
 from __future__ import annotations
 
 import json
@@ -52,8 +53,21 @@ def expected(path):
                       f"{c['op']} {c['tol']:g} | {c['expected_to_fail']} |")
 
 
+def failed(path):
+    """Every failing (FAIL) check of a report, one line each: what to look at first after a red run."""
+    rec = json.load(open(path))
+    print("| case | variant | failing check | value | tolerance |")
+    print("|---|---|---|---|---|")
+    for r in rec["results"]:
+        for c in r["checks"]:
+            if not c["passed"] and not c.get("expected_to_fail"):
+                print(f"| {r['case']} | {r['variant']} | {c['name']} | {c['value']:.3g} | {c['op']} {c['tol']:g} |")
+
+
 if __name__ == "__main__":
     if "--expected" in sys.argv:
         expected(sys.argv[-1])
+    elif "--failed" in sys.argv:
+        failed(sys.argv[-1])
     else:
         main(sys.argv[1])

@@ -125,7 +125,9 @@ def case_c5(quick=False):
                   "insulated body, pairwise exchange (mirror walls included): round-off only"),
         ]
         if label.startswith("seed"):
-            r.expect_fail("order L2", "seed scheme: gradient-moment bias and the particle's own k at the interface")
+            r.expect_fail("L2 finest", "seed scheme: its flux uses the particle's own k at the steel/iron interface "
+                          "(C2's contact-temperature mechanism), a first-order interface error with 3-5x the pairwise "
+                          "scheme's constant (0.7-1.1 % at 40 per radius; its order is still enforced)")
         elif label.startswith("pairwise-plain"):
             r.expect_fail("order L2", "plain Brookshaw operator: lattice second-moment bias (see C1)")
         out.append(r)

@@ -90,20 +90,22 @@ def case_m3(quick=False):
         mom = r.metrics["lattice_first_moment"]
         floor = abs(mom - 1.0) > 1e-3 and grad == "standard"      # the corrected gradient divides the moment out
         speed = abs(r.levels[-1].errors["speed_err"])
-        r.checks = [
-            Check("|c/c_L - 1| (finest)", speed, "<=", 0.02, "issue tolerance: the wave speed within 2 %"),
-            Check("|speed error / (m1 - 1) - 1| (finest)", abs(r.levels[-1].errors["speed_err"] / (mom - 1.0) - 1.0),
-                  "<=", 0.1, "the mechanism's prediction: the gradient scaled by the lattice first moment m1 makes "
-                  "c_num = m1 c_L; 10 % for the O((kh)^2) dispersion left at 128 per wavelength")
-            if floor else
-            Check("order of the speed error", r.order(), ">=", 1.5,
-                  "a consistent SPH gradient on a lattice is second order for a smooth mode"),
-        ]
+        r.checks = [Check("|c/c_L - 1| (finest)", speed, "<=", 0.02, "issue tolerance: the wave speed within 2 %")]
+        if floor:
+            # the operator's limit: the gradient scaled by the lattice first moment m1 makes c_num -> m1 c_L
+            for lv in r.levels:
+                lv.errors["speed_err_op"] = abs((1.0 + lv.errors["speed_err"]) / mom - 1.0)
+            r.checks.append(Check("order of the speed error vs m1 c_L", r.order("speed_err_op"), ">=", 1.5,
+                                  f"the mechanism's limit c_num = m1 c_L (m1 = {mom:.4f}, the lattice first moment): "
+                                  "with that bias removed the rest is the O((kh)^2) dispersion of a smooth mode"))
+        else:
+            r.checks.append(Check("order of the speed error", r.order(), ">=", 1.5,
+                                  "a consistent SPH gradient on a lattice is second order for a smooth mode"))
         if integ == "heun":
             r.checks.append(Check("|energy drift| / initial kinetic energy (finest)",
                                   abs(r.levels[-1].errors["energy_drift"]), "<=", 1e-4,
                                   "second-order time integration at CFL 0.3: a drift of order (omega dt)^2"))
-        if floor:
+        if floor and abs(mom - 1.0) >= 0.5 * 0.02:       # declared where the predicted floor takes half the tolerance
             r.expect_fail("|c/c_L - 1| (finest)", f"the kernel's lattice first moment at its default h/dx is {mom:.4f}, not 1: "
                                   f"the SPH gradient carries that bias, so c_num tends to about {mom:.3f} c_L "
                                   "instead of converging (as in C1 for the seed scheme)")
@@ -160,16 +162,18 @@ def case_m5(quick=False):
                      "ref": V0 * np.sin(2 * np.pi / WAVELENGTH * xs) * np.exp(-1.0),
                      "xlabel": "x (m)", "ylabel": "v_y (m/s) after one decay time"}
         floor = abs(mom - 1.0) > 1e-3
-        r.checks = [
-            Check("|decay rate / nu k^2 - 1| (finest)", abs(r.levels[-1].errors["rate_err"]), "<=", 0.01,
-                  "a second-order operator resolves a 128-particle wave's decay to well under 1 %"),
-            Check("|rate error / (m1^2 - 1) - 1| (finest)", abs(r.levels[-1].errors["rate_err"] / (mom * mom - 1.0)
-                                                                 - 1.0), "<=", 0.1,
-                  "the mechanism's prediction: two gradient passes scale the viscous term by m1^2; 10 % for the "
-                  "O((kh)^2) dispersion at 128 per wavelength") if floor else
-            Check("order L2(v_y)", r.order(), ">=", 1.5, "smooth mode on a lattice: second order expected"),
-        ]
-        if abs(mom - 1.0) > 1e-3:
+        r.checks = [Check("|decay rate / nu k^2 - 1| (finest)", abs(r.levels[-1].errors["rate_err"]), "<=", 0.01,
+                          "a second-order operator resolves a 128-particle wave's decay to well under 1 %")]
+        if floor:
+            # the operator's limit: two gradient passes scale the viscous term by m1^2
+            for lv in r.levels:
+                lv.errors["rate_err_op"] = abs((1.0 + lv.errors["rate_err"]) / (mom * mom) - 1.0)
+            r.checks.append(Check("order of the decay-rate error vs m1^2 nu k^2", r.order("rate_err_op"), ">=", 1.5,
+                                  f"the mechanism's limit: two gradient passes scale the rate by m1^2 (m1 = {mom:.4f}); "
+                                  "with that bias removed the rest is the O((kh)^2) dispersion of a smooth mode"))
+        else:
+            r.checks.append(Check("order L2(v_y)", r.order(), ">=", 1.5, "smooth mode on a lattice: second order expected"))
+        if floor and abs(mom * mom - 1.0) >= 0.5 * 0.01:   # declared where the predicted floor takes half the tolerance
             r.expect_fail("|decay rate / nu k^2 - 1| (finest)", f"lattice first moment {mom:.4f}: the viscous term's two gradient passes carry "
                                   f"its square, a {abs(mom * mom - 1) * 100:.1f} % decay-rate bias")
         out.append(r)
