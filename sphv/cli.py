@@ -27,7 +27,10 @@ def _console(width=120):
 def cmd_list(args) -> int:
     from rich.markup import escape
 
+    from verification.harness import load_cases
+
     from .registry import REGISTRY
+    load_cases()              # the CLI, not the core, brings in the verification cases
     con = _console()
     kinds = [args.kind] if args.kind else REGISTRY.kinds()
     for kind in kinds:
@@ -104,8 +107,9 @@ def cmd_verify(args) -> int:
     from rich.markup import escape
     from rich.table import Table
 
-    from verification.harness import QUICK_CASES, run_cases, summary_rows
+    from verification.harness import QUICK_CASES, load_cases, run_cases, summary_rows
     from .registry import REGISTRY
+    load_cases()
     con = _console()
     cases = args.case or (list(QUICK_CASES) if args.quick else REGISTRY.names("case"))
     for c in cases:

@@ -6,8 +6,9 @@ by name from YAML.
     @register("thermal", "pairwise", params=[Param("eta", 0.1, "h", "regularisation of 1/r^2")])
     class Pairwise: ...
 
-Kinds used by sphv: ``kernel``, ``eos``, ``constitutive``, ``thermal``, ``phase``, ``integrator``
-and ``case`` (verification cases).  A third-party package adds plug-ins by naming a module in the
+Kinds used by sphv: ``kernel``, ``eos``, ``constitutive``, ``thermal``, ``phase``, ``integrator``,
+and ``case``: the verification cases, which register from the ``verification`` package when the
+harness loads them (``verification.harness.load_cases``); the core never imports the harness.  A third-party package adds plug-ins by naming a module in the
 entry-point group ``sphv.plugins`` of its own ``pyproject.toml``::
 
     [project.entry-points."sphv.plugins"]
@@ -33,7 +34,6 @@ BUILTIN_MODULES = (
     "sphv.mechanics.solid",
     "sphv.thermal.pairwise",
     "sphv.thermal.seed",
-    "verification.cases",
 )
 ENTRY_POINT_GROUP = "sphv.plugins"
 

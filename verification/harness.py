@@ -149,8 +149,14 @@ class Timer:
         self.s = time.perf_counter() - self.t0
 
 
+def load_cases():
+    """Register the verification cases (kind ``case``): the harness loads them, the core does not."""
+    from . import cases  # noqa: F401  (importing runs their @register decorators)
+
+
 def run_cases(names, quick: bool, out: Path | None, echo=print) -> list[Result]:
     from sphv.registry import REGISTRY
+    load_cases()
 
     from .cases.common import warm_up
     t0 = time.perf_counter()
