@@ -171,8 +171,8 @@ def run_cases(names, quick: bool, out: Path | None, echo=print) -> list[Result]:
         nfail = sum(r.status == "FAIL" for r in rs)
         echo(f"        {len(rs)} variants in {time.perf_counter() - t0:.1f} s" + (f", {nfail} FAIL" if nfail else ""))
         results.extend(rs)
-    if out is not None:
-        write_report(results, out, quick)
+        if out is not None:
+            write_report(results, out, quick, plot=rs)   # after every case: a later crash loses no finished case
     return results
 
 
@@ -193,7 +193,8 @@ def summary_rows(results):
     return rows
 
 
-def write_report(results, out: Path, quick: bool) -> None:
+def write_report(results, out: Path, quick: bool, plot=None) -> None:
+    """The JSON report of ``results`` and the figures of ``plot`` (default: all of them)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     import numba
@@ -202,4 +203,4 @@ def write_report(results, out: Path, quick: bool) -> None:
               "results": [r.to_json() for r in results]}
     (out / "verification.json").write_text(json.dumps(record, indent=1, default=float))
     from .figures import plot_results
-    plot_results(results, out)
+    plot_results(results if plot is None else plot, out)

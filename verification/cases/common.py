@@ -116,3 +116,13 @@ def lattice_moments(kernel, dim, hfac=None, eta=0.1):
     F = np.sum(-grid * g, axis=1) / (r2 + (eta * h) ** 2)
     m2 = float(-np.sum(r2 * F) / dim)
     return m1, m2
+
+
+def operator_factor(label, kern, dim):
+    """The factor by which a variant's operator scales a smooth mode's decay rate on a lattice: m1^2 for
+    the seed's two gradient passes, m2 for the plain Brookshaw operator (lattice_moments), exactly 1 for
+    the renormalised pairwise operator.  The reference with alpha scaled by it is the operator's limit."""
+    if not (label.startswith("seed") or label.startswith("pairwise-plain")):
+        return 1.0
+    m1, m2 = lattice_moments(KERNELS[kern], dim)
+    return m1 * m1 if label.startswith("seed") else m2

@@ -11,7 +11,7 @@ from scipy.special import erf
 from sphv.registry import register
 
 from ..harness import Check, Result
-from .common import Domain, box_walls, lattice, lattice_moments, level, norms, run_level, seed_material, variants
+from .common import Domain, box_walls, lattice, level, norms, operator_factor, run_level, seed_material, variants
 
 L_SLAB = 10e-6        # m, REFERENCES.md 1c
 T_WALL = 1000.0       # K
@@ -32,17 +32,6 @@ XF_SEED_WALL_MODE = ("C3's mechanism: the seed's two-pass Laplacian does not dam
 SEED_DISCONTINUOUS_EXCLUDED = ("seed/wendland2", "seed-diff/wendland2")
 XF_PLAIN_BIAS = ("plain Brookshaw operator: its lattice second moment differs from 1 at these h/dx and the "
                  "eta^2 term biases it, so the error stops falling with refinement (an O(1) floor)")
-
-
-def operator_factor(label, kern, dim):
-    """The factor by which a variant's operator scales a smooth mode's decay rate on a lattice: m1^2 for
-    the seed's two gradient passes, m2 for the plain Brookshaw operator (lattice_moments), exactly 1 for
-    the renormalised pairwise operator.  The reference with alpha scaled by it is the operator's limit."""
-    from sphv.kernels import KERNELS
-    if not (label.startswith("seed") or label.startswith("pairwise-plain")):
-        return 1.0
-    m1, m2 = lattice_moments(KERNELS[kern], dim)
-    return m1 * m1 if label.startswith("seed") else m2
 
 
 def bias_checks(r, factor, floor, tol, accuracy_reason, min_order, order_reason, mechanism, declare=None):

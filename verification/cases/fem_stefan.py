@@ -54,10 +54,10 @@ S3_SPACING = 20e-6      # SPH levels: N particles per 20 um (dx = 20 um / N) wha
 
 
 def _run_neumann_mat(prob, mat, N, length, t_end, scheme, sopts, phase, popts, samples=4, kernel="cubic",
-                     integrator="euler"):
+                     integrator="euler", times=(), on_sample=None):
     """:func:`~verification.cases.stefan.run_neumann` for a given material and domain length: 1D,
     particles on [0, length] at dx = S3_SPACING / N, wall at x = 0 held at T_w, far wall at T_0, the melt
-    liquid (f = 1).  Returns (solver, wall_s)."""
+    liquid (f = 1).  ``on_sample(t, solver)`` is called at each of ``times``.  Returns (solver, wall_s)."""
     dx = S3_SPACING / N
     x = lattice([0.0], [length], dx)
     p = make_particles(x, dx, [mat], 0, prob.T_0, 1)
@@ -67,9 +67,19 @@ def _run_neumann_mat(prob, mat, N, length, t_end, scheme, sopts, phase, popts, s
     with Timer() as tm:
         s = thermal_solver(p, scheme=scheme, options=sopts, kernel=kern, h=kern.h_factor * dx, walls=walls,
                            phase=phase, phase_options=popts, integrator=integrator)
-        for t in np.linspace(t_end / samples, t_end, samples):
+        stops = sorted(set(np.linspace(t_end / samples, t_end, samples).tolist()) | set(map(float, times)))
+        for t in stops:
             s.run(t)
+            if on_sample is not None and any(abs(t - u) <= 1e-12 * t_end for u in times):
+                on_sample(t, s)
     return s, tm.s
+
+
+def s3_sample_times(t_end):
+    """The 11 instants over the second half of the run at which S3 compares SPH and FEM (as S2 does
+    against the analytic solution: the one-particle staircase makes a single instant's error depend on
+    where the front sits between particles)."""
+    return np.linspace(0.5 * t_end, t_end, 11)
 
 
 def s3_fem(mat, prob, length, n, t_end=1e-6):
@@ -83,17 +93,20 @@ def s3_fem(mat, prob, length, n, t_end=1e-6):
     dT = abs(prob.T_0 - prob.T_w)
     rows = []
 
+    fields = []
+
     def cb(t, T, f):
+        fields.append(np.array(T, float))
         s_ex = float(prob.front(t))
         rows.append((norms(T, prob.temperature(x, t), 1.0, dT)["L2"], abs(_fem_front(x, f[:, 0]) - s_ex) / s_ex))
     st = {}
     with Timer() as tm:
         T, f, basis, its, _ = enthalpy_fem(mesh, ElementLineP1(), np.zeros(n, int), [mat], np.full(n, prob.T_0),
                                            t_end, n // 2, dirichlet=(np.array([0, n]), np.array([prob.T_w, prob.T_0])),
-                                           samples=np.linspace(0.5 * t_end, t_end, 11), callback=cb,
+                                           samples=s3_sample_times(t_end), callback=cb,
                                            time="bdf2", grading=2.0, extrapolate=True, stats=st)
     rows = np.array(rows)
-    return {"n": n, "x": x, "T": T, "wall_s": tm.s, "newton": its, "newton_max_per_step": st["newton_max_per_step"],
+    return {"n": n, "x": x, "T": T, "T_samples": fields, "wall_s": tm.s, "newton": its, "newton_max_per_step": st["newton_max_per_step"],
             "steps": st["steps"], "front": _fem_front(x, f[:, 0]),
             "L2_exact": float(rows[-1, 0]), "L2_exact_rms": float(np.sqrt(np.mean(rows[:, 0] ** 2))),
             "L2_exact_max": float(rows[:, 0].max()), "front_rel_exact": float(rows[-1, 1]),
@@ -133,11 +146,21 @@ def case_s3(quick=False):
                 continue
             r = Result(case, label, title, f"scikit-fem P1 enthalpy-Kirchhoff (lumped energies, BDF2), "
                        f"{ref['n']} elements, {ref['steps']} steps; itself checked against the Neumann solution")
+            times = s3_sample_times(t_end)
             for N in Ns:
-                s, w = _run_neumann_mat(prob, mat, N, length, t_end, scheme, sopts, phase, popts, **numerics(label))
+                sq = []
+
+                def sample(t, sol):
+                    i = int(np.argmin(np.abs(times - t)))
+                    xq = sol.p.real("x")[:, 0]
+                    sq.append(norms(sol.p.real("T"), np.interp(xq, ref["x"], ref["T_samples"][i]), 1.0, dT)["L2"])
+                s, w = _run_neumann_mat(prob, mat, N, length, t_end, scheme, sopts, phase, popts, times=times,
+                                        on_sample=sample, **numerics(label))
                 xs = s.p.real("x")[:, 0]
                 Tf = np.interp(xs, ref["x"], ref["T"])
                 errs = norms(s.p.real("T"), Tf, 1.0, dT)
+                errs["L2_t"] = errs["L2"]                          # at t_end alone
+                errs["L2"] = float(np.sqrt(np.mean(np.square(sq))))   # RMS over the second half of the run
                 dx = S3_SPACING / N
                 fr = front_position(xs, s.p.real("f"), wall_phase_liquid=False)
                 errs["front_vs_fem_dx"] = float(abs(fr - ref["front"]) / dx)
@@ -145,7 +168,7 @@ def case_s3(quick=False):
                 errs["front_vs_exact_rel"] = float(abs(fr - prob.front(t_end)) / prob.front(t_end))
                 errs["L2_vs_exact"] = norms(s.p.real("T"), prob.temperature(xs, t_end), 1.0, dT)["L2"]
                 r.levels.append(level(N, dx, errs, s, w))
-            r.metrics["fem"] = [{k: v for k, v in f.items() if k not in ("x", "T")} for f in fem]
+            r.metrics["fem"] = [{k: v for k, v in f.items() if k not in ("x", "T", "T_samples")} for f in fem]
             r.metrics["fem_observed_order"] = fem_order
             r.metrics["lambda"] = prob.lam
             r.metrics["nu"] = nu
@@ -154,9 +177,9 @@ def case_s3(quick=False):
             fin = r.levels[-1]
             sph_err = fin.errors["L2"]
             r.checks = [
-                Check("FEM L2 error vs analytic (finest)", ref["L2_exact"], "<=", 0.1 * sph_err,
-                      "the reference must be 10x more accurate than the SPH it judges (finest SPH level), at the "
-                      "instant it judges it (t = 1 us; its error is known exactly there)"),
+                Check("FEM L2 error vs analytic (finest)", ref["L2_exact_rms"], "<=", 0.1 * sph_err,
+                      "the reference must be 10x more accurate than the SPH it judges (finest SPH level), in the "
+                      "measure it judges it by (RMS over the second half of the run; its error is known exactly)"),
                 Check("FEM front error vs analytic / tolerance", ref["front_rel_exact"] / rel_tol, "<=", 0.1,
                       f"the reference's own front error at t = 1 us must be 10x below the {100 * rel_tol:g} % the "
                       "SPH front is held to"),
@@ -164,7 +187,8 @@ def case_s3(quick=False):
                       "sharp enthalpy FEM, RMS of L2(T) over the second half of the run: first order expected (the "
                       "front crosses the nodes one by one)"),
                 Check("SPH L2 vs FEM (finest)", sph_err, "<=", 1e-2, "as S2: well under 1 % of the wall-melt span"),
-                Check("order SPH L2 vs FEM", r.order(), ">=", 1.0, "as S2: at least first order"),
+                Check("order SPH L2 vs FEM", r.order(), ">=", 1.0, "as S2 (L2 over space and the second half of "
+                      "the run): at least first order"),
                 Check("front vs FEM front (every level, in dx)", max(lv.errors["front_vs_fem_dx"] for lv in r.levels),
                       "<=", dx_tol, "the enthalpy front moves one particle at a time: within one spacing of the "
                       "converged front" if equal else "issue 9 tolerance: a correct flux keeps the front within "

@@ -41,9 +41,13 @@ def stefan_variants(quick, study=False):
          ("pairwise/apparent", "pairwise", {}, "apparent", {"dT": 4.0})]
     if study:
         v.append((STUDY_LABEL, "pairwise", {}, "enthalpy", {}))
-    if not quick:
-        v += [("seed-diff/enthalpy", "seed", {"gradient": "differenced"}, "enthalpy", {}),
-              ("seed-diff/apparent", "seed", {"gradient": "differenced"}, "apparent", {"dT": 4.0})]
+    # The seed's conduction operator is verified in C1-C5, where each of its mechanisms acts alone.  In a
+    # Stefan problem two act at once and a result declares one check: its lattice moment runs the front
+    # ahead (+2.1-2.2 % in S1/S2 solidification, sqrt(m1^2) - 1 = +2.2 % predicted) and the null 2 dx
+    # mode excited by the wall's jump (C1 step) caps the L2(T) order at 1 (0.98-1.00 measured against
+    # the operator's limit, where the pairwise scheme reaches 1.1-1.3); with the apparent model a third.
+    # So the Stefan cases run the pairwise operator only (both phase models, the seed's enthalpy one
+    # among them); the measured figures are in the README.
     return v
 
 
@@ -157,9 +161,6 @@ def neumann_result(case, label, title, prob, Ns, t_end, scheme, sopts, phase, po
         r.expect_fail("order L2(T) (space-time, second half of the run)", "apparent heat capacity smears L over "
                       "dT = 4 K: it solves a mushy-range problem whose dT -> 0 limit is the Neumann solution; its "
                       "O(dT) deviation from the sharp profile is a floor that the resolution does not reduce")
-    if label.startswith("seed"):
-        r.expect_fail("front error / s (finest)", "seed two-pass operator carries the lattice first-moment "
-                      "bias (C1): the front speed is biased by ~2 %")
     return r
 
 
@@ -262,8 +263,7 @@ def unequal_problem(props, T_w, T_0):
 
 def unequal_results(quick):
     """Two-phase Neumann problems with unequal solid and liquid properties, enthalpy model, default and
-    drop-study numerics (the apparent model and the seed operator are shown on the equal-property
-    problems above)."""
+    drop-study numerics (the apparent model is shown on the equal-property problems above)."""
     Ns = (100, 200, 400, 800)       # the 0.5 % at the finest level needs the front resolved by 100+ spacings
     out = []
     for case, title, props, T_w, T_0 in ((UNEQUAL[0], UNEQUAL[3]) if quick else UNEQUAL):
