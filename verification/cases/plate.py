@@ -226,6 +226,9 @@ def plate_result(variant: PlateVariant, quick=False) -> Result:
               "tenth of the smallest SPH error it judges"),
     ]
     r.checks = (period if variant.period else []) + [
+        Check("max |E - E0| / KE0 (every level)", max(abs(lv.errors["energy_err"]) for lv in r.levels),
+              "<=", 1e-4, "an undamped elastic plate with second-order (Heun) time integration at CFL 0.3: a drift of "
+              "order (omega dt)^2 per step, as M3's bar; a pairing instability that pumps energy would show here"),
         Check(CHECK_CLUMP, min(lv.errors["min_spacing_dx"] for lv in r.levels), ">=", 0.9,
               "no tensile-instability pairing: the continuum's largest strain at this amplitude is the root's "
               "bending strain (H/2) k^2 w_tip ~ 2 % (root_strain), so lattice neighbours stay within a few per cent "
