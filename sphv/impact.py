@@ -186,8 +186,9 @@ class ImpactRun:
                     sig["hit"] = True
                 if st.dt < 1e-3 * dt0:
                     i = int(np.argmax(np.linalg.norm(sv.p.real("dvdt"), axis=1)))
-                    raise SimulationError(f"time step collapsed to {st.dt:.3e} s (from {dt0:.3e} s)", step=st.steps,
-                                          time=st.t, particle=i)
+                    name, _ = sv.binding_limit()
+                    raise SimulationError(f"time step collapsed to {st.dt:.3e} s (from {dt0:.3e} s), bound by the "
+                                          f"{name} limit", step=st.steps, time=st.t, particle=i)
                 out = np.any((sv.p.real("x")[:, :dim] < box_lo) | (sv.p.real("x")[:, :dim] > box_hi), axis=1)
                 if out.any():
                     raise SimulationError("a particle left the domain (20 drop diameters around the substrate)",

@@ -187,8 +187,20 @@ class Solver:
             mod.compute(p, self.nl)
         self.stats.evaluations += 1
 
+    def stable_dt_parts(self) -> dict:
+        """Every time-step limit of every module, s: {"Module: limit": dt} (each module names its own,
+        ``stable_dt_parts(p, nl)``)."""
+        return {f"{type(mod).__name__}: {name}": float(dt) for mod in self.modules
+                for name, dt in mod.stable_dt_parts(self.p, self.nl).items()}
+
     def stable_dt(self) -> float:
-        return min(mod.stable_dt(self.p, self.nl) for mod in self.modules)
+        return min(self.stable_dt_parts().values())
+
+    def binding_limit(self) -> tuple[str, float]:
+        """The limit that sets the time step now, and its value (s)."""
+        parts = self.stable_dt_parts()
+        name = min(parts, key=parts.get)
+        return name, parts[name]
 
     def energy(self) -> float:
         """Internal energy of the real particles, J (sum m e)."""
@@ -213,7 +225,9 @@ class Solver:
         dt_auto = dt is None
         dt_max = self.stable_dt() if dt_auto else float(dt)
         if not np.isfinite(dt_max) or dt_max <= 0:
-            raise SimulationError(f"no usable time step ({dt_max})", step=self.stats.steps, time=self.stats.t)
+            name, _ = self.binding_limit()
+            raise SimulationError(f"no usable time step ({dt_max}, set by {name})", step=self.stats.steps,
+                                  time=self.stats.t)
         t0 = _time.perf_counter()
         st = self.stats
         while st.t < t_end * (1 - 1e-14):

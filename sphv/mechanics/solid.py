@@ -313,9 +313,9 @@ class Mechanics:
                 "fixed_boundary_work_J": 0.0, **self.budget}
 
     def stable_dt(self, p, nl):
-        return min(self.stable_dt_parts(p).values())
+        return min(self.stable_dt_parts(p, nl).values())
 
-    def stable_dt_parts(self, p) -> dict:
+    def stable_dt_parts(self, p, nl=None) -> dict:
         """Each limit of the time step separately (s): acoustic CFL, viscous, acceleration (inf
         where it does not apply)."""
         nr = p.n_real

@@ -197,17 +197,20 @@ class Pairwise(ThermalBase):
         return np.where(ch, kmax[p.mat], p.k), np.where(ch, cmin[p.mat], p.c)
 
     def stable_dt(self, p, nl):
-        """Half the Gershgorin bound (``dt_factor``) over the envelope of the particles' phase states
+        return min(self.stable_dt_parts(p, nl).values())
+
+    def stable_dt_parts(self, p, nl) -> dict:
+        """{"conduction": dt}: half the Gershgorin bound (``dt_factor``) over the envelope of the particles' phase states
         (``bound_properties``).  A moving scene asks every step; the bound (a full pair loop) is then
         re-evaluated at each neighbour rebuild and every ``dt_refresh``-th call (10), which its
         factor-2 margin covers (it changes with positions, slow on that scale)."""
         self._dt_calls += 1
         if self._dt is not None and self._dt_calls % self.dt_refresh:
-            return self._dt
+            return {"conduction": self._dt}
         D = np.empty(p.n_real)
         _, mat, kir = self.kirchhoff_args(p)
         k, c = self.bound_properties(p)
         pairwise_rowsum(p.x, p.m, p.rho, k, c, mat, kir, p["M_lap"], p.n_real, nl.off, nl.nbr, *self._args(), D)
         dmax = D.max() if D.size else 0.0
         self._dt = self.dt_factor / dmax if dmax > 0 else np.inf
-        return self._dt
+        return {"conduction": self._dt}

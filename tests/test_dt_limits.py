@@ -1,0 +1,43 @@
+"""Every module names its time-step limits; the solver says which one binds (a time-step collapse
+names it)."""
+import numpy as np
+
+from sphv.kernels import KERNELS
+from sphv.neighbours import Domain
+from sphv.particles import lattice, make_particles
+from sphv.registry import REGISTRY
+from sphv.solver import Solver, thermal_solver
+from verification.cases.common import seed_material
+
+
+def _block(n=8):
+    steel, _ = seed_material()
+    dx = 1e-6 / n
+    x = lattice([0.0, 0.0], [1e-6, 1e-6], dx)
+    return make_particles(x, dx * dx, [steel], 0, 1380.0, 2), steel, dx
+
+
+def test_conduction_names_its_limit():
+    p, steel, dx = _block()
+    kern = KERNELS["cubic"]
+    s = thermal_solver(p, scheme="pairwise", options={}, kernel=kern, h=kern.h_factor * dx, domain=Domain.open())
+    parts = s.stable_dt_parts()
+    assert list(parts) == ["Pairwise: conduction"]
+    assert s.binding_limit() == ("Pairwise: conduction", s.stable_dt())
+
+
+def test_mechanics_and_conduction_limits_are_all_named():
+    p, steel, dx = _block()
+    p["v"] = np.zeros((p.n, 3))
+    kern = KERNELS["cubic"]
+    h = kern.h_factor * dx
+    mech = REGISTRY.get("mechanics", "seed")(kern, h, 2, Domain.open(), [steel], eos="linear")
+    cond = REGISTRY.get("thermal", "pairwise")(kern, h, 2, Domain.open())
+    s = Solver(p, [mech, cond], kernel=kern, h=h, domain=Domain.open(), integrator="heun")
+    parts = s.stable_dt_parts()
+    assert set(parts) == {"Mechanics: acoustic", "Mechanics: viscous", "Mechanics: acceleration",
+                          "Pairwise: conduction"}
+    name, dt = s.binding_limit()
+    assert dt == min(parts.values()) == s.stable_dt()
+    # a 1380 K steel block at rest: the sound speed (~4-6 km/s) binds, not conduction
+    assert name.endswith("acoustic")
