@@ -239,7 +239,7 @@ class ImpactRun:
         nr = p_imp.n_real
         fields = {k: v[:nr].copy() for k, v in p_imp.fields.items()} if state is None else state["fields"]
         p = Particles(self.sc.dim, fields, nr, None, list(self.mats))
-        thermal = [m for m in modules if not hasattr(m, "kinetic_energy")]
+        thermal = [m for m in modules if not m.carries_momentum]
         kw = dict(kw)
         kw["integrator"] = "euler"          # conduction alone: forward Euler at its own stable step
         return Solver(p, thermal, restart=state, **kw)

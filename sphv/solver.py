@@ -15,6 +15,7 @@ import numpy as np
 from . import neighbours
 from .boundaries import Wall, add_ghosts, add_mirrors, sync_mirrors, update_scalar
 from .errors import InputError, SimulationError
+from .module import Module
 from .particles import Particles
 from .registry import REGISTRY
 
@@ -61,33 +62,32 @@ class Solver:
             raise InputError("a scene has either mirror-ghost walls (fixed particles) or symmetry planes, not both")
         self.p = add_ghosts(particles, self.walls, self.radius) if self.walls else particles.copy()
         self.modules = list(modules)
-        for mod in self.modules:           # a module may take over another's pair loop (fused sweeps),
-            if hasattr(mod, "fused"):      # within this solver only (a module object may be reused)
-                mod.fused = False
         for mod in self.modules:
-            if hasattr(mod, "fuse"):
-                mod.fuse(self.modules)
+            if not isinstance(mod, Module):
+                raise TypeError(f"{type(mod).__name__} is not a sphv.module.Module (the module protocol)")
+        if sum(mod.carries_momentum for mod in self.modules) > 1:
+            raise InputError("two modules carry the momentum (two mechanics modules in one scene)")
+        for mod in self.modules:           # a module may take over another's pair loop (fused sweeps),
+            mod.fused = False              # within this solver only (a module object may be reused)
+        for mod in self.modules:
+            mod.fuse(self.modules)
         self.integrator = REGISTRY.get("integrator", integrator)() if isinstance(integrator, str) else integrator
         if isinstance(phase, str):
             plug = REGISTRY.plugin("phase", phase)
             self.phase = plug.obj(particles.materials, **plug.options(phase_options))
         else:
             self.phase = phase
-        self.evolve = [pair for mod in modules for pair in getattr(mod, "evolves", (("e", "dedt"),))
-                       if pair[0] not in frozen]
+        self.evolve = [pair for mod in modules for pair in mod.evolves if pair[0] not in frozen]
         self.stats = RunStats()
         if "e" not in self.p.fields:          # a new run: energy from the initial temperature
             self.phase.energy(self.p, self.p["f"] if "f" in self.p else 1.0)
         for mod in self.modules:
-            alloc = getattr(mod, "allocate", None)
-            if alloc is not None:
-                alloc(self.p)
+            mod.allocate(self.p)
         self._check()
         if self.moves:                      # modules whose time-step bound costs a pair loop may reuse it
             for mod in self.modules:
-                if hasattr(mod, "dt_refresh"):
-                    mod.dt_refresh = 10
-        self._mech = next((m for m in self.modules if hasattr(m, "kinetic_energy")), None)
+                mod.dt_refresh = 10
+        self._mech = next((m for m in self.modules if m.carries_momentum), None)
         if restart is None:
             self.rebuild()
             self.evaluate(self.p)
@@ -108,8 +108,7 @@ class Solver:
                                   list(st["history"]), st.get("reflections", 0))
             self.E0, self.KE0 = restart["E0"], restart["KE0"]
             for mod, ms in zip(self.modules, restart["modules"]):
-                if hasattr(mod, "set_state"):
-                    mod.set_state(ms)
+                mod.set_state(ms)
 
     def state(self) -> dict:
         """Everything a restart needs besides the scene: the real particles' fields (rates included),
@@ -122,7 +121,7 @@ class Solver:
                           "wall_s": st.wall_s, "neighbour_s": st.neighbour_s, "history": list(st.history),
                           "reflections": st.reflections},
                 "E0": self.E0, "KE0": self.KE0,
-                "modules": [mod.state() if hasattr(mod, "state") else {} for mod in self.modules]}
+                "modules": [mod.state() for mod in self.modules]}
 
     def _check(self):
         """Every field a module reads exists or is written before it; no field has two writers."""
@@ -209,7 +208,7 @@ class Solver:
     def total_energy(self) -> float:
         """Kinetic plus internal (thermal, latent, stored elastic) energy of the real particles, J
         (per unit length in 2D).  Fixed particles do no work (v = 0), so it is invariant."""
-        ke = self._mech.kinetic_energy(self.p) if getattr(self, "_mech", None) is not None else 0.0
+        ke = self._mech.kinetic_energy(self.p) if self._mech is not None else 0.0
         return ke + self.energy()
 
     def energy_error(self) -> float:
@@ -251,9 +250,7 @@ class Solver:
         lists if particles have moved far enough, and evaluate the rates of the new state."""
         self.integrator.step(self.p, self.evolve, dt, self.evaluate)
         for mod in self.modules:
-            post = getattr(mod, "post_step", None)
-            if post is not None:
-                post(self.p, dt)
+            mod.post_step(self.p, dt)
         if self.symmetry and self.moves:
             self._reflect()
         if self._x_built is not None:

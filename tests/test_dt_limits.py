@@ -41,3 +41,18 @@ def test_mechanics_and_conduction_limits_are_all_named():
     assert dt == min(parts.values()) == s.stable_dt()
     # a 1380 K steel block at rest: the sound speed (~4-6 km/s) binds, not conduction
     assert name.endswith("acoustic")
+
+
+def test_a_module_must_follow_the_protocol():
+    """The solver calls every hook of sphv.module.Module; an object that is not one is refused."""
+    import pytest
+
+    class Duck:
+        reads, writes = (), ("dedt",)
+
+        def compute(self, p, nl):
+            pass
+    p, steel, dx = _block(4)
+    kern = KERNELS["cubic"]
+    with pytest.raises(TypeError, match="module protocol"):
+        Solver(p, [Duck()], kernel=kern, h=kern.h_factor * dx, domain=Domain.open())

@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+from ..module import Module
 from ..registry import REGISTRY, Param, register
 from ..eos import eos_pressure as _p
 from ..eos import eos_sound_speed as _c
@@ -147,9 +148,10 @@ def plastic_return(S, mat, phase, G, Y, n, has_phase, eps_p):
           "Bonet & Lok 1999: the inverse moment matrix, exact for linear velocity fields; in the stress term too, so "
           "momentum, angular momentum and energy stay exact)", choices=("standard", "corrected")),
 ])
-class Mechanics:
+class Mechanics(Module):
     """The seed's symmetrised SPH mechanics: EOS, elastic-plastic solid, viscous melt, eq. (11)."""
 
+    carries_momentum = True
     reads = ("x", "v", "m", "rho", "e", "mat")
     writes = ("dvdt", "drhodt", "dSdt", "dedt_mech", "sig", "P", "cs", "L")
 
@@ -311,9 +313,6 @@ class Mechanics:
         return {"kinetic_J": self.kinetic_energy(p), "internal_J": internal, "latent_J": latent,
                 "elastic_deviatoric_J": elastic, "thermal_J": internal - latent - elastic,
                 "fixed_boundary_work_J": 0.0, **self.budget}
-
-    def stable_dt(self, p, nl):
-        return min(self.stable_dt_parts(p, nl).values())
 
     def stable_dt_parts(self, p, nl=None) -> dict:
         """Each limit of the time step separately (s): acoustic CFL, viscous, acceleration (inf

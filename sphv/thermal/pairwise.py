@@ -32,6 +32,7 @@ from numba import njit, prange
 
 from ..neighbours import _min_image
 from ..kernels import kernel_fac
+from ..module import Module
 from ..registry import Param, register
 
 
@@ -118,7 +119,7 @@ def pairwise_rowsum(x, m, rho, k, c, mat, kir, M, n_real, off, nbr, length, kid,
         out[i] = acc / (rho[i] * c[i])
 
 
-class ThermalBase:
+class ThermalBase(Module):
     """What both conduction schemes share: kernel constants and the domain's periods."""
 
     reads = ("x", "m", "rho", "T", "k")
@@ -195,9 +196,6 @@ class Pairwise(ThermalBase):
         cmin = np.array([min(m.heat_capacity, m.heat_capacity_liquid or m.heat_capacity) for m in mats])
         ch = melts[p.mat]
         return np.where(ch, kmax[p.mat], p.k), np.where(ch, cmin[p.mat], p.c)
-
-    def stable_dt(self, p, nl):
-        return min(self.stable_dt_parts(p, nl).values())
 
     def stable_dt_parts(self, p, nl) -> dict:
         """{"conduction": dt}: half the Gershgorin bound (``dt_factor``) over the envelope of the particles' phase states

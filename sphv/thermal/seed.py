@@ -89,9 +89,6 @@ class Seed(ThermalBase):
         update_gradient(p, "q")
         seed_divergence(p.x, p.m, p.rho, q, p.n_real, nl.off, nl.nbr, length, kid, dim, h, s, out)
 
-    def stable_dt(self, p, nl):
-        return min(self.stable_dt_parts(p, nl).values())
-
     def stable_dt_parts(self, p, nl, iterations=40) -> dict:
         """{"conduction": dt}: forward Euler needs dt <= 2/lambda_max of T -> dT/dt; lambda_max by power iteration on a
         copy (homogeneous: ghosts' wall offsets removed), with a 1.2 margin for its under-estimate."""

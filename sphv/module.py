@@ -1,0 +1,60 @@
+"""The module protocol: what a physics module (a conduction scheme, the mechanics) declares and
+does, with every hook present, so the solver never probes for one.
+
+    class MyModule(Module):
+        reads = ("x", "m", "rho", "T")        # fields it needs
+        writes = ("dedt",)                     # fields it sets (allocated fields count as writes)
+        evolves = (("e", "dedt"),)             # (field, rate) pairs the integrator advances
+
+        def prepare(self, p, nl): ...          # after each neighbour build
+        def compute(self, p, nl): ...          # the rates of the current state
+        def stable_dt_parts(self, p, nl):      # each of its time-step limits, by name (s)
+            return {"conduction": ...}
+
+The other hooks default to doing nothing: ``allocate(p)`` (create the fields it writes),
+``fuse(modules)`` (take over another module's pair loop; that module's ``fused`` becomes True),
+``post_step(p, dt)`` (corrections after the integrator's step), ``state()`` / ``set_state(s)``
+(what an exact restart needs).  ``carries_momentum``: the module owns the kinetic energy
+(``kinetic_energy(p)``); at most one does.  ``dt_refresh``: how often a costly time-step bound is
+re-evaluated (the solver sets 10 when particles move).
+"""
+from __future__ import annotations
+
+
+class Module:
+    reads: tuple = ()
+    writes: tuple = ()
+    evolves: tuple = (("e", "dedt"),)
+    carries_momentum = False
+    fused = False
+    dt_refresh = 1
+
+    def allocate(self, p) -> None:
+        pass
+
+    def fuse(self, modules) -> None:
+        pass
+
+    def prepare(self, p, nl) -> None:
+        pass
+
+    def compute(self, p, nl) -> None:
+        raise NotImplementedError(f"{type(self).__name__}.compute")
+
+    def stable_dt_parts(self, p, nl) -> dict:
+        raise NotImplementedError(f"{type(self).__name__}.stable_dt_parts")
+
+    def stable_dt(self, p, nl) -> float:
+        return min(self.stable_dt_parts(p, nl).values())
+
+    def post_step(self, p, dt) -> None:
+        pass
+
+    def state(self) -> dict:
+        return {}
+
+    def set_state(self, state: dict) -> None:
+        pass
+
+    def kinetic_energy(self, p) -> float:
+        return 0.0
