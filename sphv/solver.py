@@ -81,8 +81,11 @@ class Solver:
         self.stats = RunStats()
         if "e" not in self.p.fields:          # a new run: energy from the initial temperature
             self.phase.energy(self.p, self.p["f"] if "f" in self.p else 1.0)
+        self._allocated = {}               # fields a module allocates count as its writes
         for mod in self.modules:
+            before = set(self.p.fields)
             mod.allocate(self.p)
+            self._allocated[id(mod)] = tuple(f for f in self.p.fields if f not in before)
         self._check()
         if self.moves:                      # modules whose time-step bound costs a pair loop may reuse it
             for mod in self.modules:
@@ -124,15 +127,17 @@ class Solver:
                 "modules": [mod.state() for mod in self.modules]}
 
     def _check(self):
-        """Every field a module reads exists or is written before it; no field has two writers."""
-        have = set(self.p.fields)
+        """Every field a module reads exists or is written before it; no field has two writers (the
+        fields a module allocates count as its writes)."""
+        allocated = {f for fs in self._allocated.values() for f in fs}
+        have = set(self.p.fields) - allocated
         writer = {}
         for mod in [self.phase, *self.modules]:
             name = type(mod).__name__
             for f in mod.reads:
                 if f not in have and f not in writer:
                     raise InputError(f"module {name} reads field '{f}', which no particle array or earlier module provides")
-            for f in mod.writes:
+            for f in dict.fromkeys((*mod.writes, *self._allocated.get(id(mod), ()))):
                 if f in writer:
                     raise InputError(f"field '{f}' is written by both {writer[f]} and {name}")
                 writer[f] = name

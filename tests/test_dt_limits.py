@@ -56,3 +56,30 @@ def test_a_module_must_follow_the_protocol():
     kern = KERNELS["cubic"]
     with pytest.raises(TypeError, match="module protocol"):
         Solver(p, [Duck()], kernel=kern, h=kern.h_factor * dx, domain=Domain.open())
+
+
+def test_allocated_fields_count_as_writes():
+    """A field one module allocates and another declares as its write has two writers: refused."""
+    import pytest
+
+    from sphv.errors import InputError
+    from sphv.module import Module
+
+    class Allocates(Module):
+        writes = ()
+
+        def allocate(self, p):
+            p["dedt"] = np.zeros(p.n)       # undeclared, but allocated: its write
+
+        def compute(self, p, nl):
+            pass
+
+        def stable_dt_parts(self, p, nl):
+            return {"none": np.inf}
+    p, steel, dx = _block(4)
+    if "dedt" in p:
+        del p.fields["dedt"]
+    kern = KERNELS["cubic"]
+    cond = REGISTRY.get("thermal", "pairwise")(kern, kern.h_factor * dx, 2, Domain.open())
+    with pytest.raises(InputError, match="written by both"):
+        Solver(p, [Allocates(), cond], kernel=kern, h=kern.h_factor * dx, domain=Domain.open())
