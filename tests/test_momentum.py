@@ -73,20 +73,21 @@ def _moment_matrices(x, m, rho, h, dim, kernel):
     return A[:, :dim, :dim]
 
 
+def _corrected_mask(x, m, rho, h, dim, kernel):
+    """Per particle: whether its matrix B_a inverts its moment matrix (A_a B_a = I, no B = I fallback),
+    A computed here independently of the sweep's loop."""
+    from verification.cases.mechanics import cloud_corrected_matrices
+    n = x.shape[0]
+    B = cloud_corrected_matrices(x, m, rho, h, dim, kernel)
+    A = _moment_matrices(x, m, rho, h, dim, kernel)
+    Bm = B[:, [0, 3, 4, 3, 1, 5, 4, 5, 2]].reshape(n, 3, 3)[:, :dim, :dim]
+    return np.all(np.isclose(A @ Bm, np.eye(dim), atol=1e-9), axis=(1, 2))
+
+
 def _fully_corrected(x, m, rho, h, dim, kernel):
     """True when every particle's moment matrix is well enough conditioned to be inverted (no B = I
     fallback): only then is the torque of a deviatoric stress exactly zero."""
-    from sphv.mechanics.momentum import corrected_gradient_matrix
-    from sphv.neighbours import build
-    k = KERNELS[kernel]
-    n = x.shape[0]
-    nl = build(x, k.support * h)
-    B = np.zeros((n, 6))
-    corrected_gradient_matrix(x, m, rho, n, nl.off, nl.nbr, Domain.open().length, k.kid, dim, h,
-                              k.norm(dim, h) / h ** 2, B)
-    A = _moment_matrices(x, m, rho, h, dim, kernel)
-    Bm = B[:, [0, 3, 4, 3, 1, 5, 4, 5, 2]].reshape(n, 3, 3)[:, :dim, :dim]
-    return bool(np.allclose(A @ Bm, np.eye(dim), atol=1e-9))
+    return bool(_corrected_mask(x, m, rho, h, dim, kernel).all())
 
 
 @settings(max_examples=30, deadline=None)
@@ -96,8 +97,6 @@ def test_corrected_gradient_is_exact_for_linear_velocity(seed, n, dim, kernel, j
     """L = (sum V (v_b - v_a) (x) grad W) B_a reproduces a linear velocity field's gradient at every
     particle that keeps its correction (A_a B_a = I), on a jittered ball with free surfaces and random
     masses and densities."""
-    from sphv.mechanics.momentum import corrected_gradient_matrix
-    from sphv.neighbours import build
     from verification.cases.mechanics import _random_cloud
     x, _, m, rho, sig, cs, h = _random_cloud(seed, n, dim, True, jitter)
     n = x.shape[0]
@@ -106,14 +105,7 @@ def test_corrected_gradient_is_exact_for_linear_velocity(seed, n, dim, kernel, j
     G[:dim, :dim] = rng.normal(0, 1e6, (dim, dim))
     v = x @ G.T
     _, L, _ = _sweep(x, v, m, rho, sig, cs, h, dim, kernel, 0.0, 0.0, corrected=True)
-    k = KERNELS[kernel]
-    nl = build(x, k.support * h)
-    B = np.zeros((n, 6))
-    corrected_gradient_matrix(x, m, rho, n, nl.off, nl.nbr, Domain.open().length, k.kid, dim, h,
-                              k.norm(dim, h) / h ** 2, B)
-    A = _moment_matrices(x, m, rho, h, dim, kernel)
-    Bm = B[:, [0, 3, 4, 3, 1, 5, 4, 5, 2]].reshape(n, 3, 3)[:, :dim, :dim]
-    ok = np.all(np.isclose(A @ Bm, np.eye(dim), atol=1e-9), axis=(1, 2))
+    ok = _corrected_mask(x, m, rho, h, dim, kernel)
     assert ok.sum() >= 1
     Lm = L.reshape(n, 3, 3)[ok][:, :dim, :dim]
     np.testing.assert_allclose(Lm, np.broadcast_to(G[:dim, :dim], Lm.shape), rtol=0,

@@ -16,7 +16,6 @@ import numpy as np
 from skfem import ElementLineP1, MeshLine
 
 from sphv.kernels import KERNELS
-from sphv.materials import material_from_dict
 from sphv.particles import make_particles
 from sphv.registry import register
 from sphv.solver import thermal_solver
@@ -25,19 +24,11 @@ from ..fem import disc_on_block_mesh, enthalpy_fem, refined_disc_mesh, stefan_fe
 from ..harness import Check, Result, Timer
 from ..neumann import Neumann, Phase
 from .common import box_walls, lattice, level, norms, seed_material
-from .stefan import FRONT_TOL, FRONT_TOL_UNEQUAL, front_position, numerics, stefan_variants
+from .stefan import FRONT_TOL, FRONT_TOL_UNEQUAL, front_position, numerics, stefan_variants, unequal_material
 
 
 def _fem_front(x, f):
     return front_position(x, f, wall_phase_liquid=False)
-
-
-def _steel(ks, kl, cs, cl):
-    """The seed's 36NHTU (rho 7870 kg/m^3, T_m 1280 K, L 84 J/g) with solid/liquid k and c given."""
-    return material_from_dict({"name": f"36NHTU k {ks}/{kl} c {cs}/{cl}", "density": "7870 kg/m^3",
-                               "heat_capacity": f"{cs} J/(kg*K)", "heat_capacity_liquid": f"{cl} J/(kg*K)",
-                               "conductivity": f"{ks} W/(m*K)", "conductivity_liquid": f"{kl} W/(m*K)",
-                               "melting_temperature": "1280 K", "latent_heat": "84 J/g"})
 
 
 #: S3's problems: (case, k_s, k_l, c_s, c_l (SI), wall T, domain length).  None: the shipped material
@@ -128,7 +119,7 @@ def case_s3(quick=False):
         equal = props is None
         Ns = ((50, 100, 200) if quick else (50, 100, 200, 400)) if equal else (100, 200, 400, 800)
         rel_tol, dx_tol = FRONT_TOL if equal else FRONT_TOL_UNEQUAL
-        mat = seed_material()[0] if props is None else _steel(*props)
+        mat = seed_material()[0] if props is None else unequal_material(*props)
         ks, kl = mat.conductivity, mat.conductivity_liquid or mat.conductivity
         cs, cl = mat.heat_capacity, mat.heat_capacity_liquid or mat.heat_capacity
         solid, liquid = Phase(ks, mat.density, cs), Phase(kl, mat.density, cl)

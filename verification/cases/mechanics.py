@@ -297,11 +297,31 @@ def _random_cloud(seed, n, dim, isotropic, jitter=None):
     return x, v, m, rho, sig, rng.uniform(3000, 6000, n), 1.3 * dx
 
 
-def cloud_sweep(x, v, m, rho, sig, cs, h, dim, kernel, alpha, beta, art=0.0, corrected=False):
+def cloud_corrected_matrices(x, m, rho, h, dim, kernel):
+    """The corrected-gradient matrices B_a of a free particle cloud (corrected_gradient_matrix; the
+    identity where a particle falls back), stored xx yy zz xy xz yz."""
+    from sphv.mechanics.momentum import corrected_gradient_matrix
+    from sphv.neighbours import build
+    k = KERNELS[kernel]
+    n = x.shape[0]
+    nl = build(x, k.support * h)
+    B = np.zeros((n, 6))
+    corrected_gradient_matrix(x, m, rho, n, nl.off, nl.nbr, Domain.open().length, k.kid, dim, h,
+                              k.norm(dim, h) / h ** 2, B)
+    return B
+
+
+def fallback_count(B) -> int:
+    """Particles that kept B = I (moment matrix too ill-conditioned to invert)."""
+    return int(np.sum(np.all(B == [1.0, 1.0, 1.0, 0.0, 0.0, 0.0], axis=1)))
+
+
+def cloud_sweep(x, v, m, rho, sig, cs, h, dim, kernel, alpha, beta, art=0.0, corrected=False, B=None):
     """One momentum sweep over a free particle cloud (no ghosts): (dv/dt, L, artificial-viscosity and
     artificial-stress heating).  ``art``: Monaghan's artificial stress epsilon; ``corrected``: the
-    corrected gradient (sphv.mechanics.momentum)."""
-    from sphv.mechanics.momentum import artificial_stress_tensor, corrected_gradient_matrix, momentum_sweep
+    corrected gradient (sphv.mechanics.momentum), with the matrices ``B`` when already computed
+    (cloud_corrected_matrices)."""
+    from sphv.mechanics.momentum import artificial_stress_tensor, momentum_sweep
     from sphv.neighbours import build
     k = KERNELS[kernel]
     n = x.shape[0]
@@ -310,10 +330,11 @@ def cloud_sweep(x, v, m, rho, sig, cs, h, dim, kernel, alpha, beta, art=0.0, cor
     R = np.zeros((n, 6))
     if art > 0:
         artificial_stress_tensor(sig, rho, art, n, R)
-    B = np.zeros((n, 6))
-    B[:, :3] = 1.0
-    if corrected:
-        corrected_gradient_matrix(x, m, rho, n, nl.off, nl.nbr, Domain.open().length, k.kid, dim, h, s, B)
+    if not corrected:
+        B = np.zeros((n, 6))
+        B[:, :3] = 1.0
+    elif B is None:
+        B = cloud_corrected_matrices(x, m, rho, h, dim, kernel)
     dvdt, L, eav = np.zeros((n, 3)), np.zeros((n, 9)), np.zeros(n)
     zn, zi = np.zeros(1), np.zeros(1, np.int32)
     momentum_sweep(x, v, m, rho, sig, cs, n, nl.off, nl.nbr, Domain.open().length, k.kid, dim, h, s, alpha, beta,
@@ -326,25 +347,13 @@ def cloud_sweep(x, v, m, rho, sig, cs, h, dim, kernel, alpha, beta, art=0.0, cor
 CORRECTED_CLOUD_JITTER = 0.1
 
 
-def _fallbacks(seed, n, dim, kernel, jitter=None):
-    """Particles of a random cloud whose moment matrix is too ill-conditioned to invert (B = I kept)."""
-    from sphv.mechanics.momentum import corrected_gradient_matrix
-    from sphv.neighbours import build
-    x, v, m, rho, sig, cs, h = _random_cloud(seed, n, dim, False, jitter)
-    n = x.shape[0]
-    k = KERNELS[kernel]
-    nl = build(x, k.support * h)
-    B = np.zeros((n, 6))
-    corrected_gradient_matrix(x, m, rho, n, nl.off, nl.nbr, Domain.open().length, k.kid, dim, h,
-                              k.norm(dim, h) / h ** 2, B)
-    return int(np.sum(np.all(B == [1.0, 1.0, 1.0, 0.0, 0.0, 0.0], axis=1)))
-
-
 def _cloud_balance(seed, n, dim, kernel, isotropic, corrected=False, jitter=None):
+    """(linear, angular, energy-balance residuals, particles that fell back to B = I) of one cloud."""
     from sphv.mechanics.momentum import stress_power
     x, v, m, rho, sig, cs, h = _random_cloud(seed, n, dim, isotropic, jitter)
     n = x.shape[0]
-    dvdt, L, eav = cloud_sweep(x, v, m, rho, sig, cs, h, dim, kernel, 1.0, 2.0, corrected=corrected)
+    B = cloud_corrected_matrices(x, m, rho, h, dim, kernel) if corrected else None
+    dvdt, L, eav = cloud_sweep(x, v, m, rho, sig, cs, h, dim, kernel, 1.0, 2.0, corrected=corrected, B=B)
     f = m[:, None] * dvdt
     lin = float(np.abs(f.sum(0)).max() / (np.abs(f).sum() + 1e-300))
     ang = float(np.abs(np.cross(x, f).sum(0)).max() / ((np.linalg.norm(x, axis=1)[:, None] * np.abs(f)).sum() + 1e-300))
@@ -352,7 +361,7 @@ def _cloud_balance(seed, n, dim, kernel, isotropic, corrected=False, jitter=None
     stress_power(sig, L, rho, n, sp)
     kin = np.sum(m[:, None] * v * dvdt)
     bal = float(abs(kin + np.sum(m * (sp + eav))) / (np.sum(np.abs(m[:, None] * v * dvdt)) + np.sum(np.abs(m * sp))))
-    return lin, ang, bal
+    return lin, ang, bal, fallback_count(B) if corrected else 0
 
 
 @register("case", "M1", doc="Linear and angular momentum of the seed's eq. (11) on random clouds, to round-off")
@@ -368,8 +377,7 @@ def case_m1(quick=False):
             nfull = 0
             for seed in range(5 if quick else 20):
                 jit = CORRECTED_CLOUD_JITTER if corr else None
-                a, b, _ = _cloud_balance(1000 * dim + seed, 200, dim, "cubic", iso, corrected=corr, jitter=jit)
-                nfb = _fallbacks(1000 * dim + seed, 200, dim, "cubic", jit) if corr else 0
+                a, b, _, nfb = _cloud_balance(1000 * dim + seed, 200, dim, "cubic", iso, corrected=corr, jitter=jit)
                 fb += nfb
                 lin = max(lin, a)
                 if nfb == 0:             # the torque vanishes where every particle keeps its correction
