@@ -9,11 +9,17 @@ over a per-material constants row, selected by an integer kind inside jitted loo
 ``de`` is the specific internal energy above the particle's initial state (so a body starts at zero
 pressure whatever its temperature; thermal expansion is not modelled).  Constants row layout:
 [kind, rho0, a, b, c] with (K) for linear, (c0, gamma) for tait, (c0, s, Gamma0) for mie-gruneisen.
+
+Jitted loops call the generic ``pressure(model, c, rho, de)`` and ``sound_speed(model, c, rho, de)``,
+overloaded on the type of ``model``: sphv's own EOS pass the integer 0 and dispatch on the row's
+kind; a plug-in EOS (a package's file, no edit here) sets ``model`` to an instance of its own
+named-tuple class and overloads both functions for that type (see ``tests/test_plugins.py``).
 """
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import njit, types
+from numba.extending import overload
 
 from .errors import InputError
 from .registry import Param, register
@@ -66,21 +72,60 @@ def eos_sound_speed(c, rho, de):
     return np.sqrt(max(c2, 0.01 * c0 * c0))
 
 
+def pressure(model, c, rho, de):
+    """P(rho, de) of the EOS ``model`` with the material row ``c`` (Pa); jitted: the overloads."""
+    return eos_pressure.py_func(c, rho, de)
+
+
+def sound_speed(model, c, rho, de):
+    """Sound speed (m/s) of the EOS ``model`` with the material row ``c``; jitted: the overloads."""
+    return eos_sound_speed.py_func(c, rho, de)
+
+
+@overload(pressure, inline="always")
+def _ov_pressure(model, c, rho, de):
+    if isinstance(model, types.Integer):
+        return lambda model, c, rho, de: eos_pressure(c, rho, de)
+
+
+@overload(sound_speed, inline="always")
+def _ov_sound_speed(model, c, rho, de):
+    if isinstance(model, types.Integer):
+        return lambda model, c, rho, de: eos_sound_speed(c, rho, de)
+
+
 class EOS:
-    """A registered EOS: ``constants(material)`` builds the row the jitted functions read."""
+    """A registered EOS: ``constants(material)`` builds the row the jitted functions read, ``model``
+    selects the jitted pressure and sound speed (0: sphv's own, by the row's kind)."""
 
     kind = -1
+    model = 0
 
     def constants(self, material) -> np.ndarray:
         raise NotImplementedError
 
     def pressure(self, material, rho, de=0.0):
         c = self.constants(material)
-        return np.vectorize(lambda r, e: eos_pressure(c, r, e))(rho, de)
+        return np.vectorize(lambda r, e: _eval(pressure, self.model, c, r, e))(rho, de)
 
     def sound_speed(self, material, rho, de=0.0):
         c = self.constants(material)
-        return np.vectorize(lambda r, e: eos_sound_speed(c, r, e))(rho, de)
+        return np.vectorize(lambda r, e: _eval(sound_speed, self.model, c, r, e))(rho, de)
+
+
+@njit(cache=True)
+def _eval_p(model, c, rho, de):
+    return pressure(model, c, rho, de)
+
+
+@njit(cache=True)
+def _eval_c(model, c, rho, de):
+    return sound_speed(model, c, rho, de)
+
+
+def _eval(fn, model, c, rho, de):
+    """One jitted evaluation (the overloads apply to plug-in models too)."""
+    return (_eval_p if fn is pressure else _eval_c)(model, np.asarray(c, float), float(rho), float(de))
 
 
 def _need(material, key, why):

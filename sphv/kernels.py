@@ -1,4 +1,4 @@
-"""Smoothing kernels W(r, h) in 1D, 2D and 3D.
+"""Smoothing kernels W(r, h) in 1D, 2D and 3D (registry kind ``kernel``).
 
 Each kernel is a pure numba function of q = r/h, DualSPHysics-style: ``kernel_w(kid, dim, q)`` gives
 the dimensionless shape w(q) and ``kernel_fac(kid, dim, q)`` gives (dw/dq)/q, so that
@@ -6,8 +6,12 @@ the dimensionless shape w(q) and ``kernel_fac(kid, dim, q)`` gives (dw/dq)/q, so
     W(r, h)      = sigma_d / h^d       * w(q)
     grad_i W_ij  = sigma_d / h^(d + 2) * fac(q) * x_ij          (x_ij = x_i - x_j; no square root)
 
-The integer ``kid`` selects the kernel inside jitted loops (numba caches these across runs; a
-function-valued argument would not cache).  The Python-side :class:`Kernel` objects are what the
+``kid`` selects the kernel inside jitted loops.  For sphv's own kernels it is an integer and one
+branch chain serves them all (numba caches the loops across runs; a function-valued argument would
+not cache).  ``kernel_w`` and ``kernel_fac`` are generic functions overloaded on the type of
+``kid``, so a package adds a kernel without editing this file: :func:`new_kernel` takes its two
+jitted shape functions and gives it a named-tuple ``kid`` of its own type, and every sweep then
+compiles (and caches) a version for it.  The Python-side :class:`Kernel` objects are what the
 registry hands out; they carry the support radius (in units of h) and the normalisations sigma_d.
 
 Conventions: cubic spline (M4) and both Wendland kernels have support 2h; the quintic spline (M6) 3h.
@@ -18,7 +22,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+from numba import njit, types
+from numba.extending import overload
 
 from .registry import register
 
@@ -26,7 +31,7 @@ CUBIC, QUINTIC, WENDLAND2, WENDLAND4 = 0, 1, 2, 3
 
 
 @njit(cache=True, inline="always")
-def kernel_w(kid, dim, q):
+def _builtin_w(kid, dim, q):
     """Dimensionless kernel shape w(q); zero outside the support."""
     if kid == CUBIC:
         if q < 1.0:
@@ -60,7 +65,7 @@ def kernel_w(kid, dim, q):
 
 
 @njit(cache=True, inline="always")
-def kernel_fac(kid, dim, q):
+def _builtin_fac(kid, dim, q):
     """(dw/dq)/q, finite at q = 0; zero outside the support."""
     if kid == CUBIC:
         if q < 1.0:
@@ -92,8 +97,36 @@ def kernel_fac(kid, dim, q):
     return -14.0 / 3.0 * t ** 5 * (1.0 + 2.5 * q)
 
 
-_w_vec = np.vectorize(lambda kid, dim, q: kernel_w.py_func(kid, dim, q), otypes=[float])
-_f_vec = np.vectorize(lambda kid, dim, q: kernel_fac.py_func(kid, dim, q), otypes=[float])
+def kernel_w(kid, dim, q):
+    """Dimensionless kernel shape w(q); zero outside the support (jitted code: the overloads below)."""
+    if isinstance(kid, (int, np.integer)):
+        return _builtin_w.py_func(kid, dim, q)
+    return _PLUGIN_SHAPES[type(kid)][0](dim, q)
+
+
+def kernel_fac(kid, dim, q):
+    """(dw/dq)/q, finite at q = 0; zero outside the support (jitted code: the overloads below)."""
+    if isinstance(kid, (int, np.integer)):
+        return _builtin_fac.py_func(kid, dim, q)
+    return _PLUGIN_SHAPES[type(kid)][1](dim, q)
+
+
+@overload(kernel_w, inline="always")
+def _ov_builtin_w(kid, dim, q):
+    if isinstance(kid, types.Integer):
+        return lambda kid, dim, q: _builtin_w(kid, dim, q)
+
+
+@overload(kernel_fac, inline="always")
+def _ov_builtin_fac(kid, dim, q):
+    if isinstance(kid, types.Integer):
+        return lambda kid, dim, q: _builtin_fac(kid, dim, q)
+
+
+_PLUGIN_SHAPES: dict = {}      # named-tuple type of a plug-in kernel's kid -> (w, fac)
+
+_w_vec = np.vectorize(lambda kid, dim, q: kernel_w(kid, dim, q), otypes=[float])
+_f_vec = np.vectorize(lambda kid, dim, q: kernel_fac(kid, dim, q), otypes=[float])
 
 
 @dataclass(frozen=True)
@@ -101,13 +134,17 @@ class Kernel:
     """A smoothing kernel: ``kid`` for jitted loops, ``support`` in units of h, ``sigma[d]``."""
 
     name: str
-    kid: int
+    kid: object                        # int for sphv's kernels, a plug-in's named tuple otherwise
     support: float
     sigma: tuple[float, float, float]  # normalisation in 1D, 2D, 3D
     h_factor: float = 1.3              # default h / dx for this kernel
 
     def norm(self, dim: int, h: float) -> float:
         return self.sigma[dim - 1] / h ** dim
+
+    def shape(self, dim: int, q: float) -> float:
+        """The dimensionless shape w(q) (Python)."""
+        return float(kernel_w(self.kid, dim, q))
 
     def w(self, r, h, dim):
         """W(r, h) for an array of distances (NumPy, for tests and plotting)."""
@@ -137,3 +174,40 @@ wendland4 = _make("wendland4", WENDLAND4, 2.0, (3.0 / 4.0, 9.0 / (4.0 * math.pi)
                   "Wendland C4 (Wendland 1995; Dehnen & Aly 2012), support 2h.", 1.8)
 
 KERNELS = {k.name: k for k in (cubic, quintic, wendland2, wendland4)}
+
+
+def new_kernel(name: str, w, fac, *, kid_type, support: float, sigma, h_factor: float = 1.3,
+               doc: str = "") -> Kernel:
+    """Register a plug-in kernel from its two jitted shape functions ``w(dim, q)`` and
+    ``fac(dim, q)`` (= (dw/dq)/q, finite at 0), with its support (in h), normalisations
+    ``sigma = (sigma_1, sigma_2, sigma_3)`` and default h/dx.  ``kid_type``: a named-tuple class
+    with no fields, defined at module level in the plug-in's own file (so compiled sweeps that use
+    it can be cached and found again); its instance is the kernel's ``kid``, and ``kernel_w`` /
+    ``kernel_fac`` are overloaded on its type.  Example (a package's ``mykernel.py``)::
+
+        Gauss = namedtuple("Gauss", ())
+
+        @njit(inline="always")
+        def w(dim, q): ...
+        @njit(inline="always")
+        def fac(dim, q): ...
+
+        new_kernel("gauss", w, fac, kid_type=Gauss, support=3.0, sigma=(...), h_factor=1.0)
+    """
+    if kid_type in _PLUGIN_SHAPES:
+        raise ValueError(f"kernel type {kid_type.__name__} is registered twice")
+    _PLUGIN_SHAPES[kid_type] = (w, fac)
+
+    @overload(kernel_w, inline="always")
+    def _ov_w(kid, dim, q):
+        if isinstance(kid, types.BaseNamedTuple) and kid.instance_class is kid_type:
+            return lambda kid, dim, q: w(dim, q)
+
+    @overload(kernel_fac, inline="always")
+    def _ov_fac(kid, dim, q):
+        if isinstance(kid, types.BaseNamedTuple) and kid.instance_class is kid_type:
+            return lambda kid, dim, q: fac(dim, q)
+
+    k = Kernel(name, kid_type(), float(support), tuple(float(s) for s in sigma), float(h_factor))
+    register("kernel", name, doc=doc or (w.__doc__ or "").strip())(k)
+    return k

@@ -8,6 +8,7 @@ from hypothesis import given, settings, strategies as st
 from numba import njit
 
 from sphv.kernels import KERNELS, kernel_fac
+from sphv.pairs import box_of
 from sphv.mechanics.momentum import stress_power
 from sphv.neighbours import Domain, build
 
@@ -148,7 +149,7 @@ def test_xsph_keeps_the_mass_centre_velocity(seed, n, dim, kernel, eps):
     k = KERNELS[kernel]
     nl = build(x, k.support * h)
     out = np.zeros((n, 3))
-    args = (n, nl.off, nl.nbr, Domain.open().length, k.kid, dim, h, k.norm(dim, h), eps, out)
+    args = (n, nl.off, nl.nbr, box_of(Domain.open().length, dim), k.kid, h, k.norm(dim, h), eps, out)
     xsph_velocity(x, v, m, rho, *args)
     scale = np.sum(m[:, None] * np.abs(v), axis=0).max()
     assert np.abs(np.sum(m[:, None] * (out - v), axis=0)).max() <= 1e-12 * scale
@@ -170,7 +171,7 @@ def test_melt_pressure_floor():
     P, cs = np.zeros(n), np.zeros(n)
     sig = np.zeros((n, 6))
     zero = np.zeros(1)
-    assemble_stress(rho, e, e, mat, phase, eosc, zero, zero, np.zeros((n, 6)), np.zeros((n, 9)), n, P, cs, sig,
+    assemble_stress(rho, e, e, mat, phase, 0, eosc, zero, zero, np.zeros((n, 6)), np.zeros((n, 9)), n, P, cs, sig,
                     True, True, -1e9)
     P_free = 1e11 * (rho / 7800.0 - 1.0)
     assert P_free[0] < -1e9

@@ -39,9 +39,12 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+from collections import namedtuple
+
+from ..dissipation import pair_dissipation
 from ..kernels import kernel_fac, kernel_w
-from ..neighbours import _min_image
-from ..thermal.pairwise import pair_conduction
+from ..pairs import separation
+from ..thermal.pairwise import heat_pair
 
 #: smallest eigenvalue of the moment matrix for which the corrected gradient is used (else B = I)
 LAMBDA_MIN = 0.2
@@ -118,7 +121,7 @@ def artificial_stress_tensor(sig, rho, eps, n_real, R):
 
 
 @njit(parallel=True, cache=True)
-def corrected_gradient_matrix(x, m, rho, n_real, off, nbr, length, kid, dim, h, s, B):
+def corrected_gradient_matrix(x, m, rho, n_real, off, nbr, box, kid, h, s, B):
     """B_a = A_a^-1 (symmetric, stored xx yy zz xy xz yz) for the real particles; the unused
     dimensions of 1D and 2D keep 1 on the diagonal."""
     ih = 1.0 / h
@@ -131,17 +134,17 @@ def corrected_gradient_matrix(x, m, rho, n_real, off, nbr, length, kid, dim, h, 
         a12 = 0.0
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
-            d0 = _min_image(x[i, 0] - x[j, 0], length[0])
-            d1 = _min_image(x[i, 1] - x[j, 1], length[1])
-            d2 = _min_image(x[i, 2] - x[j, 2], length[2])
-            r2 = d0 * d0 + d1 * d1 + d2 * d2
-            c = -m[j] / rho[j] * s * kernel_fac(kid, dim, np.sqrt(r2) * ih)     # (x_b - x_a) (x) grad W = -f x_ab x_ab
+            d0, d1, d2, r2 = separation(x, i, j, box)
+            c = -m[j] / rho[j] * s * kernel_fac(kid, len(box), np.sqrt(r2) * ih)     # (x_b - x_a) (x) grad W = -f x_ab x_ab
             a00 += c * d0 * d0
-            a11 += c * d1 * d1
-            a22 += c * d2 * d2
-            a01 += c * d0 * d1
-            a02 += c * d0 * d2
-            a12 += c * d1 * d2
+            if len(box) >= 2:
+                a11 += c * d1 * d1
+                a01 += c * d0 * d1
+            if len(box) == 3:
+                a22 += c * d2 * d2
+                a02 += c * d0 * d2
+                a12 += c * d1 * d2
+        dim = len(box)
         if dim < 3:
             a22, a02, a12 = 1.0, 0.0, 0.0
         if dim < 2:
@@ -167,21 +170,90 @@ def corrected_gradient_matrix(x, m, rho, n_real, off, nbr, length, kid, dim, h, 
         B[i, 5] = (a01 * a02 - a00 * a12) * idet
 
 
+#: Monaghan's artificial stress as a pair term: the particles' tensors R, exponent n, w(dp)
+ArtificialStress = namedtuple("ArtificialStress", "R n w_dp")
+#: XSPH as a pair term: epsilon and the kernel normalisation sigma_d / h^d
+XSPH = namedtuple("XSPH", "eps norm")
+
+
+@njit(cache=True, inline="always")
+def _stress_pair(sig, B, i, j, c, w0, w1, w2, box):
+    """c (sigma_a + sigma_b) . grad W, or with the corrected gradient c (sigma_a B_a + sigma_b B_b) . grad W."""
+    a1 = 0.0
+    a2 = 0.0
+    if B is None:
+        sxx = sig[i, 0] + sig[j, 0]
+        if len(box) == 1:
+            return c * (sxx * w0), a1, a2
+        syy = sig[i, 1] + sig[j, 1]
+        sxy = sig[i, 3] + sig[j, 3]
+        if len(box) == 2:
+            return c * (sxx * w0 + sxy * w1), c * (sxy * w0 + syy * w1), a2
+        szz = sig[i, 2] + sig[j, 2]
+        sxz = sig[i, 4] + sig[j, 4]
+        syz = sig[i, 5] + sig[j, 5]
+        return (c * (sxx * w0 + sxy * w1 + sxz * w2), c * (sxy * w0 + syy * w1 + syz * w2),
+                c * (sxz * w0 + syz * w1 + szz * w2))
+    if len(box) == 1:
+        return c * (sig[i, 0] * (B[i, 0] * w0) + sig[j, 0] * (B[j, 0] * w0)), a1, a2
+    if len(box) == 2:
+        t0 = B[i, 0] * w0 + B[i, 3] * w1
+        t1 = B[i, 3] * w0 + B[i, 1] * w1
+        b0 = B[j, 0] * w0 + B[j, 3] * w1
+        b1 = B[j, 3] * w0 + B[j, 1] * w1
+        return (c * (sig[i, 0] * t0 + sig[i, 3] * t1 + sig[j, 0] * b0 + sig[j, 3] * b1),
+                c * (sig[i, 3] * t0 + sig[i, 1] * t1 + sig[j, 3] * b0 + sig[j, 1] * b1), a2)
+    t0 = B[i, 0] * w0 + B[i, 3] * w1 + B[i, 4] * w2
+    t1 = B[i, 3] * w0 + B[i, 1] * w1 + B[i, 5] * w2
+    t2 = B[i, 4] * w0 + B[i, 5] * w1 + B[i, 2] * w2
+    b0 = B[j, 0] * w0 + B[j, 3] * w1 + B[j, 4] * w2
+    b1 = B[j, 3] * w0 + B[j, 1] * w1 + B[j, 5] * w2
+    b2 = B[j, 4] * w0 + B[j, 5] * w1 + B[j, 2] * w2
+    return (c * (sig[i, 0] * t0 + sig[i, 3] * t1 + sig[i, 4] * t2 + sig[j, 0] * b0 + sig[j, 3] * b1 + sig[j, 4] * b2),
+            c * (sig[i, 3] * t0 + sig[i, 1] * t1 + sig[i, 5] * t2 + sig[j, 3] * b0 + sig[j, 1] * b1 + sig[j, 5] * b2),
+            c * (sig[i, 4] * t0 + sig[i, 5] * t1 + sig[i, 2] * t2 + sig[j, 4] * b0 + sig[j, 5] * b1 + sig[j, 2] * b2))
+
+
+@njit(cache=True, inline="always")
+def _artificial_stress_pair(art, i, j, wq, mj, w0, w1, w2, box):
+    """m_b (R_a + R_b) f^n . grad W with f = w(q) / w(dp) (Monaghan 2000)."""
+    R = art.R
+    fn = (wq / art.w_dp) ** art.n * mj
+    rxx = (R[i, 0] + R[j, 0]) * fn
+    if len(box) == 1:
+        return rxx * w0, 0.0, 0.0
+    ryy = (R[i, 1] + R[j, 1]) * fn
+    rxy = (R[i, 3] + R[j, 3]) * fn
+    if len(box) == 2:
+        return rxx * w0 + rxy * w1, rxy * w0 + ryy * w1, 0.0
+    rzz = (R[i, 2] + R[j, 2]) * fn
+    rxz = (R[i, 4] + R[j, 4]) * fn
+    ryz = (R[i, 5] + R[j, 5]) * fn
+    return rxx * w0 + rxy * w1 + rxz * w2, rxy * w0 + ryy * w1 + ryz * w2, rxz * w0 + ryz * w1 + rzz * w2
+
+
 @njit(parallel=True, cache=True)
-def momentum_sweep(x, v, m, rho, sig, cs, n_real, off, nbr, length, kid, dim, h, s, alpha, beta,
-                   dvdt, L, de_av, R, art_n, w_dp, fav, heat, T, kc, ku, mat, kir, M, eta2c, dedt_th, corr, B):
-    """``R``: artificial-stress tensors (zeros to switch it off), ``art_n`` its exponent, ``w_dp``
-    the kernel shape at the particle spacing; the term adds m_b (R_a + R_b) f^n . grad W to the
-    acceleration (f = w(q)/w_dp) and its work to de_av, so eq. (13) still balances.  ``fav``: a
-    per-particle factor on the artificial viscosity (ones; the Balsara switch), applied to a pair
-    as (fav_a + fav_b) / 2, so the pair term stays symmetric.  ``heat``: also accumulate the pairwise
-    (Cleary-Monaghan, renormalised by ``M``) conduction rate into ``dedt_th`` in the same pass over the
-    pairs (sphv.thermal.pairwise, fused: one pair loop for the whole thermo-mechanical step; ``ku``,
-    ``mat``, ``kir``: its Kirchhoff form, sphv.thermal.pairwise.pair_conduction).  ``corr``: the
-    corrected gradient with the matrices ``B`` (corrected_gradient_matrix) in the stress term and L."""
+def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat, xsph, dvdt, L, de_av,
+                   dedt_th, xdot):
+    """One pass over the pairs for the whole thermo-mechanical right-hand side (sphv.pairs):
+
+    * always: the stress term (``B``: None for the kernel gradient, else the corrected-gradient
+      matrices of corrected_gradient_matrix) into ``dvdt``, and the velocity gradient into ``L``
+      (times B_a when corrected);
+    * ``diss``: a dissipation model's named tuple (sphv.dissipation; None: no dissipation), its
+      acceleration into ``dvdt`` and heating into ``de_av``;
+    * ``art``: an :data:`ArtificialStress` (None: off), its acceleration and work (into ``de_av``,
+      so eq. (13) still balances);
+    * ``heat``: a conduction pair term (sphv.thermal.pairwise.PairHeat; None: off), its rate into
+      ``dedt_th``: one pair loop for a thermo-mechanical evaluation;
+    * ``xsph``: an :data:`XSPH` (None: off), the smoothed velocity into ``xdot``.
+
+    A term's outputs are arguments of their own, not fields of its named tuple: numba 0.68 loses
+    writes made through a named tuple's array attribute inside ``prange`` (reads are fine).
+
+    ``box``: the periods, one per dimension (sphv.pairs.box_of).  Each combination of terms and
+    dimension compiles (and caches) its own sweep; a term that is None costs nothing."""
     ih = 1.0 / h
-    eta2 = 0.01 * h * h
-    use_r = art_n > 0.0
     for i in prange(n_real):
         a0 = 0.0
         a1 = 0.0
@@ -189,85 +261,77 @@ def momentum_sweep(x, v, m, rho, sig, cs, n_real, off, nbr, length, kid, dim, h,
         g = np.zeros(9)
         eav = 0.0
         q = 0.0
+        x0 = 0.0
+        x1 = 0.0
+        x2 = 0.0
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
-            d0 = _min_image(x[i, 0] - x[j, 0], length[0])
-            d1 = _min_image(x[i, 1] - x[j, 1], length[1])
-            d2 = _min_image(x[i, 2] - x[j, 2], length[2])
-            r2 = d0 * d0 + d1 * d1 + d2 * d2
-            f = s * kernel_fac(kid, dim, np.sqrt(r2) * ih)
+            d0, d1, d2, r2 = separation(x, i, j, box)
+            qr = np.sqrt(r2) * ih
+            f = s * kernel_fac(kid, len(box), qr)
             w0 = f * d0
             w1 = f * d1
             w2 = f * d2
             c = m[j] / (rho[i] * rho[j])
-            if corr:        # sigma_a (B_a grad W) + sigma_b (B_b grad W)
-                t0 = B[i, 0] * w0 + B[i, 3] * w1 + B[i, 4] * w2
-                t1 = B[i, 3] * w0 + B[i, 1] * w1 + B[i, 5] * w2
-                t2 = B[i, 4] * w0 + B[i, 5] * w1 + B[i, 2] * w2
-                b0 = B[j, 0] * w0 + B[j, 3] * w1 + B[j, 4] * w2
-                b1 = B[j, 3] * w0 + B[j, 1] * w1 + B[j, 5] * w2
-                b2 = B[j, 4] * w0 + B[j, 5] * w1 + B[j, 2] * w2
-                a0 += c * (sig[i, 0] * t0 + sig[i, 3] * t1 + sig[i, 4] * t2
-                           + sig[j, 0] * b0 + sig[j, 3] * b1 + sig[j, 4] * b2)
-                a1 += c * (sig[i, 3] * t0 + sig[i, 1] * t1 + sig[i, 5] * t2
-                           + sig[j, 3] * b0 + sig[j, 1] * b1 + sig[j, 5] * b2)
-                a2 += c * (sig[i, 4] * t0 + sig[i, 5] * t1 + sig[i, 2] * t2
-                           + sig[j, 4] * b0 + sig[j, 5] * b1 + sig[j, 2] * b2)
-            else:
-                sxx = sig[i, 0] + sig[j, 0]
-                syy = sig[i, 1] + sig[j, 1]
-                szz = sig[i, 2] + sig[j, 2]
-                sxy = sig[i, 3] + sig[j, 3]
-                sxz = sig[i, 4] + sig[j, 4]
-                syz = sig[i, 5] + sig[j, 5]
-                a0 += c * (sxx * w0 + sxy * w1 + sxz * w2)
-                a1 += c * (sxy * w0 + syy * w1 + syz * w2)
-                a2 += c * (sxz * w0 + syz * w1 + szz * w2)
+            t0, t1, t2 = _stress_pair(sig, B, i, j, c, w0, w1, w2, box)
+            a0 += t0
+            if len(box) >= 2:
+                a1 += t1
+            if len(box) == 3:
+                a2 += t2
             u0 = v[j, 0] - v[i, 0]
-            u1 = v[j, 1] - v[i, 1]
-            u2 = v[j, 2] - v[i, 2]
+            u1 = 0.0
+            u2 = 0.0
             vj = m[j] / rho[j]
             g[0] += vj * u0 * w0
-            g[1] += vj * u0 * w1
-            g[2] += vj * u0 * w2
-            g[3] += vj * u1 * w0
-            g[4] += vj * u1 * w1
-            g[5] += vj * u1 * w2
-            g[6] += vj * u2 * w0
-            g[7] += vj * u2 * w1
-            g[8] += vj * u2 * w2
-            if heat:
-                qc = pair_conduction(T[i], T[j], kc[i], kc[j], ku[i], ku[j], mat[i] == mat[j], kir)
-                q += 2.0 * m[j] * qc * f * r2 / ((M[i] + M[j]) * (r2 + eta2c) * rho[j])
-            if use_r:
-                fn = (kernel_w(kid, dim, np.sqrt(r2) * ih) / w_dp) ** art_n * m[j]
-                rxx = (R[i, 0] + R[j, 0]) * fn
-                ryy = (R[i, 1] + R[j, 1]) * fn
-                rzz = (R[i, 2] + R[j, 2]) * fn
-                rxy = (R[i, 3] + R[j, 3]) * fn
-                rxz = (R[i, 4] + R[j, 4]) * fn
-                ryz = (R[i, 5] + R[j, 5]) * fn
-                b0 = rxx * w0 + rxy * w1 + rxz * w2
-                b1 = rxy * w0 + ryy * w1 + ryz * w2
-                b2 = rxz * w0 + ryz * w1 + rzz * w2
-                a0 += b0
-                a1 += b1
-                a2 += b2
-                eav += 0.5 * (u0 * b0 + u1 * b1 + u2 * b2)
-            if alpha > 0.0 or beta > 0.0:
-                vr = -(u0 * d0 + u1 * d1 + u2 * d2)          # v_ij . x_ij
-                if vr < 0.0:
-                    mu = h * vr / (r2 + eta2)
-                    pi = (0.5 * (fav[i] + fav[j]) * (-alpha * 0.5 * (cs[i] + cs[j]) * mu + beta * mu * mu)
-                          / (0.5 * (rho[i] + rho[j])))
-                    a0 -= m[j] * pi * w0
-                    a1 -= m[j] * pi * w1
-                    a2 -= m[j] * pi * w2
-                    eav -= 0.5 * m[j] * pi * (u0 * w0 + u1 * w1 + u2 * w2)
+            if len(box) >= 2:
+                u1 = v[j, 1] - v[i, 1]
+                g[1] += vj * u0 * w1
+                g[3] += vj * u1 * w0
+                g[4] += vj * u1 * w1
+            if len(box) == 3:
+                u2 = v[j, 2] - v[i, 2]
+                g[2] += vj * u0 * w2
+                g[5] += vj * u1 * w2
+                g[6] += vj * u2 * w0
+                g[7] += vj * u2 * w1
+                g[8] += vj * u2 * w2
+            if heat is not None:
+                q += heat_pair(heat, i, j, m, rho, f, r2)
+            if art is not None or xsph is not None:
+                wq = kernel_w(kid, len(box), qr)
+                if art is not None:
+                    b0, b1, b2 = _artificial_stress_pair(art, i, j, wq, m[j], w0, w1, w2, box)
+                    a0 += b0
+                    if len(box) >= 2:
+                        a1 += b1
+                    if len(box) == 3:
+                        a2 += b2
+                    if len(box) == 1:
+                        eav += 0.5 * (u0 * b0)
+                    elif len(box) == 2:
+                        eav += 0.5 * (u0 * b0 + u1 * b1)
+                    else:
+                        eav += 0.5 * (u0 * b0 + u1 * b1 + u2 * b2)
+                if xsph is not None:
+                    cx = 2.0 * m[j] * (xsph.norm * wq) / (rho[i] + rho[j])
+                    x0 += cx * u0
+                    if len(box) >= 2:
+                        x1 += cx * u1
+                    if len(box) == 3:
+                        x2 += cx * u2
+            if diss is not None:
+                e0, e1, e2, ee = pair_dissipation(diss, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho)
+                a0 += e0
+                if len(box) >= 2:
+                    a1 += e1
+                if len(box) == 3:
+                    a2 += e2
+                eav += ee
         dvdt[i, 0] = a0
         dvdt[i, 1] = a1
         dvdt[i, 2] = a2
-        if corr:            # L = g B_a (row r of g times B)
+        if B is not None:   # L = g B_a (row r of g times B)
             for r in range(3):
                 g0 = g[3 * r]
                 g1 = g[3 * r + 1]
@@ -279,8 +343,12 @@ def momentum_sweep(x, v, m, rho, sig, cs, n_real, off, nbr, length, kid, dim, h,
             for k in range(9):
                 L[i, k] = g[k]
         de_av[i] = eav
-        if heat:
+        if heat is not None:
             dedt_th[i] = q / rho[i]
+        if xsph is not None:
+            xdot[i, 0] = v[i, 0] + xsph.eps * x0
+            xdot[i, 1] = v[i, 1] + xsph.eps * x1
+            xdot[i, 2] = v[i, 2] + xsph.eps * x2
 
 
 @njit(parallel=True, cache=True)
@@ -293,7 +361,7 @@ def stress_power(sig, L, rho, n_real, out):
 
 
 @njit(parallel=True, cache=True)
-def xsph_velocity(x, v, m, rho, n_real, off, nbr, length, kid, dim, h, norm, eps, out):
+def xsph_velocity(x, v, m, rho, n_real, off, nbr, box, kid, h, norm, eps, out):
     """XSPH (Monaghan 1989): xdot_a = v_a + eps sum_b m_b / rhobar_ab (v_b - v_a) W_ab.  The
     correction is pairwise antisymmetric in m_a m_b, so it moves the centre of mass at the mean
     velocity (sum m xdot = sum m v)."""
@@ -304,10 +372,8 @@ def xsph_velocity(x, v, m, rho, n_real, off, nbr, length, kid, dim, h, norm, eps
         a2 = 0.0
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
-            d0 = _min_image(x[i, 0] - x[j, 0], length[0])
-            d1 = _min_image(x[i, 1] - x[j, 1], length[1])
-            d2 = _min_image(x[i, 2] - x[j, 2], length[2])
-            w = norm * kernel_w(kid, dim, np.sqrt(d0 * d0 + d1 * d1 + d2 * d2) * ih)
+            d0, d1, d2, r2 = separation(x, i, j, box)
+            w = norm * kernel_w(kid, len(box), np.sqrt(r2) * ih)
             c = 2.0 * m[j] * w / (rho[i] + rho[j])
             a0 += c * (v[j, 0] - v[i, 0])
             a1 += c * (v[j, 1] - v[i, 1])
@@ -318,29 +384,14 @@ def xsph_velocity(x, v, m, rho, n_real, off, nbr, length, kid, dim, h, norm, eps
 
 
 @njit(parallel=True, cache=True)
-def balsara(L, cs, h, n, out):
-    """Balsara (1995) switch |div v| / (|div v| + |curl v| + 1e-4 c / h) from the velocity gradient:
-    1 in compression (shocks), near 0 in shear and rotation (the spreading melt)."""
-    for i in prange(n):
-        div = abs(L[i, 0] + L[i, 4] + L[i, 8])
-        c0 = L[i, 7] - L[i, 5]
-        c1 = L[i, 2] - L[i, 6]
-        c2 = L[i, 3] - L[i, 1]
-        curl = np.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
-        out[i] = div / (div + curl + 1e-4 * cs[i] / h)
-
-
-@njit(parallel=True, cache=True)
-def summation_density(x, m, n_real, off, nbr, length, kid, dim, h, norm, rho):
+def summation_density(x, m, n_real, off, nbr, box, kid, h, norm, rho):
     """rho_a = m_a W(0) + sum_b m_b W_ab (the neighbour lists exclude the particle itself)."""
     ih = 1.0 / h
-    w0 = norm * kernel_w(kid, dim, 0.0)
+    w0 = norm * kernel_w(kid, len(box), 0.0)
     for i in prange(n_real):
         acc = m[i] * w0
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
-            d0 = _min_image(x[i, 0] - x[j, 0], length[0])
-            d1 = _min_image(x[i, 1] - x[j, 1], length[1])
-            d2 = _min_image(x[i, 2] - x[j, 2], length[2])
-            acc += m[j] * norm * kernel_w(kid, dim, np.sqrt(d0 * d0 + d1 * d1 + d2 * d2) * ih)
+            d0, d1, d2, r2 = separation(x, i, j, box)
+            acc += m[j] * norm * kernel_w(kid, len(box), np.sqrt(r2) * ih)
         rho[i] = acc

@@ -24,21 +24,24 @@ from numba import njit, prange
 
 from ..module import Module
 from ..registry import REGISTRY, Param, register
-from ..eos import eos_pressure as _p
-from ..eos import eos_sound_speed as _c
-from ..kernels import kernel_w
+from ..eos import pressure as _p
+from ..eos import sound_speed as _c
 from ..boundaries import sync_mirrors
-from .momentum import (artificial_stress_tensor, balsara, corrected_gradient_matrix, momentum_sweep, summation_density,
-                       xsph_velocity)
+from ..pairs import box_of
+from ..thermal.pairwise import PairHeat
+from .momentum import (XSPH, ArtificialStress, artificial_stress_tensor, corrected_gradient_matrix, momentum_sweep,
+                       summation_density)
 
 
 @njit(parallel=True, cache=True)
-def assemble_stress(rho, e, e0, mat, phase, eosc, G, mu, S, L, n, P, cs, sig, has_phase, strength, p_floor):
+def assemble_stress(rho, e, e0, mat, phase, eos, eosc, G, mu, S, L, n, P, cs, sig, has_phase, strength, p_floor):
+    """Pressure and sound speed from the EOS ``eos`` (sphv.eos: 0 for sphv's own, a plug-in's named
+    tuple) with the material rows ``eosc``; the stress sigma = -P I + s (solid) or -P I + 2 mu dev(D)."""
     for i in prange(n):
         c = eosc[mat[i]]
         from_e = e[i] - e0[i]
-        P[i] = _p(c, rho[i], from_e)
-        cs[i] = _c(c, rho[i], from_e)
+        P[i] = _p(eos, c, rho[i], from_e)
+        cs[i] = _c(eos, c, rho[i], from_e)
         liquid = (not strength) or (has_phase and phase[i] == 2)
         if liquid and P[i] < p_floor:      # cavitation: the melt cannot carry more tension
             P[i] = p_floor
@@ -157,7 +160,11 @@ class Mechanics(Module):
 
     def __init__(self, kernel, h, dim, domain, materials, eos="linear", strength=True, alpha=1.0, beta=2.0,
                  cfl=0.3, artificial_stress=0.0, artificial_stress_exponent=4.0, melt_min_pressure=None, xsph=0.0,
-                 accel_factor=0.25, balsara=False, fuse_conduction=True, density="continuity", gradient="standard"):
+                 accel_factor=0.25, balsara=False, fuse_conduction=True, density="continuity", gradient="standard",
+                 dissipation=None):
+        """``dissipation``: a dissipation plug-in object (sphv.dissipation); None (the seed preset):
+        Monaghan's artificial viscosity with ``alpha``, ``beta`` and ``balsara``."""
+        from ..dissipation.monaghan import Monaghan
         from ..errors import InputError
         if density not in ("continuity", "summation"):
             raise InputError(f"unknown density method '{density}'", key="density", expected="continuity or summation")
@@ -165,12 +172,9 @@ class Mechanics(Module):
             raise InputError(f"unknown gradient '{gradient}'", key="gradient", expected="standard or corrected")
         self.corrected = gradient == "corrected"
         self.summation = density == "summation"
-        self.balsara = bool(balsara)
+        self.dissipation = Monaghan(alpha, beta, balsara) if dissipation is None else dissipation
         self.fuse_conduction = bool(fuse_conduction)
         self.conduction = None
-        self._zero = np.zeros(1)
-        self._zero_i = np.zeros(1, np.int32)
-        self._zero6 = np.zeros((1, 6))
         self.xsph = float(xsph)
         self.p_floor = -np.inf if melt_min_pressure is None else float(melt_min_pressure)
         self.accel_factor = float(accel_factor)
@@ -182,19 +186,21 @@ class Mechanics(Module):
             self.writes = self.writes + ("xdot",)
         self.kernel, self.h, self.dim = kernel, float(h), int(dim)
         self.length = domain.length
+        self.box = box_of(domain.length, self.dim)
         self.s = kernel.norm(self.dim, self.h) / self.h ** 2
         plug = REGISTRY.plugin("eos", eos)
         model = plug.obj()
+        self.eos_model = model.model
         self.eosc = np.array([model.constants(m) for m in materials])
         self.G = np.array([m.shear_modulus or 0.0 for m in materials])
         self.Y = np.array([m.yield_stress if m.yield_stress is not None else np.inf for m in materials])
         self.mu = np.array([m.viscosity or 0.0 for m in materials])
         self.L = np.array([m.latent_heat or 0.0 for m in materials])
-        self.strength, self.alpha, self.beta, self.cfl = bool(strength), float(alpha), float(beta), float(cfl)
-        self.budget = {"plastic_J": 0.0, "viscous_J": 0.0, "artificial_viscosity_J": 0.0}
+        self.strength, self.cfl = bool(strength), float(cfl)
+        self.budget = {"plastic_J": 0.0, "viscous_J": 0.0, self.dissipation.budget_key: 0.0}
         self.art_eps = float(artificial_stress)
         self.art_n = float(artificial_stress_exponent) if self.art_eps > 0 else 0.0
-        self.w_dp = float(kernel_w.py_func(kernel.kid, self.dim, 1.0 / kernel.h_factor))
+        self.w_dp = kernel.shape(self.dim, 1.0 / kernel.h_factor)
         if self.strength and np.any(self.G <= 0):
             from ..errors import InputError
             raise InputError("an elastic-plastic solid needs a shear_modulus", key="shear_modulus", unit="Pa")
@@ -208,7 +214,7 @@ class Mechanics(Module):
             p.add("B_corr", (6,))[:, :3] = 1.0
         for name in ("P", "cs", "drhodt", "dedt_mech", "de_av", "eps_p"):
             p.add(name)
-        p.add("f_av", fill=1.0)
+        self.dissipation.allocate(p)
         if "e0" not in p:
             p["e0"] = p.e.copy()
         p.add("phase", dtype=np.int8)
@@ -227,43 +233,44 @@ class Mechanics(Module):
                 self.conduction = mod
                 mod.fused = True
 
-    def _heat_args(self, p):
+    def _heat(self, p):
+        """The fused conduction pair term, or None."""
         c = self.conduction
         if c is None:
-            z = self._zero
-            return False, z, z, z, self._zero_i, False, z, 0.0, z
-        return (True, p.T, p.k, *c.kirchhoff_args(p), p["M_lap"], c.eta2, p.add("dedt"))
+            return None
+        u, mat, kir = c.kirchhoff_args(p)
+        return PairHeat(p.T, p.k, u, mat, kir, p["M_lap"], c.eta2)
 
     def compute(self, p, nl):
         nr = p.n_real
         has_phase = "f" in p
+        kid = self.kernel.kid
         if self.summation:
-            summation_density(p.x, p.m, nr, nl.off, nl.nbr, self.length, self.kernel.kid, self.dim, self.h,
-                              self.kernel.norm(self.dim, self.h), p.rho)
+            summation_density(p.x, p.m, nr, nl.off, nl.nbr, self.box, kid, self.h, self.kernel.norm(self.dim, self.h),
+                              p.rho)
             if p.ghosts is not None and p.ghosts.n:
                 p.rho[nr:] = p.rho[p.ghosts.src]
-        B = p["B_corr"] if self.corrected else self._zero6
+        B = None
         if self.corrected:
-            corrected_gradient_matrix(p.x, p.m, p.rho, nr, nl.off, nl.nbr, self.length, self.kernel.kid, self.dim,
-                                      self.h, self.s, B)
+            B = p["B_corr"]
+            corrected_gradient_matrix(p.x, p.m, p.rho, nr, nl.off, nl.nbr, self.box, kid, self.h, self.s, B)
             if p.ghosts is not None and p.ghosts.n:
                 sync_mirrors(p, ("B_corr",))
         # over ghosts too (mirror ghosts carry their sources' reflected state, so theirs is the reflected stress)
-        assemble_stress(p.rho, p.e, p["e0"], p.mat, p["phase"], self.eosc, self.G, self.mu, p["S"], p["L"], p.n,
-                        p["P"], p["cs"], p["sig"], has_phase, self.strength, self.p_floor)
+        assemble_stress(p.rho, p.e, p["e0"], p.mat, p["phase"], self.eos_model, self.eosc, self.G, self.mu, p["S"],
+                        p["L"], p.n, p["P"], p["cs"], p["sig"], has_phase, self.strength, self.p_floor)
+        art = None
         if self.art_eps > 0:
             artificial_stress_tensor(p["sig"], p.rho, self.art_eps, p.n, p["R_art"])
-        fav = p["f_av"]
-        if self.balsara:
-            balsara(p["L"], p["cs"], self.h, p.n, fav)
-        momentum_sweep(p.x, p["v"], p.m, p.rho, p["sig"], p["cs"], nr, nl.off, nl.nbr, self.length,
-                       self.kernel.kid, self.dim, self.h, self.s, self.alpha, self.beta, p["dvdt"], p["L"],
-                       p["de_av"], p["R_art"], self.art_n, self.w_dp, fav, *self._heat_args(p), self.corrected, B)
+            art = ArtificialStress(p["R_art"], self.art_n, self.w_dp)
+        self.dissipation.prepare(p, self.h)
+        xsph = XSPH(self.xsph, self.kernel.norm(self.dim, self.h)) if self.xsph > 0 else None
+        heat = self._heat(p)
+        momentum_sweep(self.box, p.x, p["v"], p.m, p.rho, p["sig"], B, nr, nl.off, nl.nbr, kid, self.h, self.s,
+                       self.dissipation.term(p, self.h), art, heat, xsph, p["dvdt"], p["L"], p["de_av"],
+                       None if heat is None else p.add("dedt"), p["xdot"] if xsph is not None else None)
         mechanics_rates(p.rho, p["sig"], p["S"], p["L"], p.mat, p["phase"], self.G, nr, has_phase, self.strength,
                         p["drhodt"], p["dSdt"], p["dedt_mech"], p["de_av"])
-        if self.xsph > 0:
-            xsph_velocity(p.x, p["v"], p.m, p.rho, nr, nl.off, nl.nbr, self.length, self.kernel.kid, self.dim, self.h,
-                          self.kernel.norm(self.dim, self.h), self.xsph, p["xdot"])
         if "fixed" in p:                 # clamped particles: held in place, their stress still evolves
             fx = p["fixed"][:nr]
             p["dvdt"][:nr][fx] = 0.0
@@ -274,7 +281,7 @@ class Mechanics(Module):
         nr = p.n_real
         V = p.m[:nr] / p.rho[:nr]
         b = self.budget
-        b["artificial_viscosity_J"] += dt * float(np.sum(p.m[:nr] * p["de_av"][:nr]))
+        b[self.dissipation.budget_key] += dt * float(np.sum(p.m[:nr] * p["de_av"][:nr]))
         mu = self.mu[p.mat[:nr]]
         liquid = (mu > 0) & ((not self.strength) | (("f" in p) & (p["phase"][:nr] == 2)))
         if liquid.any():

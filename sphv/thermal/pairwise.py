@@ -30,9 +30,11 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from ..neighbours import _min_image
+from collections import namedtuple
+
 from ..kernels import kernel_fac
 from ..module import Module
+from ..pairs import box_of, separation
 from ..registry import Param, register
 
 
@@ -60,34 +62,42 @@ def pair_conductance(ki, kj, same, kir):
 
 
 @njit(cache=True, inline="always")
-def pair_F(x, i, j, length, kid, dim, h, s, eta2):
-    d0 = _min_image(x[i, 0] - x[j, 0], length[0])
-    d1 = _min_image(x[i, 1] - x[j, 1], length[1])
-    d2 = _min_image(x[i, 2] - x[j, 2], length[2])
-    r2 = d0 * d0 + d1 * d1 + d2 * d2
-    return s * kernel_fac(kid, dim, np.sqrt(r2) / h) * r2 / (r2 + eta2), r2
+def pair_F(x, i, j, box, kid, h, s, eta2):
+    d0, d1, d2, r2 = separation(x, i, j, box)
+    return s * kernel_fac(kid, len(box), np.sqrt(r2) / h) * r2 / (r2 + eta2), r2
+
+
+#: the conduction pair term of a fused sweep (sphv.mechanics.momentum): temperatures, conductivities,
+#: the Kirchhoff potential (u, mat, kir: see pair_conduction), the second moments M, (eta h)^2
+PairHeat = namedtuple("PairHeat", "T k u mat kir M eta2")
+
+
+@njit(cache=True, inline="always")
+def heat_pair(heat, i, j, m, rho, f, r2):
+    """One pair's share of rho_a de_a/dt (f: s fac(q), the kernel-gradient factor of the sweep)."""
+    qc = pair_conduction(heat.T[i], heat.T[j], heat.k[i], heat.k[j], heat.u[i], heat.u[j],
+                         heat.mat[i] == heat.mat[j], heat.kir)
+    M = heat.M
+    return 2.0 * m[j] * qc * f * r2 / ((M[i] + M[j]) * (r2 + heat.eta2) * rho[j])
 
 
 @njit(parallel=True, cache=True)
-def second_moment(x, m, rho, n_real, off, nbr, length, kid, dim, h, s, eta2, M):
+def second_moment(x, m, rho, n_real, off, nbr, box, kid, h, s, eta2, M):
     for i in prange(n_real):
         acc = 0.0
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
-            F, r2 = pair_F(x, i, j, length, kid, dim, h, s, eta2)
+            F, r2 = pair_F(x, i, j, box, kid, h, s, eta2)
             acc += m[j] / rho[j] * r2 * F
-        M[i] = -acc / dim
+        M[i] = -acc / len(box)
 
 
 @njit(parallel=True, cache=True)
-def pairwise_dedt(x, m, rho, T, k, u, mat, kir, M, n_real, off, nbr, length, kid, dim, h, s, eta2, out):
+def pairwise_dedt(x, m, rho, T, k, u, mat, kir, M, n_real, off, nbr, box, kid, h, s, eta2, out):
     """de/dt of the real particles (``u``, ``mat``, ``kir``: the Kirchhoff form, see pair_conduction)."""
     ih = 1.0 / h
     for i in prange(n_real):
         acc = 0.0
-        xi0 = x[i, 0]
-        xi1 = x[i, 1]
-        xi2 = x[i, 2]
         ki = k[i]
         Mi = M[i]
         Ti = T[i]
@@ -95,25 +105,22 @@ def pairwise_dedt(x, m, rho, T, k, u, mat, kir, M, n_real, off, nbr, length, kid
         mi = mat[i]
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
-            d0 = _min_image(xi0 - x[j, 0], length[0])
-            d1 = _min_image(xi1 - x[j, 1], length[1])
-            d2 = _min_image(xi2 - x[j, 2], length[2])
-            r2 = d0 * d0 + d1 * d1 + d2 * d2
-            fac = kernel_fac(kid, dim, np.sqrt(r2) * ih)
+            d0, d1, d2, r2 = separation(x, i, j, box)
+            fac = kernel_fac(kid, len(box), np.sqrt(r2) * ih)
             q = pair_conduction(Ti, T[j], ki, k[j], ui, u[j] if kir else 0.0, mi == mat[j], kir)
             acc += 2.0 * m[j] * q * fac * r2 / ((Mi + M[j]) * (r2 + eta2) * rho[j])
         out[i] = s * acc / rho[i]
 
 
 @njit(parallel=True, cache=True)
-def pairwise_rowsum(x, m, rho, k, c, mat, kir, M, n_real, off, nbr, length, kid, dim, h, s, eta2, out):
+def pairwise_rowsum(x, m, rho, k, c, mat, kir, M, n_real, off, nbr, box, kid, h, s, eta2, out):
     """Half the Gershgorin row sums D_a of the (linearised) map T -> dT/dt: forward Euler is stable
     for dt <= 1/max D."""
     for i in prange(n_real):
         acc = 0.0
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
-            F, r2 = pair_F(x, i, j, length, kid, dim, h, s, eta2)
+            F, r2 = pair_F(x, i, j, box, kid, h, s, eta2)
             kbar = pair_conductance(k[i], k[j], mat[i] == mat[j], kir)
             acc += m[j] / rho[j] * kbar * abs(F) / (0.5 * (M[i] + M[j]))
         out[i] = acc / (rho[i] * c[i])
@@ -128,13 +135,14 @@ class ThermalBase(Module):
     def __init__(self, kernel, h, dim, domain, eta=0.1, dt_factor=0.5):
         self.kernel, self.h, self.dim = kernel, float(h), int(dim)
         self.length = domain.length
+        self.box = box_of(domain.length, self.dim)
         self.eta2 = (float(eta) * self.h) ** 2
         self.dt_factor = float(dt_factor)
         self.s = kernel.norm(self.dim, self.h) / self.h ** 2   # grad W = s * fac(q) * x_ij
         self.kid = kernel.kid
 
     def _args(self):
-        return self.length, self.kid, self.dim, self.h, self.s, self.eta2
+        return self.box, self.kid, self.h, self.s, self.eta2
 
 
 @register("thermal", "pairwise", params=[

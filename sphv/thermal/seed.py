@@ -17,23 +17,21 @@ from numba import njit, prange
 
 from ..boundaries import update_gradient
 from ..kernels import kernel_fac
-from ..neighbours import _min_image
+from ..pairs import separation
 from ..registry import Param, register
 from .pairwise import ThermalBase
 
 
 @njit(parallel=True, cache=True)
-def seed_flux(x, m, rho, T, k, differenced, n_real, off, nbr, length, kid, dim, h, s, q):
+def seed_flux(x, m, rho, T, k, differenced, n_real, off, nbr, box, kid, h, s, q):
     for i in prange(n_real):
         g0 = 0.0
         g1 = 0.0
         g2 = 0.0
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
-            d0 = _min_image(x[i, 0] - x[j, 0], length[0])
-            d1 = _min_image(x[i, 1] - x[j, 1], length[1])
-            d2 = _min_image(x[i, 2] - x[j, 2], length[2])
-            f = s * kernel_fac(kid, dim, np.sqrt(d0 * d0 + d1 * d1 + d2 * d2) / h)
+            d0, d1, d2, r2 = separation(x, i, j, box)
+            f = s * kernel_fac(kid, len(box), np.sqrt(r2) / h)
             w = m[j] / rho[j] * (T[j] - T[i] if differenced else T[j]) * f
             g0 += w * d0
             g1 += w * d1
@@ -44,15 +42,13 @@ def seed_flux(x, m, rho, T, k, differenced, n_real, off, nbr, length, kid, dim, 
 
 
 @njit(parallel=True, cache=True)
-def seed_divergence(x, m, rho, q, n_real, off, nbr, length, kid, dim, h, s, out):
+def seed_divergence(x, m, rho, q, n_real, off, nbr, box, kid, h, s, out):
     for i in prange(n_real):
         acc = 0.0
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
-            d0 = _min_image(x[i, 0] - x[j, 0], length[0])
-            d1 = _min_image(x[i, 1] - x[j, 1], length[1])
-            d2 = _min_image(x[i, 2] - x[j, 2], length[2])
-            f = s * kernel_fac(kid, dim, np.sqrt(d0 * d0 + d1 * d1 + d2 * d2) / h)
+            d0, d1, d2, r2 = separation(x, i, j, box)
+            f = s * kernel_fac(kid, len(box), np.sqrt(r2) / h)
             acc += m[j] / rho[j] * f * ((q[i, 0] + q[j, 0]) * d0 + (q[i, 1] + q[j, 1]) * d1
                                         + (q[i, 2] + q[j, 2]) * d2)
         out[i] = acc / rho[i]
@@ -84,10 +80,10 @@ class Seed(ThermalBase):
     def compute(self, p, nl):
         q = p.add("q", (3,))
         out = p.add("dedt")
-        length, kid, dim, h, s, _ = self._args()
-        seed_flux(p.x, p.m, p.rho, p.T, p.k, self.differenced, p.n_real, nl.off, nl.nbr, length, kid, dim, h, s, q)
+        box, kid, h, s, _ = self._args()
+        seed_flux(p.x, p.m, p.rho, p.T, p.k, self.differenced, p.n_real, nl.off, nl.nbr, box, kid, h, s, q)
         update_gradient(p, "q")
-        seed_divergence(p.x, p.m, p.rho, q, p.n_real, nl.off, nl.nbr, length, kid, dim, h, s, out)
+        seed_divergence(p.x, p.m, p.rho, q, p.n_real, nl.off, nl.nbr, box, kid, h, s, out)
 
     def stable_dt_parts(self, p, nl, iterations=40) -> dict:
         """{"conduction": dt}: forward Euler needs dt <= 2/lambda_max of T -> dT/dt; lambda_max by power iteration on a

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from sphv.kernels import KERNELS
+from sphv.pairs import box_of
 from sphv.neighbours import Domain
 from sphv.particles import lattice, make_particles
 from sphv.registry import REGISTRY, register
@@ -306,7 +307,7 @@ def cloud_corrected_matrices(x, m, rho, h, dim, kernel):
     n = x.shape[0]
     nl = build(x, k.support * h)
     B = np.zeros((n, 6))
-    corrected_gradient_matrix(x, m, rho, n, nl.off, nl.nbr, Domain.open().length, k.kid, dim, h,
+    corrected_gradient_matrix(x, m, rho, n, nl.off, nl.nbr, box_of(Domain.open().length, dim), k.kid, h,
                               k.norm(dim, h) / h ** 2, B)
     return B
 
@@ -321,25 +322,26 @@ def cloud_sweep(x, v, m, rho, sig, cs, h, dim, kernel, alpha, beta, art=0.0, cor
     artificial-stress heating).  ``art``: Monaghan's artificial stress epsilon; ``corrected``: the
     corrected gradient (sphv.mechanics.momentum), with the matrices ``B`` when already computed
     (cloud_corrected_matrices)."""
-    from sphv.mechanics.momentum import artificial_stress_tensor, momentum_sweep
+    from sphv.dissipation.monaghan import MonaghanAV
+    from sphv.mechanics.momentum import ArtificialStress, artificial_stress_tensor, momentum_sweep
     from sphv.neighbours import build
     k = KERNELS[kernel]
     n = x.shape[0]
     nl = build(x, k.support * h)
     s = k.norm(dim, h) / h ** 2
-    R = np.zeros((n, 6))
+    art_term = None
     if art > 0:
+        R = np.zeros((n, 6))
         artificial_stress_tensor(sig, rho, art, n, R)
+        art_term = ArtificialStress(R, 4.0, 0.5)
     if not corrected:
-        B = np.zeros((n, 6))
-        B[:, :3] = 1.0
+        B = None
     elif B is None:
         B = cloud_corrected_matrices(x, m, rho, h, dim, kernel)
+    diss = MonaghanAV(float(alpha), float(beta), float(h), 0.01 * h * h, cs, np.ones(n)) if alpha > 0 or beta > 0 else None
     dvdt, L, eav = np.zeros((n, 3)), np.zeros((n, 9)), np.zeros(n)
-    zn, zi = np.zeros(1), np.zeros(1, np.int32)
-    momentum_sweep(x, v, m, rho, sig, cs, n, nl.off, nl.nbr, Domain.open().length, k.kid, dim, h, s, alpha, beta,
-                   dvdt, L, eav, R, 4.0 if art > 0 else 0.0, 0.5, np.ones(n),
-                   False, zn, zn, zn, zi, False, zn, 0.0, zn, corrected, B)
+    momentum_sweep(box_of(Domain.open().length, dim), x, v, m, rho, sig, B, n, nl.off, nl.nbr, k.kid, h, s, diss,
+                   art_term, None, None, dvdt, L, eav, None, None)
     return dvdt, L, eav
 
 

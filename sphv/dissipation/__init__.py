@@ -1,0 +1,54 @@
+"""Dissipation (registry kind ``dissipation``): the pair term that turns the kinetic energy of
+approaching particles into heat, so shocks are captured and the particle motion stays ordered.
+
+A model is two pieces, in one file:
+
+* a plug-in class (subclass of :class:`Dissipation`), registered with its options, that allocates
+  its fields, does its per-particle work before the sweep (``prepare``: a switch, a limiter) and
+  returns the data of its pair term as a named tuple (``term``; None when it does nothing);
+* an overload of :func:`pair_dissipation` for that named tuple's type: the contribution of one
+  pair to the acceleration of particle i and to its heating,
+
+      (a0, a1, a2, e) = pair_dissipation(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho)
+
+  with x_ij = (d0, d1, d2), r^2, grad_i W_ij = (w0, w1, w2) and v_j - v_i = (u0, u1, u2).  The
+  pair force must be antisymmetric (momentum is then exact) and e must be half the pair's work,
+  e = -1/2 (v_i - v_j) . a_ij / (its share), so the energy budget still closes
+  (sum m e = the kinetic energy the term removes).
+
+The momentum sweep calls ``pair_dissipation`` for whatever model it is given and prunes the call
+when the model is None (sphv.pairs): a new model needs no edit of the sweep.
+"""
+from __future__ import annotations
+
+from ..registry import register
+
+
+def pair_dissipation(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho):
+    """One pair's dissipative acceleration and heating; jitted code uses the model's overload."""
+    raise NotImplementedError(f"no pair_dissipation overload for {type(model).__name__}")
+
+
+class Dissipation:
+    """The dissipation protocol (all hooks present).  ``budget_key``: the energy budget entry its
+    heating accumulates in (J)."""
+
+    budget_key = "artificial_viscosity_J"
+
+    def allocate(self, p) -> None:
+        pass
+
+    def prepare(self, p, h: float) -> None:
+        """Per-particle work before the sweep (after the stress is assembled: ``cs``, ``L`` are there)."""
+
+    def term(self, p, h: float):
+        """The named tuple of the pair term, or None (no dissipation)."""
+        return None
+
+
+@register("dissipation", "none")
+class NoDissipation(Dissipation):
+    """No dissipation: the pair term is pruned from the sweep (energy is then exchanged only by the stress)."""
+
+
+from . import monaghan  # noqa: E402,F401  (registers sphv's own models)
