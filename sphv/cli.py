@@ -144,7 +144,7 @@ def cmd_bench(args) -> int:
     try:
         mod = importlib.import_module(f"benchmarks.{args.name}")
     except ModuleNotFoundError:
-        raise InputError(f"unknown benchmark '{args.name}'; available: conduction, stefan, mechanics, impact", key="bench") from None
+        raise InputError(f"unknown benchmark '{args.name}'; available: conduction, stefan, mechanics, impact, bar", key="bench") from None
     mod.main(quick=args.quick, out=Path(args.out))
     return 0
 

@@ -1,0 +1,87 @@
+"""The 2D elastic-plastic Taylor bar of PySPH's own example, rebuilt in sphv (``sphv bench bar``).
+
+PySPH 1.0b2 ``examples/solid_mech/taylor_bar.py``: a 7.6 x 25.4 mm steel bar (21 x 67 = 1 407
+particles at dx = 0.384848 mm), rho 7850 kg/m^3, G 80 GPa, Y0 0.6 GPa, Mie-Gruneisen c0 3630 m/s,
+s 1.8, Gamma0 1.81, Wendland C2 with h = 2 dx, Monaghan alpha = beta = 0.5, XSPH 0.5, 2 000 fixed
+steps of 1 ns with two evaluations a step (Heun here), at 200 m/s onto a rigid frictionless wall
+(here the symmetry plane y = 0, the mirror of which is exactly that wall).
+
+Reported: wall time of the stepping (compile excluded: one warm-up step first), with 1 and 2
+threads, pair visits per second of the momentum sweep, and the bar's final height (the Taylor
+test's answer, to see that the runs compared did the same thing).  The issue that asked for this
+measured PySPH at 24.5-25.4 s (1 thread) and 14.1 s (2 threads) on this machine.  Results:
+``OUT/bar.json``.
+"""
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+DX = 0.384848e-3
+STEEL = {"name": "PySPH Taylor-bar steel", "density": "7850 kg/m^3", "heat_capacity": "460 J/(kg*K)",
+         "conductivity": "50 W/(m*K)", "shear_modulus": "80 GPa", "youngs_modulus": "200 GPa",
+         "yield_stress": "0.6 GPa", "sound_speed": "3630 m/s", "hugoniot_slope": 1.8, "gruneisen": 1.81}
+
+
+def solver():
+    from sphv.boundaries import Symmetry
+    from sphv.kernels import KERNELS
+    from sphv.materials import material_from_dict
+    from sphv.neighbours import Domain
+    from sphv.particles import make_particles
+    from sphv.registry import REGISTRY
+    from sphv.solver import Solver
+    steel = material_from_dict(STEEL, "<benchmarks/bar.py>")
+    i, j = np.meshgrid(np.arange(21), np.arange(67), indexing="ij")
+    x = np.c_[(i.ravel() - 10) * DX, (j.ravel() + 0.5) * DX]
+    p = make_particles(x, DX ** 2, [steel], 0, 300.0, 2)
+    p["v"] = np.zeros((p.n, 3))
+    p["v"][:, 1] = -200.0
+    kern = KERNELS["wendland2"]
+    h = 2.0 * DX
+    dom = Domain.open()
+    mech = REGISTRY.get("mechanics", "seed")(kern, h, 2, dom, [steel], eos="mie-gruneisen", alpha=0.5, beta=0.5,
+                                              xsph=0.5)
+    return Solver(p, [mech], kernel=kern, h=h, domain=dom, phase="none", integrator="heun",
+                  symmetry=[Symmetry(1, 0.0, "lo")])
+
+
+def run(steps=2000, threads=(1, 2)):
+    import numba
+    out = {"particles": 21 * 67, "steps": steps, "dt_s": 1e-9, "runs": []}
+    old = numba.get_num_threads()
+    try:
+        for t in threads:
+            numba.set_num_threads(min(t, old))
+            s = solver()
+            s.run(1e-9, dt=1e-9)                        # warm-up: compiled (or loaded from the cache)
+            t0 = time.perf_counter()
+            s.run((steps + 1) * 1e-9, dt=1e-9)
+            wall = time.perf_counter() - t0
+            pairs = s.nl.n_pairs if hasattr(s.nl, "n_pairs") else int(s.nl.off[-1])
+            out["runs"].append({"threads": min(t, old), "wall_s": wall, "step_s": wall / steps,
+                                "pair_visits_per_s": 2 * steps * pairs / wall,
+                                "final_height_mm": float(s.p.real("x")[:, 1].max() + 0.5 * DX) * 1e3,
+                                "energy_error": s.energy_error()})
+    finally:
+        numba.set_num_threads(old)
+    return out
+
+
+def main(quick=False, out=Path("reports/bench")):
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    rec = {"date": time.strftime("%Y-%m-%dT%H:%M:%S"), **run(steps=200 if quick else 2000)}
+    for row in rec["runs"]:
+        print(json.dumps({k: (round(v, 4) if isinstance(v, float) else v) for k, v in row.items()}), flush=True)
+    (out / "bar.json").write_text(json.dumps(rec, indent=1))
+    print(f"written {out / 'bar.json'}")
+    return rec
+
+
+if __name__ == "__main__":
+    main(quick="--quick" in sys.argv)
