@@ -168,7 +168,7 @@ class ImpactRun:
         wall0 = self.wall["impact"]
 
         def measure(sv):
-            m, att = measures(sv.p, dim, dx, D)
+            m, att = measures(sv.p, dim, dx, D, geometry=sv.geometry)
             m.update(t=sv.stats.t, step=sv.stats.steps, dt=sv.stats.dt, energy_error=sv.energy_error(),
                      ke_over_ke0=sv._mech.kinetic_energy(sv.p) / sv.KE0, stage="impact")
             self.history.append(m)
@@ -231,7 +231,7 @@ class ImpactRun:
         self._checkpoint(s, writer)
 
     def _final_measures(self, s):
-        m, _ = measures(s.p, self.dim, self.dx, self.sc.drop.diameter)
+        m, _ = measures(s.p, self.dim, self.dx, self.sc.drop.diameter, geometry=s.geometry)
         return m
 
     # ----------------------------------------------------------------------------------------------
@@ -268,7 +268,7 @@ class ImpactRun:
                 if st.steps % 20 == 0 or stop:
                     bar.update(st.t, st.dt, 0.0, 0.0)
                 if st.t >= nxt[0] or stop:
-                    m, _ = measures(sv.p, sc.dim, sc.dx, sc.drop.diameter, att)
+                    m, _ = measures(sv.p, sc.dim, sc.dx, sc.drop.diameter, att, geometry=sv.geometry)
                     m.update(t=t_base + st.t, step=st.steps, dt=st.dt, stage="thermal")
                     self.history.append(m)
                     if sc.output.thermal_frames:
@@ -298,7 +298,7 @@ class ImpactRun:
         from .plots import run_figures
         sc = self.sc
         imp = [h for h in self.history if h["stage"] == "impact"]
-        fin, _ = measures(final.p, sc.dim, sc.dx, sc.drop.diameter)
+        fin, _ = measures(final.p, sc.dim, sc.dx, sc.drop.diameter, geometry=final.geometry)
         e = self.meta_extra
         summ = {
             "name": sc.name, "velocity_m_s": sc.drop.velocity, "particles_per_diameter": sc.drop.particles_per_diameter,

@@ -125,8 +125,14 @@ def _ov_builtin_fac(kid, dim, q):
 
 _PLUGIN_SHAPES: dict = {}      # named-tuple type of a plug-in kernel's kid -> (w, fac)
 
-_w_vec = np.vectorize(lambda kid, dim, q: kernel_w(kid, dim, q), otypes=[float])
-_f_vec = np.vectorize(lambda kid, dim, q: kernel_fac(kid, dim, q), otypes=[float])
+
+
+def _w_vec(kid, dim, q):
+    return np.vectorize(lambda t: kernel_w(kid, dim, t), otypes=[float])(q)
+
+
+def _f_vec(kid, dim, q):
+    return np.vectorize(lambda t: kernel_fac(kid, dim, t), otypes=[float])(q)
 
 
 @dataclass(frozen=True)

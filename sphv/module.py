@@ -16,7 +16,8 @@ The other hooks default to doing nothing: ``allocate(p)`` (create the fields it 
 ``post_step(p, dt)`` (corrections after the integrator's step), ``state()`` / ``set_state(s)``
 (what an exact restart needs).  ``carries_momentum``: the module owns the kinetic energy
 (``kinetic_energy(p)``); at most one does.  ``dt_refresh``: how often a costly time-step bound is
-re-evaluated (the solver sets 10 when particles move).
+re-evaluated (the solver sets 10 when particles move).  ``geometry``: the scene's geometry object
+(sphv.geometry), set by the solver before ``allocate``; volumes and masses come from it.
 """
 from __future__ import annotations
 
@@ -28,6 +29,13 @@ class Module:
     carries_momentum = False
     fused = False
     dt_refresh = 1
+    geometry = None
+
+    def volume(self, p):
+        """Volumes of the real particles from the geometry (m / rho when none is set)."""
+        if self.geometry is None:
+            return p.m[:p.n_real] / p.rho[:p.n_real]
+        return self.geometry.volume(p)
 
     def allocate(self, p) -> None:
         pass

@@ -4,8 +4,11 @@ compose at compile time.
 **Dimension.**  A sweep receives ``box``, a tuple of one period per dimension (0.0: open), made by
 :func:`box_of`.  Its length is part of the compiled signature, so ``len(box)`` is a compile-time
 constant: each sweep is compiled once per dimension, and a 1D or 2D compile never touches the
-unused components (the terms guard them with ``if len(box) >= 2`` / ``== 3``, branches LLVM
-removes).  Skipping a component that is exactly zero leaves every sum unchanged, bit for bit.
+separation's and the kernel gradient's unused components (the terms guard them with
+``if len(box) >= 2`` / ``== 3``, branches LLVM removes).  Velocities, forces and stresses keep
+their three components in every dimension (a 1D bar can carry a transverse shear wave, a 2D body
+an anti-plane one): only the gradient's columns beyond the dimension are dropped.  Skipping a
+product with an exactly zero gradient component leaves every sum unchanged, bit for bit.
 
 **Terms.**  A pair term is a small ``@njit(inline="always")`` function of one pair (i, j) that
 receives the shared geometry from :func:`separation` (x_ij, r^2) and the kernel factor, and returns

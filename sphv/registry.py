@@ -6,8 +6,8 @@ by name from YAML.
     @register("thermal", "pairwise", params=[Param("eta", 0.1, "h", "regularisation of 1/r^2")])
     class Pairwise: ...
 
-Kinds used by sphv: ``kernel``, ``eos``, ``constitutive``, ``thermal``, ``phase``, ``integrator``,
-and ``case``: the verification cases, which register from the ``verification`` package when the
+Kinds used by sphv: ``kernel``, ``eos``, ``dissipation``, ``mechanics`` (the ``seed`` preset),
+``thermal``, ``phase``, ``integrator``, ``geometry``, and ``case``: the verification cases, which register from the ``verification`` package when the
 harness loads them (``verification.harness.load_cases``); the core never imports the harness.  A third-party package adds plug-ins by naming a module in the
 entry-point group ``sphv.plugins`` of its own ``pyproject.toml``::
 
@@ -31,6 +31,8 @@ BUILTIN_MODULES = (
     "sphv.integrators",
     "sphv.phase",
     "sphv.eos",
+    "sphv.dissipation",
+    "sphv.geometry",
     "sphv.mechanics.solid",
     "sphv.thermal.pairwise",
     "sphv.thermal.seed",
@@ -252,6 +254,17 @@ class Registry:
 
     def get(self, kind: str, name: str, **kw) -> Any:
         return self.plugin(kind, name, **kw).obj
+
+    def from_spec(self, kind: str, spec, *, source: str | None = None, key: str | None = None, **args) -> Any:
+        """A plug-in instance from a scene's ``{model: NAME, option: value, ...}`` (every option checked
+        against its Param); ``args``: constructor arguments that come from the scene, not the user."""
+        if not isinstance(spec, dict) or "model" not in spec:
+            raise InputError(f"a {kind} must be given as a mapping with its model's name and options",
+                             file=source, key=key, expected="{model: NAME, option: value, ...} (sphv list " + kind + ")")
+        opts = dict(spec)
+        name = opts.pop("model")
+        plug = self.plugin(kind, str(name), source=source, key=f"{key}.model" if key else "model")
+        return plug.obj(*args.pop("positional", ()), **args, **plug.options(opts, source=source, key=key))
 
 
 #: The default registry. Plug-ins are code, not run state: a run is described by its YAML alone.

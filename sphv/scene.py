@@ -25,6 +25,9 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
       phase: enthalpy
       mechanics: {eos: mie-gruneisen, balsara: true}   # options of the 'seed' mechanics module
                                        # (sphv list mechanics); Balsara: no artificial viscosity in shear
+      # dissipation: {model: monaghan, alpha: 1.0, beta: 2.0, balsara: true}
+                                       # a dissipation plug-in by kind (sphv list dissipation); without it the
+                                       # seed preset's alpha, beta, balsara select Monaghan's viscosity
     stop:
       max_speed: 50 m/s                # the seed's criterion, over the particles attached to the substrate
       max_time: 300 ns                 # cap of the impact stage
@@ -46,7 +49,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from .errors import InputError
 from .inputs import read_yaml
@@ -113,6 +116,15 @@ class PhysicsSpec(_Strict):
     thermal_options: dict[str, Any] = Field(default_factory=dict)
     phase: str = "enthalpy"
     mechanics: dict[str, Any] = Field(default_factory=lambda: {"eos": "mie-gruneisen", "balsara": True})
+    dissipation: dict[str, Any] | None = None
+
+    @model_validator(mode="after")
+    def _default_dissipation(self):
+        """A dissipation plug-in given with the default mechanics options: the default's Monaghan
+        option (balsara) belongs to the preset's own dissipation, which the plug-in replaces."""
+        if self.dissipation is not None and "mechanics" not in self.model_fields_set:
+            self.mechanics = {k: v for k, v in self.mechanics.items() if k not in ("alpha", "beta", "balsara")}
+        return self
 
 
 class StopSpec(_Strict):
@@ -221,6 +233,13 @@ def _check_physics(sc: Scene):
             ph.thermal_options, source=sc.source, key="physics.thermal_options")
     REGISTRY.plugin("mechanics", "seed").options(ph.mechanics, source=sc.source, key="physics.mechanics")
     REGISTRY.plugin("eos", ph.mechanics.get("eos", "linear"), key="physics.mechanics.eos", source=sc.source)
+    if ph.dissipation is not None:
+        both = sorted({"alpha", "beta", "balsara"} & set(ph.mechanics))
+        if both:
+            raise InputError(f"the dissipation is given twice: physics.dissipation and physics.mechanics.{both[0]} "
+                             "(the seed preset's Monaghan options); give one", file=sc.source,
+                             key=f"physics.mechanics.{both[0]}")
+        REGISTRY.from_spec("dissipation", ph.dissipation, source=sc.source, key="physics.dissipation")
     d, s = sc.drop, sc.substrate
     for key, T in (("drop.temperature", d.temperature), ("substrate.temperature", s.temperature)):
         if not 1.0 <= T <= 1e4:
@@ -316,15 +335,17 @@ def build(sc: Scene):
         p["fixed"] = (~is_drop) & (x[:, dim - 1] < -thick + kern.support * h)
     dom = Domain.open()
     mech = REGISTRY.plugin("mechanics", "seed")
-    modules = [mech.obj(kern, h, dim, dom, [steel, sub], **mech.options(sc.physics.mechanics, source=sc.source,
-                                                                                key="physics.mechanics"))]
+    diss = None if sc.physics.dissipation is None else \
+        REGISTRY.from_spec("dissipation", sc.physics.dissipation, source=sc.source, key="physics.dissipation")
+    modules = [mech.obj(kern, h, dim, dom, [steel, sub], dissipation=diss,
+                        **mech.options(sc.physics.mechanics, source=sc.source, key="physics.mechanics"))]
     if sc.physics.thermal:
         th = REGISTRY.plugin("thermal", sc.physics.thermal)
         modules.append(th.obj(kern, h, dim, dom, **th.options(sc.physics.thermal_options, source=sc.source,
                                                                  key="physics.thermal_options")))
     sym = [Symmetry(0, 0.0, "lo"), Symmetry(1, 0.0, "lo")] if sc.geometry == "quarter" else []
     kw = dict(kernel=kern, h=h, domain=dom, integrator=sc.physics.integrator, phase=sc.physics.phase,
-              symmetry=sym)
+              geometry=REGISTRY.get("geometry", "cartesian")(dim, dom, sym))
     return p, modules, kw, (steel, sub)
 
 

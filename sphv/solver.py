@@ -43,7 +43,10 @@ class Solver:
     ``skin``: neighbour lists reach (1 + skin) times the kernel support and are rebuilt when a
     particle has moved more than half the skin since the last build (nothing moves: never).
     ``symmetry``: :class:`~sphv.boundaries.Symmetry` planes for moving particles (mirror ghosts
-    re-created at each rebuild, refreshed at each evaluation).
+    re-created at each rebuild, refreshed at each evaluation).  ``geometry``: a geometry object
+    (sphv.geometry; default: Cartesian in the particles' dimension with these planes as its
+    mirrors): its weights, its source terms after the modules' sweeps, its mirrors; every module
+    gets it as ``module.geometry``.
     ``restart``: a :meth:`state` dictionary: the solver resumes exactly where that state was taken
     (same neighbour lists, rates, counters and energy reference), so a resumed run matches an
     uninterrupted one bit for bit.
@@ -51,13 +54,19 @@ class Solver:
 
     def __init__(self, particles: Particles, modules, *, kernel, h, domain=None, walls=(),
                  integrator="euler", phase="none", phase_options=None, skin=0.2, frozen=(),
-                 symmetry=(), restart=None):
+                 symmetry=(), restart=None, geometry=None):
         self.kernel, self.h = kernel, float(h)
         self.domain = domain or neighbours.Domain.open()
         self.skin = float(skin)
         self.radius = kernel.support * self.h
         self.walls = list(walls)
-        self.symmetry = list(symmetry)
+        if geometry is None:
+            from .geometry import Cartesian
+            geometry = Cartesian(particles.dim, self.domain, symmetry)
+        elif symmetry:
+            raise InputError("give the symmetry planes to the geometry (its mirrors), not to the solver as well")
+        self.geometry = geometry
+        self.symmetry = list(geometry.mirrors)
         if self.walls and self.symmetry:
             raise InputError("a scene has either mirror-ghost walls (fixed particles) or symmetry planes, not both")
         self.p = add_ghosts(particles, self.walls, self.radius) if self.walls else particles.copy()
@@ -83,6 +92,7 @@ class Solver:
             self.phase.energy(self.p, self.p["f"] if "f" in self.p else 1.0)
         self._allocated = {}               # fields a module allocates count as its writes
         for mod in self.modules:
+            mod.geometry = self.geometry
             before = set(self.p.fields)
             mod.allocate(self.p)
             self._allocated[id(mod)] = tuple(f for f in self.p.fields if f not in before)
@@ -189,6 +199,7 @@ class Solver:
             self.phase.potential(p, p.n_real)     # wall ghosts: u of their (wall-rule) temperature
         for mod in self.modules:
             mod.compute(p, self.nl)
+        self.geometry.source_terms(p)
         self.stats.evaluations += 1
 
     def stable_dt_parts(self) -> dict:

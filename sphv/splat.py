@@ -29,7 +29,12 @@ def attached_mask(x, is_drop, link):
     return np.isin(lab, sub_labels)
 
 
-def measures(p, dim, dx, drop_diameter, attached=None) -> dict:
+def measures(p, dim, dx, drop_diameter, attached=None, geometry=None) -> dict:
+    """The splat's measures (module docstring); ``geometry`` (sphv.geometry, default Cartesian in
+    ``dim``) gives the distance from the impact axis; the masses are the particles' own (their
+    weights already include the geometry's)."""
+    from .geometry import Cartesian
+    geometry = geometry or Cartesian(dim)
     nr = p.n_real
     x = p.fields["x"][:nr, :dim]
     is_drop = p.fields["mat"][:nr] == 0
@@ -39,8 +44,7 @@ def measures(p, dim, dx, drop_diameter, attached=None) -> dict:
     f = p.fields["f"][:nr] if "f" in p else np.ones(nr)
     drop_mass = m[is_drop].sum()
     ad = attached & is_drop
-    lat = x[:, :dim - 1]
-    r = np.linalg.norm(lat, axis=1)
+    r = geometry.radius(x)
     spread = (2 * r[ad].max() + dx) / drop_diameter if ad.any() else 0.0
     axis = ad & (r < dx)
     thick = float(x[axis, dim - 1].max() + 0.5 * dx) if axis.any() else 0.0

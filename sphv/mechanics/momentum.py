@@ -178,31 +178,22 @@ XSPH = namedtuple("XSPH", "eps norm")
 
 @njit(cache=True, inline="always")
 def _stress_pair(sig, B, i, j, c, w0, w1, w2, box):
-    """c (sigma_a + sigma_b) . grad W, or with the corrected gradient c (sigma_a B_a + sigma_b B_b) . grad W."""
-    a1 = 0.0
-    a2 = 0.0
+    """c (sigma_a + sigma_b) . grad W, or with the corrected gradient c (sigma_a B_a + sigma_b B_b) . grad W.
+    Every row (the three components of the force: a 1D or 2D body may shear out of its plane), only
+    the gradient's columns within the dimension."""
     if B is None:
         sxx = sig[i, 0] + sig[j, 0]
-        if len(box) == 1:
-            return c * (sxx * w0), a1, a2
-        syy = sig[i, 1] + sig[j, 1]
         sxy = sig[i, 3] + sig[j, 3]
-        if len(box) == 2:
-            return c * (sxx * w0 + sxy * w1), c * (sxy * w0 + syy * w1), a2
-        szz = sig[i, 2] + sig[j, 2]
         sxz = sig[i, 4] + sig[j, 4]
+        if len(box) == 1:
+            return c * (sxx * w0), c * (sxy * w0), c * (sxz * w0)
+        syy = sig[i, 1] + sig[j, 1]
         syz = sig[i, 5] + sig[j, 5]
+        if len(box) == 2:
+            return c * (sxx * w0 + sxy * w1), c * (sxy * w0 + syy * w1), c * (sxz * w0 + syz * w1)
+        szz = sig[i, 2] + sig[j, 2]
         return (c * (sxx * w0 + sxy * w1 + sxz * w2), c * (sxy * w0 + syy * w1 + syz * w2),
                 c * (sxz * w0 + syz * w1 + szz * w2))
-    if len(box) == 1:
-        return c * (sig[i, 0] * (B[i, 0] * w0) + sig[j, 0] * (B[j, 0] * w0)), a1, a2
-    if len(box) == 2:
-        t0 = B[i, 0] * w0 + B[i, 3] * w1
-        t1 = B[i, 3] * w0 + B[i, 1] * w1
-        b0 = B[j, 0] * w0 + B[j, 3] * w1
-        b1 = B[j, 3] * w0 + B[j, 1] * w1
-        return (c * (sig[i, 0] * t0 + sig[i, 3] * t1 + sig[j, 0] * b0 + sig[j, 3] * b1),
-                c * (sig[i, 3] * t0 + sig[i, 1] * t1 + sig[j, 3] * b0 + sig[j, 1] * b1), a2)
     t0 = B[i, 0] * w0 + B[i, 3] * w1 + B[i, 4] * w2
     t1 = B[i, 3] * w0 + B[i, 1] * w1 + B[i, 5] * w2
     t2 = B[i, 4] * w0 + B[i, 5] * w1 + B[i, 2] * w2
@@ -216,19 +207,20 @@ def _stress_pair(sig, B, i, j, c, w0, w1, w2, box):
 
 @njit(cache=True, inline="always")
 def _artificial_stress_pair(art, i, j, wq, mj, w0, w1, w2, box):
-    """m_b (R_a + R_b) f^n . grad W with f = w(q) / w(dp) (Monaghan 2000)."""
+    """m_b (R_a + R_b) f^n . grad W with f = w(q) / w(dp) (Monaghan 2000): every row, the columns
+    within the dimension."""
     R = art.R
     fn = (wq / art.w_dp) ** art.n * mj
     rxx = (R[i, 0] + R[j, 0]) * fn
-    if len(box) == 1:
-        return rxx * w0, 0.0, 0.0
-    ryy = (R[i, 1] + R[j, 1]) * fn
     rxy = (R[i, 3] + R[j, 3]) * fn
-    if len(box) == 2:
-        return rxx * w0 + rxy * w1, rxy * w0 + ryy * w1, 0.0
-    rzz = (R[i, 2] + R[j, 2]) * fn
     rxz = (R[i, 4] + R[j, 4]) * fn
+    if len(box) == 1:
+        return rxx * w0, rxy * w0, rxz * w0
+    ryy = (R[i, 1] + R[j, 1]) * fn
     ryz = (R[i, 5] + R[j, 5]) * fn
+    if len(box) == 2:
+        return rxx * w0 + rxy * w1, rxy * w0 + ryy * w1, rxz * w0 + ryz * w1
+    rzz = (R[i, 2] + R[j, 2]) * fn
     return rxx * w0 + rxy * w1 + rxz * w2, rxy * w0 + ryy * w1 + ryz * w2, rxz * w0 + ryz * w1 + rzz * w2
 
 
@@ -275,26 +267,22 @@ def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss,
             c = m[j] / (rho[i] * rho[j])
             t0, t1, t2 = _stress_pair(sig, B, i, j, c, w0, w1, w2, box)
             a0 += t0
-            if len(box) >= 2:
-                a1 += t1
-            if len(box) == 3:
-                a2 += t2
+            a1 += t1
+            a2 += t2
             u0 = v[j, 0] - v[i, 0]
-            u1 = 0.0
-            u2 = 0.0
+            u1 = v[j, 1] - v[i, 1]
+            u2 = v[j, 2] - v[i, 2]
             vj = m[j] / rho[j]
             g[0] += vj * u0 * w0
+            g[3] += vj * u1 * w0
+            g[6] += vj * u2 * w0
             if len(box) >= 2:
-                u1 = v[j, 1] - v[i, 1]
                 g[1] += vj * u0 * w1
-                g[3] += vj * u1 * w0
                 g[4] += vj * u1 * w1
+                g[7] += vj * u2 * w1
             if len(box) == 3:
-                u2 = v[j, 2] - v[i, 2]
                 g[2] += vj * u0 * w2
                 g[5] += vj * u1 * w2
-                g[6] += vj * u2 * w0
-                g[7] += vj * u2 * w1
                 g[8] += vj * u2 * w2
             if heat is not None:
                 q += heat_pair(heat, i, j, m, rho, f, r2)
@@ -303,30 +291,19 @@ def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss,
                 if art is not None:
                     b0, b1, b2 = _artificial_stress_pair(art, i, j, wq, m[j], w0, w1, w2, box)
                     a0 += b0
-                    if len(box) >= 2:
-                        a1 += b1
-                    if len(box) == 3:
-                        a2 += b2
-                    if len(box) == 1:
-                        eav += 0.5 * (u0 * b0)
-                    elif len(box) == 2:
-                        eav += 0.5 * (u0 * b0 + u1 * b1)
-                    else:
-                        eav += 0.5 * (u0 * b0 + u1 * b1 + u2 * b2)
+                    a1 += b1
+                    a2 += b2
+                    eav += 0.5 * (u0 * b0 + u1 * b1 + u2 * b2)
                 if xsph is not None:
                     cx = 2.0 * m[j] * (xsph.norm * wq) / (rho[i] + rho[j])
                     x0 += cx * u0
-                    if len(box) >= 2:
-                        x1 += cx * u1
-                    if len(box) == 3:
-                        x2 += cx * u2
+                    x1 += cx * u1
+                    x2 += cx * u2
             if diss is not None:
                 e0, e1, e2, ee = pair_dissipation(diss, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho)
                 a0 += e0
-                if len(box) >= 2:
-                    a1 += e1
-                if len(box) == 3:
-                    a2 += e2
+                a1 += e1
+                a2 += e2
                 eav += ee
         dvdt[i, 0] = a0
         dvdt[i, 1] = a1

@@ -279,7 +279,7 @@ class Mechanics(Module):
 
     def post_step(self, p, dt):
         nr = p.n_real
-        V = p.m[:nr] / p.rho[:nr]
+        V = self.volume(p)
         b = self.budget
         b[self.dissipation.budget_key] += dt * float(np.sum(p.m[:nr] * p["de_av"][:nr]))
         mu = self.mu[p.mat[:nr]]
@@ -310,7 +310,7 @@ class Mechanics(Module):
         boundary does no work (``fixed_boundary_work_J`` is 0 by construction) and kinetic + internal
         is the invariant."""
         nr = p.n_real
-        V = p.m[:nr] / p.rho[:nr]
+        V = self.volume(p)
         S = p["S"][:nr]
         G = np.where(self.G[p.mat[:nr]] > 0, self.G[p.mat[:nr]], np.inf)
         s2 = np.sum(S[:, :3] ** 2, axis=1) + 2 * np.sum(S[:, 3:] ** 2, axis=1)
