@@ -11,6 +11,11 @@ does, with every hook present, so the solver never probes for one.
         def stable_dt_parts(self, p, nl):      # each of its time-step limits, by name (s)
             return {"conduction": ...}
 
+``optional_reads``: fields the module uses when the scene has them (the liquid fraction of a phase
+model, clamped particles): the solver sets ``present`` (field -> bool) once, after allocation, from
+the particles' fields, the phase model's and the modules' writes, so a module branches on what the
+scene declared, never on a field's presence during a run.
+
 The other hooks default to doing nothing: ``allocate(p)`` (create the fields it writes),
 ``fuse(modules)`` (take over another module's pair loop; that module's ``fused`` becomes True),
 ``post_step(p, dt)`` (corrections after the integrator's step), ``state()`` / ``set_state(s)``
@@ -24,12 +29,20 @@ from __future__ import annotations
 
 class Module:
     reads: tuple = ()
+    optional_reads: tuple = ()
     writes: tuple = ()
     evolves: tuple = (("e", "dedt"),)
     carries_momentum = False
     fused = False
     dt_refresh = 1
     geometry = None
+    present: dict = {}
+
+    def has(self, field: str) -> bool:
+        """Whether an optional read is provided in this scene (``present``, set by the solver)."""
+        if field not in self.optional_reads:
+            raise KeyError(f"{type(self).__name__} asks for '{field}', which is not one of its optional_reads")
+        return bool(self.present.get(field, False))
 
     def volume(self, p):
         """Volumes of the real particles from the geometry (m / rho when none is set)."""

@@ -96,6 +96,9 @@ class Solver:
             before = set(self.p.fields)
             mod.allocate(self.p)
             self._allocated[id(mod)] = tuple(f for f in self.p.fields if f not in before)
+        provided = set(self.p.fields) | set(self.phase.writes) | {f for mod in self.modules for f in mod.writes}
+        for mod in self.modules:
+            mod.present = {f: f in provided for f in mod.optional_reads}
         self._check()
         if self.moves:                      # modules whose time-step bound costs a pair loop may reuse it
             for mod in self.modules:
@@ -178,7 +181,10 @@ class Solver:
         self._guard_extent(reach)
         if self.symmetry:
             add_mirrors(self.p, self.symmetry, reach)
-        self.nl = neighbours.build(self.p.x, reach, self.domain, self.p.n_real)
+        # the pair geometry of a 1D or 2D run uses its in-plane coordinates only (sphv.pairs), so the
+        # lists do too: out-of-plane motion (a transverse shear wave) does not move particles apart
+        dim = self.geometry.dim
+        self.nl = neighbours.build(self.p.x if dim == 3 else self.p.x[:, :dim], reach, self.domain, self.p.n_real)
         self._x_built = self.p.real("x").copy() if self.moves else None
         for mod in self.modules:
             mod.prepare(self.p, self.nl)
@@ -195,7 +201,7 @@ class Solver:
         update_scalar(p, "T", True)
         if self.phase.changes_k:
             update_scalar(p, "k", False)
-        if p.ghosts is not None and p.ghosts.n and "kirchhoff" in p and not self.symmetry:
+        if p.ghosts is not None and p.ghosts.n and "kirchhoff" in self.phase.writes and not self.symmetry:
             self.phase.potential(p, p.n_real)     # wall ghosts: u of their (wall-rule) temperature
         for mod in self.modules:
             mod.compute(p, self.nl)
@@ -281,7 +287,7 @@ class Solver:
         and normal velocity, specularly: its kinetic energy is kept), so the symmetric system stays
         symmetric.  The count is kept in ``stats.reflections``."""
         x = self.p.real("x")
-        v = self.p.real("v") if "v" in self.p else None
+        v = self.p.real("v") if self._mech is not None else None
         for pl in self.symmetry:
             d = x[:, pl.axis] - pl.position
             wrong = d < 0 if pl.side == "lo" else d > 0

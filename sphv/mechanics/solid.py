@@ -156,6 +156,7 @@ class Mechanics(Module):
 
     carries_momentum = True
     reads = ("x", "v", "m", "rho", "e", "mat")
+    optional_reads = ("f", "fixed")          # a phase model's liquid fraction; clamped particles
     writes = ("dvdt", "drhodt", "dSdt", "dedt_mech", "sig", "P", "cs", "L")
 
     def __init__(self, kernel, h, dim, domain, materials, eos="linear", strength=True, alpha=1.0, beta=2.0,
@@ -243,7 +244,7 @@ class Mechanics(Module):
 
     def compute(self, p, nl):
         nr = p.n_real
-        has_phase = "f" in p
+        has_phase = self.has("f")
         kid = self.kernel.kid
         if self.summation:
             summation_density(p.x, p.m, nr, nl.off, nl.nbr, self.box, kid, self.h, self.kernel.norm(self.dim, self.h),
@@ -271,7 +272,7 @@ class Mechanics(Module):
                        None if heat is None else p.add("dedt"), p["xdot"] if xsph is not None else None)
         mechanics_rates(p.rho, p["sig"], p["S"], p["L"], p.mat, p["phase"], self.G, nr, has_phase, self.strength,
                         p["drhodt"], p["dSdt"], p["dedt_mech"], p["de_av"])
-        if "fixed" in p:                 # clamped particles: held in place, their stress still evolves
+        if self.has("fixed"):            # clamped particles: held in place, their stress still evolves
             fx = p["fixed"][:nr]
             p["dvdt"][:nr][fx] = 0.0
             if self.xsph > 0:
@@ -283,7 +284,7 @@ class Mechanics(Module):
         b = self.budget
         b[self.dissipation.budget_key] += dt * float(np.sum(p.m[:nr] * p["de_av"][:nr]))
         mu = self.mu[p.mat[:nr]]
-        liquid = (mu > 0) & ((not self.strength) | (("f" in p) & (p["phase"][:nr] == 2)))
+        liquid = (mu > 0) & ((not self.strength) | (self.has("f") & (p["phase"][:nr] == 2)))
         if liquid.any():
             L = p["L"][:nr][liquid]
             D = 0.5 * (L.reshape(-1, 3, 3) + L.reshape(-1, 3, 3).transpose(0, 2, 1))
@@ -291,7 +292,7 @@ class Mechanics(Module):
             b["viscous_J"] += dt * float(np.sum(V[liquid] * 2 * mu[liquid] * np.sum(Dd * Dd, axis=(1, 2))))
         if self.strength:
             before = p["eps_p"][:nr].copy()
-            plastic_return(p["S"], p.mat, p["phase"], self.G, self.Y, nr, "f" in p, p["eps_p"])
+            plastic_return(p["S"], p.mat, p["phase"], self.G, self.Y, nr, self.has("f"), p["eps_p"])
             dep = p["eps_p"][:nr] - before
             yielded = dep > 0
             b["plastic_J"] += float(np.sum(V[yielded] * self.Y[p.mat[:nr]][yielded] * dep[yielded]))
@@ -315,7 +316,7 @@ class Mechanics(Module):
         G = np.where(self.G[p.mat[:nr]] > 0, self.G[p.mat[:nr]], np.inf)
         s2 = np.sum(S[:, :3] ** 2, axis=1) + 2 * np.sum(S[:, 3:] ** 2, axis=1)
         internal = float(np.sum(p.m[:nr] * p.e[:nr]))
-        latent = float(np.sum(p.m[:nr] * p["f"][:nr] * self.L[p.mat[:nr]])) if "f" in p else 0.0
+        latent = float(np.sum(p.m[:nr] * p["f"][:nr] * self.L[p.mat[:nr]])) if self.has("f") else 0.0
         elastic = float(np.sum(V * s2 / (4 * G)))
         return {"kinetic_J": self.kinetic_energy(p), "internal_J": internal, "latent_J": latent,
                 "elastic_deviatoric_J": elastic, "thermal_J": internal - latent - elastic,

@@ -156,6 +156,8 @@ class ThermalBase(Module):
 class Pairwise(ThermalBase):
     """Cleary-Monaghan pairwise conduction (harmonic-mean conductivity), exact pairwise energy exchange."""
 
+    optional_reads = ("kirchhoff", "f")
+
     def __init__(self, kernel, h, dim, domain, renormalize=True, eta=0.1, dt_factor=0.5):
         super().__init__(kernel, h, dim, domain, eta, dt_factor)
         self.renormalize = bool(renormalize)
@@ -175,10 +177,9 @@ class Pairwise(ThermalBase):
         else:
             M[:] = 1.0
 
-    @staticmethod
-    def kirchhoff_args(p):
+    def kirchhoff_args(self, p):
         """(u, mat, kir): the Kirchhoff potential when the phase model writes one."""
-        if "kirchhoff" in p:
+        if self.has("kirchhoff"):
             return p["kirchhoff"], p.mat, True
         return p.T, p.mat, False
 
@@ -189,14 +190,13 @@ class Pairwise(ThermalBase):
         pairwise_dedt(p.x, p.m, p.rho, p.T, p.k, *self.kirchhoff_args(p), p["M_lap"], p.n_real, nl.off, nl.nbr,
                       *self._args(), out)
 
-    @staticmethod
-    def bound_properties(p):
+    def bound_properties(self, p):
         """(k, c) for the time-step bound.  With phase change, k and c of a particle change as it melts
         or freezes, and a bound computed from today's state would not hold tomorrow (a melt at 1380 K
         with k_l/c_l 4.5 times below the solid's k_s/c_s ran unstable once it froze: S2, k_l/k_s = 0.3).
         So each particle of a material that can change phase takes the envelope of its states,
         max(k_s, k_l) and min(c_s, c_l); without phase change its own k and c."""
-        if "f" not in p:
+        if not self.has("f"):
             return p.k, p.c
         mats = p.materials
         melts = np.array([m.melting_temperature is not None for m in mats])
