@@ -146,8 +146,11 @@ class Linear(EOS):
 
     kind = LINEAR
 
+    def __init__(self, bulk_modulus="material"):
+        self.bulk_modulus = None if bulk_modulus == "material" else float(bulk_modulus)
+
     def constants(self, m):
-        K = m.bulk_modulus
+        K = self.bulk_modulus if self.bulk_modulus is not None else m.bulk_modulus
         if K is None:
             E, G = _need(m, "youngs_modulus", "linear"), _need(m, "shear_modulus", "linear")
             if not 3 * G > E:

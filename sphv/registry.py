@@ -6,7 +6,8 @@ by name from YAML.
     @register("thermal", "pairwise", params=[Param("eta", 0.1, "h", "regularisation of 1/r^2")])
     class Pairwise: ...
 
-Kinds used by sphv: ``kernel``, ``eos``, ``dissipation``, ``mechanics`` (the ``seed`` preset),
+Kinds used by sphv: ``kernel``, ``eos``, ``dissipation``, ``density``, ``constitutive``, ``viscosity``,
+``mechanics`` (the ``seed`` preset over those),
 ``thermal``, ``phase``, ``integrator``, ``geometry``, and ``case``: the verification cases, which register from the ``verification`` package when the
 harness loads them (``verification.harness.load_cases``); the core never imports the harness.  A third-party package adds plug-ins by naming a module in the
 entry-point group ``sphv.plugins`` of its own ``pyproject.toml``::
@@ -34,6 +35,7 @@ BUILTIN_MODULES = (
     "sphv.dissipation",
     "sphv.geometry",
     "sphv.mechanics.solid",
+    "sphv.mechanics.kinds",
     "sphv.thermal.pairwise",
     "sphv.thermal.seed",
 )

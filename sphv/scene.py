@@ -26,8 +26,9 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
       mechanics: {eos: mie-gruneisen, balsara: true}   # options of the 'seed' mechanics module
                                        # (sphv list mechanics); Balsara: no artificial viscosity in shear
       # dissipation: {model: monaghan, alpha: 1.0, beta: 2.0, balsara: true}
-                                       # a dissipation plug-in by kind (sphv list dissipation); without it the
-                                       # seed preset's alpha, beta, balsara select Monaghan's viscosity
+                                       # a plug-in by kind (sphv list dissipation): eos, dissipation, density,
+                                       # constitutive, viscosity may each be named so; without them the seed
+                                       # preset's options (eos, alpha/beta/balsara, density, strength) choose
     stop:
       max_speed: 50 m/s                # the seed's criterion, over the particles attached to the substrate
       max_time: 300 ns                 # cap of the impact stage
@@ -116,15 +117,25 @@ class PhysicsSpec(_Strict):
     thermal_options: dict[str, Any] = Field(default_factory=dict)
     phase: str = "enthalpy"
     mechanics: dict[str, Any] = Field(default_factory=lambda: {"eos": "mie-gruneisen", "balsara": True})
+    eos: dict[str, Any] | None = None
     dissipation: dict[str, Any] | None = None
+    density: dict[str, Any] | None = None
+    constitutive: dict[str, Any] | None = None
+    viscosity: dict[str, Any] | None = None
 
     @model_validator(mode="after")
-    def _default_dissipation(self):
-        """A dissipation plug-in given with the default mechanics options: the default's Monaghan
-        option (balsara) belongs to the preset's own dissipation, which the plug-in replaces."""
-        if self.dissipation is not None and "mechanics" not in self.model_fields_set:
-            self.mechanics = {k: v for k, v in self.mechanics.items() if k not in ("alpha", "beta", "balsara")}
+    def _default_mechanics(self):
+        """A plug-in given by kind with the default mechanics options: the default's options of that
+        kind (eos, balsara) belong to the preset's own plug-in, which the named one replaces."""
+        if "mechanics" not in self.model_fields_set:
+            drop = {k for kind, keys in PRESET_OPTIONS.items() if getattr(self, kind) is not None for k in keys}
+            self.mechanics = {k: v for k, v in self.mechanics.items() if k not in drop}
         return self
+
+
+#: the kinds a scene may name under physics, and the seed preset's options each one replaces
+PRESET_OPTIONS = {"eos": ("eos",), "dissipation": ("alpha", "beta", "balsara"), "density": ("density",),
+                  "constitutive": ("strength",), "viscosity": ()}
 
 
 class StopSpec(_Strict):
@@ -233,13 +244,16 @@ def _check_physics(sc: Scene):
             ph.thermal_options, source=sc.source, key="physics.thermal_options")
     REGISTRY.plugin("mechanics", "seed").options(ph.mechanics, source=sc.source, key="physics.mechanics")
     REGISTRY.plugin("eos", ph.mechanics.get("eos", "linear"), key="physics.mechanics.eos", source=sc.source)
-    if ph.dissipation is not None:
-        both = sorted({"alpha", "beta", "balsara"} & set(ph.mechanics))
+    for kind, keys in PRESET_OPTIONS.items():
+        spec = getattr(ph, kind)
+        if spec is None:
+            continue
+        both = sorted(set(keys) & set(ph.mechanics))
         if both:
-            raise InputError(f"the dissipation is given twice: physics.dissipation and physics.mechanics.{both[0]} "
-                             "(the seed preset's Monaghan options); give one", file=sc.source,
+            raise InputError(f"the {kind} is given twice: physics.{kind} and physics.mechanics.{both[0]} "
+                             "(the seed preset's option for it); give one", file=sc.source,
                              key=f"physics.mechanics.{both[0]}")
-        REGISTRY.from_spec("dissipation", ph.dissipation, source=sc.source, key="physics.dissipation")
+        REGISTRY.from_spec(kind, spec, source=sc.source, key=f"physics.{kind}")
     d, s = sc.drop, sc.substrate
     for key, T in (("drop.temperature", d.temperature), ("substrate.temperature", s.temperature)):
         if not 1.0 <= T <= 1e4:
@@ -335,9 +349,10 @@ def build(sc: Scene):
         p["fixed"] = (~is_drop) & (x[:, dim - 1] < -thick + kern.support * h)
     dom = Domain.open()
     mech = REGISTRY.plugin("mechanics", "seed")
-    diss = None if sc.physics.dissipation is None else \
-        REGISTRY.from_spec("dissipation", sc.physics.dissipation, source=sc.source, key="physics.dissipation")
-    modules = [mech.obj(kern, h, dim, dom, [steel, sub], dissipation=diss,
+    kinds = {kind: REGISTRY.from_spec(kind, getattr(sc.physics, kind), source=sc.source, key=f"physics.{kind}")
+             for kind in PRESET_OPTIONS if getattr(sc.physics, kind) is not None}
+    kinds = {{"density": "density_model", "eos": "eos_model"}.get(k, k): v for k, v in kinds.items()}
+    modules = [mech.obj(kern, h, dim, dom, [steel, sub], **kinds,
                         **mech.options(sc.physics.mechanics, source=sc.source, key="physics.mechanics"))]
     if sc.physics.thermal:
         th = REGISTRY.plugin("thermal", sc.physics.thermal)

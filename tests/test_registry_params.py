@@ -125,3 +125,34 @@ def test_a_declaration_that_refuses_its_default_is_a_bug():
         Param("y", "a", choices=("b", "c"))
     with pytest.raises(ValueError, match="kind"):
         Param("z", None)
+
+
+def test_every_kind_in_a_scene_builds_the_preset_bit_for_bit(tmp_path):
+    """Naming each kind's plug-in under physics (the ones the seed preset would choose) builds the same
+    modules as the preset's own options: the same rates from the same particles, to the bit; a kind
+    and the preset's option for it together are refused."""
+    import numpy as np
+
+    from sphv.errors import InputError
+    from sphv.scene import build, load_scene
+    from sphv.solver import Solver
+    base = "drop: {particles_per_diameter: 8}\nphysics:\n  thermal: null\n"
+    pre = base + "  mechanics: {eos: tait, density: summation, strength: false, alpha: 0.5, beta: 1.0}\n"
+    kinds = base + ("  mechanics: {}\n  eos: {model: tait, gamma: 7.0}\n  density: {model: summation}\n"
+                    "  constitutive: {model: none}\n  viscosity: {model: newtonian}\n"
+                    "  dissipation: {model: monaghan, alpha: 0.5, beta: 1.0}\n")
+    out = []
+    for text in (pre, kinds):
+        f = tmp_path / "s.yaml"
+        f.write_text(text)
+        p, mods, kw, _ = build(load_scene(f))
+        s = Solver(p, mods, **kw)
+        out.append({k: s.p.real(k).copy() for k in ("dvdt", "drhodt", "dedt_mech", "P", "rho")})
+    for k in out[0]:
+        assert np.array_equal(out[0][k], out[1][k]), k
+    f.write_text(base + "  mechanics: {strength: true}\n  constitutive: {model: none}\n")
+    with pytest.raises(InputError, match="physics.mechanics.strength"):
+        load_scene(f)
+    f.write_text(base + "  density: {model: lagrangian}\n")
+    with pytest.raises(InputError, match="physics.density.model"):
+        build(load_scene(f))

@@ -29,8 +29,7 @@ from ..eos import sound_speed as _c
 from ..boundaries import sync_mirrors
 from ..pairs import box_of
 from ..thermal.pairwise import PairHeat
-from .momentum import (XSPH, ArtificialStress, artificial_stress_tensor, corrected_gradient_matrix, momentum_sweep,
-                       summation_density)
+from .momentum import XSPH, ArtificialStress, artificial_stress_tensor, corrected_gradient_matrix, momentum_sweep
 
 
 @njit(parallel=True, cache=True)
@@ -162,17 +161,24 @@ class Mechanics(Module):
     def __init__(self, kernel, h, dim, domain, materials, eos="linear", strength=True, alpha=1.0, beta=2.0,
                  cfl=0.3, artificial_stress=0.0, artificial_stress_exponent=4.0, melt_min_pressure=None, xsph=0.0,
                  accel_factor=0.25, balsara=False, fuse_conduction=True, density="continuity", gradient="standard",
-                 dissipation=None):
-        """``dissipation``: a dissipation plug-in object (sphv.dissipation); None (the seed preset):
-        Monaghan's artificial viscosity with ``alpha``, ``beta`` and ``balsara``."""
+                 dissipation=None, density_model=None, constitutive=None, viscosity=None, eos_model=None):
+        """The seed preset: its options build one plug-in of each kind (sphv.mechanics.kinds),
+        unless the plug-in object is given: ``dissipation`` (default Monaghan with ``alpha``,
+        ``beta``, ``balsara``), ``density_model`` (from ``density``), ``constitutive`` (elastic-plastic
+        if ``strength``, else none), ``viscosity`` (newtonian), ``eos_model`` (the EOS ``eos`` with its
+        defaults)."""
         from ..dissipation.monaghan import Monaghan
         from ..errors import InputError
+        from .kinds import Continuity, ElasticPlastic, Newtonian, NoStrength, Summation
         if density not in ("continuity", "summation"):
             raise InputError(f"unknown density method '{density}'", key="density", expected="continuity or summation")
         if gradient not in ("standard", "corrected"):
             raise InputError(f"unknown gradient '{gradient}'", key="gradient", expected="standard or corrected")
         self.corrected = gradient == "corrected"
-        self.summation = density == "summation"
+        self.density_model = density_model or (Summation() if density == "summation" else Continuity())
+        self.summation = not self.density_model.evolved
+        self.constitutive = constitutive or (ElasticPlastic() if strength else NoStrength())
+        self.viscosity = viscosity or Newtonian()
         self.dissipation = Monaghan(alpha, beta, balsara) if dissipation is None else dissipation
         self.fuse_conduction = bool(fuse_conduction)
         self.conduction = None
@@ -189,22 +195,19 @@ class Mechanics(Module):
         self.length = domain.length
         self.box = box_of(domain.length, self.dim)
         self.s = kernel.norm(self.dim, self.h) / self.h ** 2
-        plug = REGISTRY.plugin("eos", eos)
-        model = plug.obj()
+        model = eos_model if eos_model is not None else REGISTRY.plugin("eos", eos).obj()
         self.eos_model = model.model
         self.eosc = np.array([model.constants(m) for m in materials])
         self.G = np.array([m.shear_modulus or 0.0 for m in materials])
         self.Y = np.array([m.yield_stress if m.yield_stress is not None else np.inf for m in materials])
-        self.mu = np.array([m.viscosity or 0.0 for m in materials])
+        self.mu = self.viscosity.mu(materials)
         self.L = np.array([m.latent_heat or 0.0 for m in materials])
-        self.strength, self.cfl = bool(strength), float(cfl)
+        self.strength, self.cfl = self.constitutive.strength, float(cfl)
         self.budget = {"plastic_J": 0.0, "viscous_J": 0.0, self.dissipation.budget_key: 0.0}
         self.art_eps = float(artificial_stress)
         self.art_n = float(artificial_stress_exponent) if self.art_eps > 0 else 0.0
         self.w_dp = kernel.shape(self.dim, 1.0 / kernel.h_factor)
-        if self.strength and np.any(self.G <= 0):
-            from ..errors import InputError
-            raise InputError("an elastic-plastic solid needs a shear_modulus", key="shear_modulus", unit="Pa")
+        self.constitutive.check(self.G, materials)
 
     def allocate(self, p):
         """The state and work fields this module owns, created before the solver checks them."""
@@ -246,11 +249,7 @@ class Mechanics(Module):
         nr = p.n_real
         has_phase = self.has("f")
         kid = self.kernel.kid
-        if self.summation:
-            summation_density(p.x, p.m, nr, nl.off, nl.nbr, self.box, kid, self.h, self.kernel.norm(self.dim, self.h),
-                              p.rho)
-            if p.ghosts is not None and p.ghosts.n:
-                p.rho[nr:] = p.rho[p.ghosts.src]
+        self.density_model.update(p, nl, self)
         B = None
         if self.corrected:
             B = p["B_corr"]
