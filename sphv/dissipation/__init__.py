@@ -51,4 +51,4 @@ class NoDissipation(Dissipation):
     """No dissipation: the pair term is pruned from the sweep (energy is then exchanged only by the stress)."""
 
 
-from . import monaghan  # noqa: E402,F401  (registers sphv's own models)
+from . import monaghan, riemann  # noqa: E402,F401  (registers sphv's own models)
