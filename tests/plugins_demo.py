@@ -1,6 +1,6 @@
 """Plug-ins from outside sphv: a kernel, an EOS, a dissipation model and a verification case, each
 registered from this test module through the public API (sphv.kernels.new_kernel, the registry,
-numba overloads of sphv.eos.pressure / sound_speed and sphv.dissipation.pair_dissipation), with no
+numba overloads of sphv.eos.pressure / sound_speed, sphv.dissipation.pair_model), with no
 edit of sphv, and each checked against an independent expectation."""
 from collections import namedtuple
 from pathlib import Path
@@ -11,7 +11,7 @@ from numba import njit, types
 from numba.extending import overload
 from scipy.integrate import quad
 
-from sphv.dissipation import Dissipation, pair_dissipation
+from sphv.dissipation import Dissipation, pair_model
 from sphv.eos import EOS, pressure, sound_speed
 from sphv.kernels import KERNELS, new_kernel
 from sphv.registry import REGISTRY, Param, register
@@ -76,18 +76,15 @@ class Murnaghan(EOS):
 LinearAVModel = namedtuple("LinearAVModel", "alpha h cs")
 
 
-@overload(pair_dissipation, inline="always")
+@pair_model(LinearAVModel)
 def _linear_pair(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho):
-    if isinstance(model, types.BaseNamedTuple) and model.instance_class is LinearAVModel:
-        def impl(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho):
-            vr = -(u0 * d0 + u1 * d1 + u2 * d2)
-            if vr >= 0.0:
-                return 0.0, 0.0, 0.0, 0.0
-            mu = model.h * vr / (r2 + 0.01 * model.h * model.h)
-            pi = -model.alpha * 0.5 * (model.cs[i] + model.cs[j]) * mu / (0.5 * (rho[i] + rho[j]))
-            uw = u0 * w0 + u1 * w1 + u2 * w2
-            return -m[j] * pi * w0, -m[j] * pi * w1, -m[j] * pi * w2, -0.5 * m[j] * pi * uw
-        return impl
+    vr = -(u0 * d0 + u1 * d1 + u2 * d2)
+    if vr >= 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    mu = model.h * vr / (r2 + 0.01 * model.h * model.h)
+    pi = -model.alpha * 0.5 * (model.cs[i] + model.cs[j]) * mu / (0.5 * (rho[i] + rho[j]))
+    uw = u0 * w0 + u1 * w1 + u2 * w2
+    return -m[j] * pi * w0, -m[j] * pi * w1, -m[j] * pi * w2, -0.5 * m[j] * pi * uw
 
 
 @register("dissipation", "test-linear", params=[Param("alpha", 1.0, "1", "linear coefficient", low=0.0,

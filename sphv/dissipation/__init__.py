@@ -29,6 +29,27 @@ def pair_dissipation(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho
     raise NotImplementedError(f"no pair_dissipation overload for {type(model).__name__}")
 
 
+def pair_model(cls):
+    """Decorator: the function it wraps (same arguments as :func:`pair_dissipation`, written for numba)
+    becomes ``pair_dissipation`` for models of the named-tuple class ``cls``::
+
+        @pair_model(MyModel)
+        def _my_pair(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho):
+            ...
+            return a0, a1, a2, e
+    """
+    from numba import types
+    from numba.extending import overload
+
+    def deco(impl):
+        @overload(pair_dissipation, inline="always")
+        def _ov(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho):
+            if isinstance(model, types.BaseNamedTuple) and model.instance_class is cls:
+                return impl
+        return impl
+    return deco
+
+
 class Dissipation:
     """The dissipation protocol (all hooks present).  ``budget_key``: the energy budget entry its
     heating accumulates in (J)."""

@@ -13,32 +13,26 @@ from __future__ import annotations
 from collections import namedtuple
 
 import numpy as np
-from numba import njit, prange, types
-from numba.extending import overload
+from numba import njit, prange
 
 from ..registry import Param, register
-from . import Dissipation, pair_dissipation
+from . import Dissipation, pair_model
 
 #: the pair term's data: coefficients, h, the regularisation 0.01 h^2, sound speeds, Balsara factors
 MonaghanAV = namedtuple("MonaghanAV", "alpha beta h eta2 cs fav")
 
 
-@overload(pair_dissipation, inline="always")
+@pair_model(MonaghanAV)
 def _monaghan_pair(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho):
-    if not (isinstance(model, types.BaseNamedTuple) and model.instance_class is MonaghanAV):
-        return None
-
-    def impl(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho):
-        vr = -(u0 * d0 + u1 * d1 + u2 * d2)          # v_ij . x_ij
-        if vr < 0.0:
-            cs, fav = model.cs, model.fav
-            mu = model.h * vr / (r2 + model.eta2)
-            pi = (0.5 * (fav[i] + fav[j]) * (-model.alpha * 0.5 * (cs[i] + cs[j]) * mu + model.beta * mu * mu)
-                  / (0.5 * (rho[i] + rho[j])))
-            mp = m[j] * pi
-            return -(mp * w0), -(mp * w1), -(mp * w2), -(0.5 * m[j] * pi * (u0 * w0 + u1 * w1 + u2 * w2))
-        return 0.0, 0.0, 0.0, 0.0
-    return impl
+    vr = -(u0 * d0 + u1 * d1 + u2 * d2)          # v_ij . x_ij
+    if vr < 0.0:
+        cs, fav = model.cs, model.fav
+        mu = model.h * vr / (r2 + model.eta2)
+        pi = (0.5 * (fav[i] + fav[j]) * (-model.alpha * 0.5 * (cs[i] + cs[j]) * mu + model.beta * mu * mu)
+              / (0.5 * (rho[i] + rho[j])))
+        mp = m[j] * pi
+        return -(mp * w0), -(mp * w1), -(mp * w2), -(0.5 * m[j] * pi * (u0 * w0 + u1 * w1 + u2 * w2))
+    return 0.0, 0.0, 0.0, 0.0
 
 
 @njit(parallel=True, cache=True)

@@ -34,36 +34,29 @@ from __future__ import annotations
 from collections import namedtuple
 
 import numpy as np
-from numba import types
-from numba.extending import overload
 
 from ..registry import Param, register
-from . import Dissipation, pair_dissipation
+from . import Dissipation, pair_model
 
 #: the pair term's data: the limiter's eta, pressures and sound speeds of the particles
 RiemannAcoustic = namedtuple("RiemannAcoustic", "eta limited P cs")
 
 
-@overload(pair_dissipation, inline="always")
+@pair_model(RiemannAcoustic)
 def _riemann_pair(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho):
-    if not (isinstance(model, types.BaseNamedTuple) and model.instance_class is RiemannAcoustic):
-        return None
-
-    def impl(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho):
-        if r2 <= 0.0:
-            return 0.0, 0.0, 0.0, 0.0
-        P, cs = model.P, model.cs
-        za = rho[i] * cs[i]
-        zb = rho[j] * cs[j]
-        zs = za + zb
-        jump = (u0 * d0 + u1 * d1 + u2 * d2) / np.sqrt(r2)      # U_L - U_R = (v_a - v_b) . e_ab
-        cbar = 0.5 * (cs[i] + cs[j])
-        beta = min(model.eta * max(jump, 0.0), cbar) if model.limited else cbar
-        pstar = (zb * P[i] + za * P[j]) / zs + za * zb / zs * (beta / cbar) * jump
-        pi = (2.0 * pstar - P[i] - P[j]) / (rho[i] * rho[j])
-        mp = m[j] * pi
-        return -(mp * w0), -(mp * w1), -(mp * w2), -(0.5 * mp * (u0 * w0 + u1 * w1 + u2 * w2))
-    return impl
+    if r2 <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    P, cs = model.P, model.cs
+    za = rho[i] * cs[i]
+    zb = rho[j] * cs[j]
+    zs = za + zb
+    jump = (u0 * d0 + u1 * d1 + u2 * d2) / np.sqrt(r2)      # U_L - U_R = (v_a - v_b) . e_ab
+    cbar = 0.5 * (cs[i] + cs[j])
+    beta = min(model.eta * max(jump, 0.0), cbar) if model.limited else cbar
+    pstar = (zb * P[i] + za * P[j]) / zs + za * zb / zs * (beta / cbar) * jump
+    pi = (2.0 * pstar - P[i] - P[j]) / (rho[i] * rho[j])
+    mp = m[j] * pi
+    return -(mp * w0), -(mp * w1), -(mp * w2), -(0.5 * mp * (u0 * w0 + u1 * w1 + u2 * w2))
 
 
 @register("dissipation", "riemann", params=[
