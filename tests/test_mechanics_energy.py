@@ -45,6 +45,10 @@ def test_plastic_impact_conserves_energy():
     assert np.all(np.abs(mom) <= 1e-9 * np.sum(s.p.m) * V)
     b = mech.energy_budget(s.p)
     assert b["kinetic_J"] == ke
+    # the dissipation's heat split by material and phase state adds up to its total
+    groups = b["dissipation_by_material_and_state_J"]
+    assert set(groups) == {f"{m.name}/{st}" for m in s.p.materials for st in ("melt", "solid")}
+    assert abs(sum(groups.values()) - b["artificial_viscosity_J"]) <= 1e-12 * abs(b["artificial_viscosity_J"])
     # the kinetic energy lost went into the bars: plastic work and the shock's artificial viscosity
     # are positive and together no more than the internal energy gained (the rest is elastic ringing)
     gained = b["internal_J"] - (e0 - ke0)

@@ -83,3 +83,38 @@ def test_two_equal_states_give_zhang_hu_adams_pressure():
         expect = -m[1] * (2 * pstar - 2 * 2e8) / 7800.0 ** 2 * gw
         assert abs(a[0, 0] - expect) <= 1e-12 * abs(expect)
         assert a[0, 0] < 0 < a[1, 0]                       # they repel
+
+
+import pytest  # noqa: E402
+
+
+@pytest.mark.parametrize("diss", [{"model": "monaghan"}, {"model": "riemann"}, {"model": "riemann", "limiter": False}])
+def test_no_spurious_motion_at_rest_or_in_translation(diss):
+    """R3: a 2D melt drop resting on an iron substrate (two materials, free surfaces, no pressure), at
+    rest and in uniform translation at 100 m/s, over 1000 steps: no particle's velocity departs from
+    the initial one by more than 1e-6 of the sound speed (the pair terms vanish for equal states)."""
+    from pathlib import Path
+
+    from sphv.materials import load_material
+    from sphv.particles import lattice, make_particles
+    from sphv.registry import REGISTRY
+    from sphv.solver import Solver
+    root = Path(__file__).resolve().parents[1]
+    steel, iron = load_material(root / "materials" / "36NHTU.yaml"), load_material(root / "materials" / "iron.yaml")
+    dx, R = 0.5e-6, 2e-6
+    sub = lattice([-4e-6, -2e-6], [4e-6, 0.0], dx)
+    drop = lattice([-R, 0.0], [R, 2 * R], dx)
+    drop = drop[np.linalg.norm(drop - [0.0, R], axis=1) < R]
+    x = np.concatenate([sub, drop])
+    mat = np.r_[np.ones(len(sub), np.int32), np.zeros(len(drop), np.int32)]
+    k = KERNELS["quintic"]
+    for v0 in (0.0, 100.0):
+        p = make_particles(x, dx * dx, [steel, iron], mat, np.where(mat == 0, 1380.0, 300.0), 2)
+        p["v"] = np.zeros((p.n, 3))
+        p["v"][:, 0] = v0
+        mech = REGISTRY.get("mechanics", "seed")(k, dx, 2, Domain.open(), [steel, iron], eos="mie-gruneisen",
+                                                  dissipation=REGISTRY.from_spec("dissipation", diss))
+        s = Solver(p, [mech], kernel=k, h=dx, integrator="heun", phase="enthalpy")
+        s.run(1000 * 2e-11, dt=2e-11)
+        dv = np.abs(s.p.real("v") - [v0, 0.0, 0.0]).max()
+        assert s.stats.steps >= 1000 and dv <= 1e-6 * 3570.0, dv

@@ -204,6 +204,8 @@ class Mechanics(Module):
         self.L = np.array([m.latent_heat or 0.0 for m in materials])
         self.strength, self.cfl = self.constitutive.strength, float(cfl)
         self.budget = {"plastic_J": 0.0, "viscous_J": 0.0, self.dissipation.budget_key: 0.0}
+        self.names = [getattr(m, "name", f"material {k}") for k, m in enumerate(materials)]
+        self.dissipation_by_group = {}      # "material/melt|solid" -> J of the pair dissipation's heat
         self.art_eps = float(artificial_stress)
         self.art_n = float(artificial_stress_exponent) if self.art_eps > 0 else 0.0
         self.w_dp = kernel.shape(self.dim, 1.0 / kernel.h_factor)
@@ -281,7 +283,16 @@ class Mechanics(Module):
         nr = p.n_real
         V = self.volume(p)
         b = self.budget
-        b[self.dissipation.budget_key] += dt * float(np.sum(p.m[:nr] * p["de_av"][:nr]))
+        heat = p.m[:nr] * p["de_av"][:nr]
+        b[self.dissipation.budget_key] += dt * float(np.sum(heat))
+        # the pair dissipation's heat by material and phase state (melt / solid), J
+        mat = p.mat[:nr]
+        melt = (p["phase"][:nr] == 2) if self.has("f") else np.zeros(nr, bool)
+        for k, m in enumerate(self.names):
+            for state, sel in (("melt", melt), ("solid", ~melt)):
+                key = f"{m}/{state}"
+                self.dissipation_by_group[key] = self.dissipation_by_group.get(key, 0.0) + \
+                    dt * float(np.sum(heat[(mat == k) & sel]))
         mu = self.mu[p.mat[:nr]]
         liquid = (mu > 0) & ((not self.strength) | (self.has("f") & (p["phase"][:nr] == 2)))
         if liquid.any():
@@ -297,10 +308,11 @@ class Mechanics(Module):
             b["plastic_J"] += float(np.sum(V[yielded] * self.Y[p.mat[:nr]][yielded] * dep[yielded]))
 
     def state(self) -> dict:
-        return {"budget": dict(self.budget)}
+        return {"budget": dict(self.budget), "dissipation_by_group": dict(self.dissipation_by_group)}
 
     def set_state(self, state: dict) -> None:
         self.budget.update(state.get("budget", {}))
+        self.dissipation_by_group.update(state.get("dissipation_by_group", {}))
 
     def energy_budget(self, p) -> dict:
         """Energies now (J, per unit length in 2D, per unit area in 1D) and the work dissipated so far:
@@ -319,7 +331,8 @@ class Mechanics(Module):
         elastic = float(np.sum(V * s2 / (4 * G)))
         return {"kinetic_J": self.kinetic_energy(p), "internal_J": internal, "latent_J": latent,
                 "elastic_deviatoric_J": elastic, "thermal_J": internal - latent - elastic,
-                "fixed_boundary_work_J": 0.0, **self.budget}
+                "fixed_boundary_work_J": 0.0, **self.budget,
+                "dissipation_by_material_and_state_J": dict(self.dissipation_by_group)}
 
     def stable_dt_parts(self, p, nl=None) -> dict:
         """Each limit of the time step separately (s): acoustic CFL, viscous, acceleration (inf
