@@ -32,7 +32,8 @@ def _lattice_moment(kernel):
     return float(np.sum(j * g))
 
 
-def standing_wave(kernel, N, integrator, density="continuity", gradient="standard"):
+def standing_wave(kernel, N, integrator, density="continuity", gradient="standard", dissipation=None):
+    """``dissipation``: a dissipation spec ({model: ...}); None: the seed preset with alpha = beta = 0."""
     mat, _ = seed_material()
     G = mat.shear_modulus
     K = mat.youngs_modulus * G / (3 * (3 * G - mat.youngs_modulus))
@@ -46,8 +47,9 @@ def standing_wave(kernel, N, integrator, density="continuity", gradient="standar
     kern = KERNELS[kernel]
     h = kern.h_factor * dx
     dom = Domain.box([0.0], [WAVELENGTH], [True])
+    diss = None if dissipation is None else REGISTRY.from_spec("dissipation", dissipation)
     mech = REGISTRY.get("mechanics", "seed")(kern, h, 1, dom, [mat], eos="linear", alpha=0.0, beta=0.0,
-                                              density=density, gradient=gradient)
+                                              density=density, gradient=gradient, dissipation=diss)
     amp = []
     with Timer() as tm:
         s = Solver(p, [mech], kernel=kern, h=h, domain=dom, integrator=integrator)
@@ -69,16 +71,17 @@ def standing_wave(kernel, N, integrator, density="continuity", gradient="standar
 def case_m3(quick=False):
     out = []
     kernels = ("cubic", "quintic") if quick else tuple(sorted(KERNELS))
-    combos = ([(i, k, "continuity", "standard") for i in ("heun", "euler") for k in kernels]
-              + [("heun", "quintic", "summation", "standard")]
-              + [("heun", k, "continuity", "corrected") for k in kernels])
-    for integ, kern, dens, grad in combos:
+    combos = ([(i, k, "continuity", "standard", None) for i in ("heun", "euler") for k in kernels]
+              + [("heun", "quintic", "summation", "standard", None)]
+              + [("heun", k, "continuity", "corrected", None) for k in kernels]
+              + [("heun", "quintic", "continuity", "standard", "riemann")])      # the dissipation must not pollute it
+    for integ, kern, dens, grad, diss in combos:
         label = (f"{integ}/{kern}" + ("/summation-density" if dens == "summation" else "")
-                 + ("/corrected-gradient" if grad == "corrected" else ""))
+                 + ("/corrected-gradient" if grad == "corrected" else "") + (f"/{diss}" if diss else ""))
         r = Result("M3", label, "1D periodic standing longitudinal wave, 36NHTU, linear EOS",
                    "c_L = sqrt((K + 4G/3)/rho0) = 8435 m/s (K = 466.7 GPa from the seed's E, G)")
         for N in (16, 32, 64, 128):
-            err, drift, s, w, cL = standing_wave(kern, N, integ, dens, grad)
+            err, drift, s, w, cL = standing_wave(kern, N, integ, dens, grad, diss and {"model": diss})
             r.levels.append(Level(N, WAVELENGTH / N, {"L2": abs(err), "speed_err": err, "energy_drift": drift},
                                   w, s.p.n_real, s.stats.steps))
         r.metrics["c_L"] = cL
