@@ -259,7 +259,10 @@ class Registry:
 
     def from_spec(self, kind: str, spec, *, source: str | None = None, key: str | None = None, **args) -> Any:
         """A plug-in instance from a scene's ``{model: NAME, option: value, ...}`` (every option checked
-        against its Param); ``args``: constructor arguments that come from the scene, not the user."""
+        against its Param), or its bare ``NAME`` (the defaults); ``args``: constructor arguments that
+        come from the scene, not the user."""
+        if isinstance(spec, str):
+            spec = {"model": spec}
         if not isinstance(spec, dict) or "model" not in spec:
             raise InputError(f"a {kind} must be given as a mapping with its model's name and options",
                              file=source, key=key, expected="{model: NAME, option: value, ...} (sphv list " + kind + ")")

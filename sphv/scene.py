@@ -26,7 +26,8 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
       mechanics: {eos: mie-gruneisen, balsara: true}   # options of the 'seed' mechanics module
                                        # (sphv list mechanics); Balsara: no artificial viscosity in shear
       # dissipation: {model: monaghan, alpha: 1.0, beta: 2.0, balsara: true}
-                                       # a plug-in by kind (sphv list dissipation): eos, dissipation, density,
+                                       # a plug-in by kind (sphv list dissipation), or its bare name
+                                       # (dissipation: riemann): eos, dissipation, density,
                                        # constitutive, viscosity may each be named so; without them the seed
                                        # preset's options (eos, alpha/beta/balsara, density, strength) choose
     stop:
@@ -117,11 +118,11 @@ class PhysicsSpec(_Strict):
     thermal_options: dict[str, Any] = Field(default_factory=dict)
     phase: str = "enthalpy"
     mechanics: dict[str, Any] = Field(default_factory=lambda: {"eos": "mie-gruneisen", "balsara": True})
-    eos: dict[str, Any] | None = None
-    dissipation: dict[str, Any] | None = None
-    density: dict[str, Any] | None = None
-    constitutive: dict[str, Any] | None = None
-    viscosity: dict[str, Any] | None = None
+    eos: dict[str, Any] | str | None = None
+    dissipation: dict[str, Any] | str | None = None
+    density: dict[str, Any] | str | None = None
+    constitutive: dict[str, Any] | str | None = None
+    viscosity: dict[str, Any] | str | None = None
 
     @model_validator(mode="after")
     def _default_mechanics(self):

@@ -231,6 +231,8 @@ def test_dissipation_plugin_chosen_by_name_in_a_scene(tmp_path):
     _, modules, _, _ = build(sc)
     d = modules[0].dissipation
     assert isinstance(d, LinearAV) and d.alpha == 0.7
+    scene.write_text("physics:\n  dissipation: test-linear\n")        # a bare name: the model's defaults
+    assert isinstance(build(load_scene(scene))[1][0].dissipation, LinearAV)
     scene.write_text("physics:\n  dissipation: {model: test-linear, alpha: -1.0}\n")
     with pytest.raises(InputError, match="physics.dissipation.alpha"):
         build(load_scene(scene))
