@@ -149,8 +149,12 @@ class Param:
                 try:
                     float(v)
                     mant, e, ex = v.strip().lower().partition("e")
-                    fixed = f"{mant}.0e{ex}" if e and "." not in mant else f"{float(v)!r}"
-                    hint = f"; YAML reads {v} as text (an exponent needs a decimal point): write {fixed}"
+                    if e:       # YAML 1.1 floats need a decimal point and a signed exponent: 1.0e+9
+                        fixed = f"{mant if '.' in mant else mant + '.0'}e{ex if ex[:1] in '+-' else '+' + ex}"
+                        why = "an exponent needs a decimal point and a sign"
+                    else:
+                        fixed, why = f"{float(v)!r}", "quoted"
+                    hint = f"; YAML reads {v} as text ({why}): write {fixed}"
                 except ValueError:
                     pass
             return (f"got {v!r} ({_type(v)}), not a number{hint}", False)

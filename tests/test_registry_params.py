@@ -105,6 +105,11 @@ def test_messages_name_the_dotted_key_the_expectation_and_the_unit():
     assert mech.options({"melt_min_pressure": None})["melt_min_pressure"] is None
     with pytest.raises(InputError, match="write 1.0e-1"):          # YAML reads 1e-1 as text
         mech.options({"xsph": "1e-1"})
+    for text in ("1.0e9", "1e9"):                                   # YAML 1.1 also needs the exponent's sign
+        with pytest.raises(InputError, match=r"write 1\.0e\+9"):
+            mech.options({"melt_min_pressure": text})
+    import yaml
+    assert yaml.safe_load("a: 1.0e+9")["a"] == 1e9 and isinstance(yaml.safe_load("a: 1.0e9")["a"], str)
     with pytest.raises(InputError, match="must be a mapping"):
         mech.options([("alpha", 1.0)], key="physics.mechanics")
 
