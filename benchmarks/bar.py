@@ -14,12 +14,13 @@ measured PySPH at 24.5-25.4 s (1 thread) and 14.1 s (2 threads) on this machine.
 """
 from __future__ import annotations
 
-import json
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
+
+from .common import echo, save, threads
 
 DX = 0.384848e-3
 STEEL = {"name": "PySPH Taylor-bar steel", "density": "7850 kg/m^3", "heat_capacity": "460 J/(kg*K)",
@@ -50,36 +51,27 @@ def solver():
                   symmetry=[Symmetry(1, 0.0, "lo")])
 
 
-def run(steps=2000, threads=(1, 2)):
-    import numba
+def run(steps=2000, thread_counts=(1, 2)):
     out = {"particles": 21 * 67, "steps": steps, "dt_s": 1e-9, "runs": []}
-    old = numba.get_num_threads()
-    try:
-        for t in threads:
-            numba.set_num_threads(min(t, old))
+    for t in thread_counts:
+        with threads(t) as used:
             s = solver()
             s.run(1e-9, dt=1e-9)                        # warm-up: compiled (or loaded from the cache)
             t0 = time.perf_counter()
             s.run((steps + 1) * 1e-9, dt=1e-9)
             wall = time.perf_counter() - t0
-            pairs = s.nl.n_pairs if hasattr(s.nl, "n_pairs") else int(s.nl.off[-1])
-            out["runs"].append({"threads": min(t, old), "wall_s": wall, "step_s": wall / steps,
-                                "pair_visits_per_s": 2 * steps * pairs / wall,
-                                "final_height_mm": float(s.p.real("x")[:, 1].max() + 0.5 * DX) * 1e3,
-                                "energy_error": s.energy_error()})
-    finally:
-        numba.set_num_threads(old)
+        out["runs"].append({"threads": used, "wall_s": wall, "step_s": wall / steps,
+                            "pair_visits_per_s": 2 * steps * s.nl.n_pairs / wall,
+                            "final_height_mm": float(s.p.real("x")[:, 1].max() + 0.5 * DX) * 1e3,
+                            "energy_error": s.energy_error()})
     return out
 
 
 def main(quick=False, out=Path("reports/bench")):
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
     rec = {"date": time.strftime("%Y-%m-%dT%H:%M:%S"), **run(steps=200 if quick else 2000)}
     for row in rec["runs"]:
-        print(json.dumps({k: (round(v, 4) if isinstance(v, float) else v) for k, v in row.items()}), flush=True)
-    (out / "bar.json").write_text(json.dumps(rec, indent=1))
-    print(f"written {out / 'bar.json'}")
+        echo(row)
+    save(out, "bar", rec)
     return rec
 
 

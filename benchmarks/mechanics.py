@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .common import echo, save, threads
 from .conduction import _ceiling, _median_time, ceiling_rate
 
 
@@ -72,11 +73,9 @@ def run(nside=47, repeats=5):
     t0 = time.perf_counter()
     solvers["solid"].rebuild()
     out["neighbour_rebuild_s"] = time.perf_counter() - t0
-    old = numba.get_num_threads()
-    try:
-        for threads in sorted({1, min(2, old)}):
-            numba.set_num_threads(threads)
-            row = {"threads": threads}
+    for count in sorted({1, min(2, numba.get_num_threads())}):
+        with threads(count) as used:
+            row = {"threads": used}
             if ceil is not None:
                 row["ceiling_loops_per_s"] = ceiling_rate(ceil, x / dx, repeats)
             for kind, s in solvers.items():
@@ -88,23 +87,18 @@ def run(nside=47, repeats=5):
                 if "ceiling_loops_per_s" in row:
                     row[f"{kind}_ratio"] = row[f"{kind}_steps_per_s"] / row["ceiling_loops_per_s"]
             out["runs"].append(row)
-    finally:
-        numba.set_num_threads(old)
     return out
 
 
 def main(quick=False, out=Path("reports/bench")):
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
     rec = {"date": time.strftime("%Y-%m-%dT%H:%M:%S")}
     print("3D step time with modules switched on and off ...", flush=True)
     rec.update(run(nside=30 if quick else 47))
     for row in rec["runs"]:
-        print(json.dumps({k: (round(v, 4) if isinstance(v, float) else v) for k, v in row.items()}), flush=True)
+        echo(row)
     print("memory per particle (bytes):", json.dumps(rec["memory_bytes_per_particle"]))
     print(f"neighbour rebuild: {rec['neighbour_rebuild_s']:.3f} s")
-    (out / "mechanics.json").write_text(json.dumps(rec, indent=1))
-    print(f"written {out / 'mechanics.json'}")
+    save(out, "mechanics", rec)
     return rec
 
 

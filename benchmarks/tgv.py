@@ -13,12 +13,13 @@ Results: ``OUT/tgv.json``.
 """
 from __future__ import annotations
 
-import json
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
+
+from .common import echo, save
 
 FLUID = {"name": "Taylor-Green fluid (Re = 100)", "density": "1 kg/m^3", "heat_capacity": "1000 J/(kg*K)",
          "conductivity": "1 W/(m*K)", "viscosity": "0.01 Pa*s", "bulk_modulus": "100 Pa"}
@@ -67,8 +68,6 @@ def run(n, diss, t_end=2.0, kernel="quintic"):
 
 
 def main(quick=False, out=Path("reports/bench")):
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
     sizes, t_end = ((25,), 0.5) if quick else ((25, 50), 2.0)
     run(8, KINDS["none"], t_end=0.01)                  # compile once, outside the timings
     rec = {"date": time.strftime("%Y-%m-%dT%H:%M:%S"), "runs": []}
@@ -76,9 +75,8 @@ def main(quick=False, out=Path("reports/bench")):
         for n in sizes:
             row = {"dissipation": name, **run(n, diss, t_end)}
             rec["runs"].append(row)
-            print(json.dumps({k: (round(v, 4) if isinstance(v, float) else v) for k, v in row.items()}), flush=True)
-    (out / "tgv.json").write_text(json.dumps(rec, indent=1))
-    print(f"written {out / 'tgv.json'}")
+            echo(row)
+    save(out, "tgv", rec)
     return rec
 
 

@@ -13,7 +13,7 @@ pressure whatever its temperature; thermal expansion is not modelled).  Constant
 Jitted loops call the generic ``pressure(model, c, rho, de)`` and ``sound_speed(model, c, rho, de)``,
 overloaded on the type of ``model``: sphv's own EOS pass the integer 0 and dispatch on the row's
 kind; a plug-in EOS (a package's file, no edit here) sets ``model`` to an instance of its own
-named-tuple class and overloads both functions for that type (see ``tests/test_plugins.py``).
+named-tuple class and overloads both functions for that type (see ``tests/plugins_demo.py``).
 """
 from __future__ import annotations
 
@@ -74,12 +74,12 @@ def eos_sound_speed(c, rho, de):
 
 def pressure(model, c, rho, de):
     """P(rho, de) of the EOS ``model`` with the material row ``c`` (Pa); jitted: the overloads."""
-    return eos_pressure.py_func(c, rho, de)
+    return _eval_p(model, np.asarray(c, float), float(rho), float(de))
 
 
 def sound_speed(model, c, rho, de):
     """Sound speed (m/s) of the EOS ``model`` with the material row ``c``; jitted: the overloads."""
-    return eos_sound_speed.py_func(c, rho, de)
+    return _eval_c(model, np.asarray(c, float), float(rho), float(de))
 
 
 @overload(pressure, inline="always")
@@ -94,6 +94,16 @@ def _ov_sound_speed(model, c, rho, de):
         return lambda model, c, rho, de: eos_sound_speed(c, rho, de)
 
 
+@njit(cache=True)
+def _eval_p(model, c, rho, de):
+    return pressure(model, c, rho, de)
+
+
+@njit(cache=True)
+def _eval_c(model, c, rho, de):
+    return sound_speed(model, c, rho, de)
+
+
 class EOS:
     """A registered EOS: ``constants(material)`` builds the row the jitted functions read, ``model``
     selects the jitted pressure and sound speed (0: sphv's own, by the row's kind)."""
@@ -106,26 +116,11 @@ class EOS:
 
     def pressure(self, material, rho, de=0.0):
         c = self.constants(material)
-        return np.vectorize(lambda r, e: _eval(pressure, self.model, c, r, e))(rho, de)
+        return np.vectorize(lambda r, e: pressure(self.model, c, r, e))(rho, de)
 
     def sound_speed(self, material, rho, de=0.0):
         c = self.constants(material)
-        return np.vectorize(lambda r, e: _eval(sound_speed, self.model, c, r, e))(rho, de)
-
-
-@njit(cache=True)
-def _eval_p(model, c, rho, de):
-    return pressure(model, c, rho, de)
-
-
-@njit(cache=True)
-def _eval_c(model, c, rho, de):
-    return sound_speed(model, c, rho, de)
-
-
-def _eval(fn, model, c, rho, de):
-    """One jitted evaluation (the overloads apply to plug-in models too)."""
-    return (_eval_p if fn is pressure else _eval_c)(model, np.asarray(c, float), float(rho), float(de))
+        return np.vectorize(lambda r, e: sound_speed(self.model, c, r, e))(rho, de)
 
 
 def _need(material, key, why):

@@ -2,9 +2,9 @@
 coordinates rather than on the physics.
 
 * ``dim`` and ``box``: the dimension that picks the compiled sweeps (sphv.pairs) and the periods;
-* ``mass(rho, volume, x)`` and ``volume(p)``: particle mass and volume weights.  In Cartesian
-  coordinates m = rho V and V = m / rho; an axisymmetric (r, z) geometry will weight them with
-  2 pi r (m = rho 2 pi r A), and energy budgets and splat measures then need no formula of their own;
+* ``volume(p)``: particle volume weights, V = m / rho in Cartesian coordinates (the masses come from
+  the particle set, m = rho V); an axisymmetric (r, z) geometry will weight both with 2 pi r
+  (m = rho 2 pi r A), and energy budgets and splat measures then need no formula of their own;
 * ``source_terms(p)``: per-particle terms added after the pair sweep (none in Cartesian
   coordinates; the hoop terms v_r / r, (sigma_rr - sigma_tt) / (rho r), (k / r) dT/dr in (r, z));
 * ``mirrors``: the symmetry planes whose mirror ghosts it needs (the axis r = 0 will reuse them);
@@ -25,9 +25,6 @@ from .registry import register
 class Cartesian:
     """Cartesian coordinates in 1, 2 (plane strain) or 3 dimensions, with optional symmetry planes."""
 
-    #: unit of an extensive quantity per particle: J in 3D, J/m in 2D, J/m^2 in 1D
-    _PER = {1: "m^2", 2: "m", 3: ""}
-
     def __init__(self, dim: int, domain=None, symmetry=()):
         from .neighbours import Domain
         if dim not in (1, 2, 3):
@@ -36,14 +33,6 @@ class Cartesian:
         self.domain = domain or Domain.open()
         self.box = box_of(self.domain.length, self.dim)
         self.mirrors = list(symmetry)
-
-    def per(self) -> str:
-        """What an extensive total is per ('' in 3D, 'm' in 2D: per unit depth, 'm^2' in 1D)."""
-        return self._PER[self.dim]
-
-    def mass(self, rho, volume, x=None):
-        """Particle masses from densities and the particles' (cell) volumes, kg (per m in 2D)."""
-        return np.asarray(rho, float) * np.asarray(volume, float)
 
     def volume(self, p, n: int | None = None) -> np.ndarray:
         """Particle volumes m / rho of the first ``n`` (default: the real) particles."""

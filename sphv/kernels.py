@@ -126,7 +126,6 @@ def _ov_builtin_fac(kid, dim, q):
 _PLUGIN_SHAPES: dict = {}      # named-tuple type of a plug-in kernel's kid -> (w, fac)
 
 
-
 def _w_vec(kid, dim, q):
     return np.vectorize(lambda t: kernel_w(kid, dim, t), otypes=[float])(q)
 

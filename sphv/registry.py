@@ -261,10 +261,9 @@ class Registry:
     def get(self, kind: str, name: str, **kw) -> Any:
         return self.plugin(kind, name, **kw).obj
 
-    def from_spec(self, kind: str, spec, *, source: str | None = None, key: str | None = None, **args) -> Any:
+    def from_spec(self, kind: str, spec, *, source: str | None = None, key: str | None = None) -> Any:
         """A plug-in instance from a scene's ``{model: NAME, option: value, ...}`` (every option checked
-        against its Param), or its bare ``NAME`` (the defaults); ``args``: constructor arguments that
-        come from the scene, not the user."""
+        against its Param), or its bare ``NAME`` (the defaults)."""
         if isinstance(spec, str):
             spec = {"model": spec}
         if not isinstance(spec, dict) or "model" not in spec:
@@ -273,7 +272,7 @@ class Registry:
         opts = dict(spec)
         name = opts.pop("model")
         plug = self.plugin(kind, str(name), source=source, key=f"{key}.model" if key else "model")
-        return plug.obj(*args.pop("positional", ()), **args, **plug.options(opts, source=source, key=key))
+        return plug.obj(**plug.options(opts, source=source, key=key))
 
 
 #: The default registry. Plug-ins are code, not run state: a run is described by its YAML alone.

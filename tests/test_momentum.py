@@ -144,18 +144,23 @@ def test_uniform_stress_gives_no_interior_force_on_a_lattice():
 def test_xsph_keeps_the_mass_centre_velocity(seed, n, dim, kernel, eps):
     """XSPH's correction is antisymmetric in m_a m_b: sum m xdot = sum m v to round-off, and a
     uniform velocity is left unchanged."""
-    from sphv.mechanics.momentum import xsph_velocity
+    from sphv.mechanics.momentum import XSPH, momentum_sweep
     x, v, m, rho, _, _, h = _cloud(seed, n, dim, True)
     k = KERNELS[kernel]
     nl = build(x, k.support * h)
     out = np.zeros((n, 3))
-    args = (n, nl.off, nl.nbr, box_of(Domain.open().length, dim), k.kid, h, k.norm(dim, h), eps, out)
-    xsph_velocity(x, v, m, rho, *args)
+
+    def xdot(vel):          # the momentum sweep's XSPH term (zero stress, no other term)
+        momentum_sweep(box_of(Domain.open().length, dim), x, vel, m, rho, np.zeros((n, 6)), None, n, nl.off, nl.nbr,
+                       k.kid, h, k.norm(dim, h) / h ** 2, None, None, None, XSPH(eps, k.norm(dim, h)),
+                       np.zeros((n, 3)), np.zeros((n, 9)), np.zeros(n), None, out)
+        return out
+    xdot(v)
     scale = np.sum(m[:, None] * np.abs(v), axis=0).max()
     assert np.abs(np.sum(m[:, None] * (out - v), axis=0)).max() <= 1e-12 * scale
+    assert np.abs(out - v).max() > 0                    # the correction acts on a random field
     u = np.tile([3.0, -2.0, 1.0], (n, 1))
-    xsph_velocity(x, u, m, rho, *args)
-    assert np.array_equal(out, u)
+    assert np.array_equal(xdot(u), u)
 
 
 def test_melt_pressure_floor():

@@ -36,10 +36,10 @@ eigenvalues 0.50, 0.29, 0.22 for the quintic spline at h = dx) keep their correc
 
 from __future__ import annotations
 
+from collections import namedtuple
+
 import numpy as np
 from numba import njit, prange
-
-from collections import namedtuple
 
 from ..dissipation import pair_dissipation
 from ..kernels import kernel_fac, kernel_w
@@ -172,7 +172,9 @@ def corrected_gradient_matrix(x, m, rho, n_real, off, nbr, box, kid, h, s, B):
 
 #: Monaghan's artificial stress as a pair term: the particles' tensors R, exponent n, w(dp)
 ArtificialStress = namedtuple("ArtificialStress", "R n w_dp")
-#: XSPH as a pair term: epsilon and the kernel normalisation sigma_d / h^d
+#: XSPH (Monaghan 1989) as a pair term, epsilon and the kernel normalisation sigma_d / h^d:
+#: xdot_a = v_a + eps sum_b 2 m_b / (rho_a + rho_b) (v_b - v_a) W_ab, pairwise antisymmetric in m_a m_b,
+#: so the centre of mass moves at the mean velocity (sum m xdot = sum m v)
 XSPH = namedtuple("XSPH", "eps norm")
 
 
@@ -335,29 +337,6 @@ def stress_power(sig, L, rho, n_real, out):
         out[i] = (sig[i, 0] * L[i, 0] + sig[i, 1] * L[i, 4] + sig[i, 2] * L[i, 8]
                   + sig[i, 3] * (L[i, 1] + L[i, 3]) + sig[i, 4] * (L[i, 2] + L[i, 6])
                   + sig[i, 5] * (L[i, 5] + L[i, 7])) / rho[i]
-
-
-@njit(parallel=True, cache=True)
-def xsph_velocity(x, v, m, rho, n_real, off, nbr, box, kid, h, norm, eps, out):
-    """XSPH (Monaghan 1989): xdot_a = v_a + eps sum_b m_b / rhobar_ab (v_b - v_a) W_ab.  The
-    correction is pairwise antisymmetric in m_a m_b, so it moves the centre of mass at the mean
-    velocity (sum m xdot = sum m v)."""
-    ih = 1.0 / h
-    for i in prange(n_real):
-        a0 = 0.0
-        a1 = 0.0
-        a2 = 0.0
-        for p in range(off[i], off[i + 1]):
-            j = nbr[p]
-            d0, d1, d2, r2 = separation(x, i, j, box)
-            w = norm * kernel_w(kid, len(box), np.sqrt(r2) * ih)
-            c = 2.0 * m[j] * w / (rho[i] + rho[j])
-            a0 += c * (v[j, 0] - v[i, 0])
-            a1 += c * (v[j, 1] - v[i, 1])
-            a2 += c * (v[j, 2] - v[i, 2])
-        out[i, 0] = v[i, 0] + eps * a0
-        out[i, 1] = v[i, 1] + eps * a1
-        out[i, 2] = v[i, 2] + eps * a2
 
 
 @njit(parallel=True, cache=True)

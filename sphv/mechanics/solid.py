@@ -192,7 +192,6 @@ class Mechanics(Module):
         if self.xsph > 0:
             self.writes = self.writes + ("xdot",)
         self.kernel, self.h, self.dim = kernel, float(h), int(dim)
-        self.length = domain.length
         self.box = box_of(domain.length, self.dim)
         self.s = kernel.norm(self.dim, self.h) / self.h ** 2
         model = eos_model if eos_model is not None else REGISTRY.plugin("eos", eos).obj()
@@ -286,13 +285,12 @@ class Mechanics(Module):
         heat = p.m[:nr] * p["de_av"][:nr]
         b[self.dissipation.budget_key] += dt * float(np.sum(heat))
         # the pair dissipation's heat by material and phase state (melt / solid), J
-        mat = p.mat[:nr]
         melt = (p["phase"][:nr] == 2) if self.has("f") else np.zeros(nr, bool)
-        for k, m in enumerate(self.names):
-            for state, sel in (("melt", melt), ("solid", ~melt)):
-                key = f"{m}/{state}"
-                self.dissipation_by_group[key] = self.dissipation_by_group.get(key, 0.0) + \
-                    dt * float(np.sum(heat[(mat == k) & sel]))
+        by = np.bincount(2 * p.mat[:nr] + (~melt), weights=heat, minlength=2 * len(self.names))
+        for k, name in enumerate(self.names):
+            for state, col in (("melt", 0), ("solid", 1)):
+                key = f"{name}/{state}"
+                self.dissipation_by_group[key] = self.dissipation_by_group.get(key, 0.0) + dt * float(by[2 * k + col])
         mu = self.mu[p.mat[:nr]]
         liquid = (mu > 0) & ((not self.strength) | (self.has("f") & (p["phase"][:nr] == 2)))
         if liquid.any():

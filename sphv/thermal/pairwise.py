@@ -27,10 +27,10 @@ floor without it at h/dx = 1.2-1.5.
 """
 from __future__ import annotations
 
+from collections import namedtuple
+
 import numpy as np
 from numba import njit, prange
-
-from collections import namedtuple
 
 from ..kernels import kernel_fac
 from ..module import Module
@@ -134,7 +134,6 @@ class ThermalBase(Module):
 
     def __init__(self, kernel, h, dim, domain, eta=0.1, dt_factor=0.5):
         self.kernel, self.h, self.dim = kernel, float(h), int(dim)
-        self.length = domain.length
         self.box = box_of(domain.length, self.dim)
         self.eta2 = (float(eta) * self.h) ** 2
         self.dt_factor = float(dt_factor)
