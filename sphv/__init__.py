@@ -2,7 +2,8 @@
 
 Layout: ``kernels`` (smoothing kernels), ``neighbours`` (cell lists), ``pairs`` (the pair engine:
 shared pair geometry, composable terms), ``particles`` (state), ``geometry`` (coordinates: weights,
-mirrors, source terms), ``boundaries`` (walls, ghosts), ``eos``, ``dissipation/``, ``mechanics/``
+mirrors, source terms), ``boundaries`` (walls, ghosts), ``eos``, ``dissipation/``,
+``regularisation/`` (particle shifting), ``mechanics/``
 (the seed preset), ``thermal/`` (conduction schemes), ``phase`` (energy laws), ``integrators``,
 ``solver`` (assembles modules), ``materials`` and ``units`` (YAML input), ``registry`` (plug-ins by
 kind and name), ``cli`` (the ``sphv`` command).

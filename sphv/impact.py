@@ -33,6 +33,13 @@ from .splat import attached_mask, measures
 MEASURE_EVERY = 10          # steps between splat measures (connectivity, stop criterion) in the impact stage
 
 
+def _shares(budget, ke0):
+    """The budget's entries (J, nested mappings too) as fractions of the impact energy ke0 (J)."""
+    if not budget or not ke0:
+        return None
+    return {k: (_shares(v, ke0) if isinstance(v, dict) else v / ke0) for k, v in budget.items()}
+
+
 class Interrupted(Exception):
     """Ctrl-C during a run: a checkpoint was written."""
 
@@ -220,6 +227,7 @@ class ImpactRun:
         self.meta_extra["impact_steps"] = s.stats.steps
         self.meta_extra["impact_particle_steps_per_s"] = s.p.n_real * s.stats.steps / max(self.wall["impact"], 1e-9)
         self.meta_extra["impact_energy_budget"] = s._mech.energy_budget(s.p)
+        self.meta_extra["impact_energy_J"] = s.KE0
         self.meta_extra["impact_time_s"] = s.stats.t
         self.meta_extra["symmetry_reflections"] = s.stats.reflections
         self.meta_extra["impact_summary"] = self._final_measures(s)
@@ -314,7 +322,9 @@ class ImpactRun:
             "thermal_stop": e.get("thermal_stop"), "simulated_time_s": (e.get("impact_time_s") or 0)
             + (e.get("thermal_time_s") or 0), "wall_s": dict(self.wall),
             "impact_particle_steps_per_s": e.get("impact_particle_steps_per_s"),
-            "energy_budget_J": e.get("impact_energy_budget"), "frames": len(writer.frames),
+            "energy_budget_J": e.get("impact_energy_budget"), "impact_energy_J": e.get("impact_energy_J"),
+            "energy_budget_share": _shares(e.get("impact_energy_budget"), e.get("impact_energy_J")),
+            "frames": len(writer.frames),
             "symmetry_reflections": e.get("symmetry_reflections", 0),
         }
         (self.out / "summary.json").write_text(json.dumps(summ, indent=1, default=float))

@@ -28,7 +28,8 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
       # dissipation: {model: monaghan, alpha: 1.0, beta: 2.0, balsara: true}
                                        # a plug-in by kind (sphv list dissipation), or its bare name
                                        # (dissipation: riemann): eos, dissipation, density,
-                                       # constitutive, viscosity may each be named so; without them the seed
+                                       # constitutive, viscosity, regularisation (shifting) may each be
+                                       # named so; without them the seed
                                        # preset's options (eos, alpha/beta/balsara, density, strength) choose
     stop:
       max_speed: 50 m/s                # the seed's criterion, over the particles attached to the substrate
@@ -123,6 +124,7 @@ class PhysicsSpec(_Strict):
     density: dict[str, Any] | str | None = None
     constitutive: dict[str, Any] | str | None = None
     viscosity: dict[str, Any] | str | None = None
+    regularisation: dict[str, Any] | str | None = None
 
     @model_validator(mode="after")
     def _default_mechanics(self):
@@ -136,7 +138,7 @@ class PhysicsSpec(_Strict):
 
 #: the kinds a scene may name under physics, and the seed preset's options each one replaces
 PRESET_OPTIONS = {"eos": ("eos",), "dissipation": ("alpha", "beta", "balsara"), "density": ("density",),
-                  "constitutive": ("strength",), "viscosity": ()}
+                  "constitutive": ("strength",), "viscosity": (), "regularisation": ()}
 
 
 class StopSpec(_Strict):

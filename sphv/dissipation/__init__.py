@@ -18,6 +18,15 @@ A model is two pieces, in one file:
 
 The momentum sweep calls ``pair_dissipation`` for whatever model it is given and prunes the call
 when the model is None (sphv.pairs): a new model needs no edit of the sweep.
+
+A model may also act on the continuity equation (a Riemann solver's interface velocity U*, which
+diffuses the pressure): its ``continuity_term`` returns a second named tuple, and an overload of
+:func:`pair_continuity` (decorator :func:`continuity_model`) gives one pair's contribution to
+d rho_i / dt,
+
+    drho = pair_continuity(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho)
+
+added to the continuity equation's -rho_i tr L (not used with summation density).
 """
 from __future__ import annotations
 
@@ -38,16 +47,31 @@ def pair_model(cls):
             ...
             return a0, a1, a2, e
     """
+    return _overload_for(pair_dissipation, cls)
+
+
+def pair_continuity(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho):
+    """One pair's contribution to d rho_i / dt; jitted code uses the model's overload."""
+    raise NotImplementedError(f"no pair_continuity overload for {type(model).__name__}")
+
+
+def _overload_for(generic, cls):
     from numba import types
     from numba.extending import overload
 
     def deco(impl):
-        @overload(pair_dissipation, inline="always")
+        @overload(generic, inline="always")
         def _ov(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho):
             if isinstance(model, types.BaseNamedTuple) and model.instance_class is cls:
                 return impl
         return impl
     return deco
+
+
+def continuity_model(cls):
+    """Decorator: the function it wraps (the arguments of :func:`pair_continuity`) becomes
+    ``pair_continuity`` for models of the named-tuple class ``cls``."""
+    return _overload_for(pair_continuity, cls)
 
 
 class Dissipation:
@@ -64,6 +88,10 @@ class Dissipation:
 
     def term(self, p, h: float):
         """The named tuple of the pair term, or None (no dissipation)."""
+        return None
+
+    def continuity_term(self, p, h: float):
+        """The named tuple of the pair term in the continuity equation, or None (none: the default)."""
         return None
 
 

@@ -26,8 +26,23 @@ term adds the difference as a symmetric pair coefficient,
 
 and the internal energy takes its work, de_a/dt += 1/2 sum_b m_b Pi_ab (v_a - v_b) . grad_a W_ab,
 so the total energy is conserved pair by pair (the same identity as the artificial viscosity's).
-The interface velocity U* (Zhang et al.'s continuity equation) is not used: the density keeps the
-seed's continuity equation from the velocity gradient.
+**Continuity** (``continuity: true``; default false): the interface velocity of the same linearised
+problem, impedance-weighted,
+
+    U*_ab = (Z_a U_L + Z_b U_R + P_a - P_b) / (Z_a + Z_b)      (= Ubar + (P_a - P_b) / (2 rho c) for equal Z),
+
+replaces the pair's mean normal velocity in the continuity equation (Zhang et al.'s eq. for
+d rho / dt, as SPHinXsys's density relaxation does; unlimited, as there):
+
+    d rho_a / dt = -rho_a tr L_a  +  2 rho_a sum_b V_b (Ubar_ab - U*_ab) e_ab . grad_a W_ab.
+
+The added term diffuses the pressure (a particle above its neighbours' pressure loses density),
+which damps the acoustic noise of a weakly compressible flow.  It changes no momentum and no
+energy: the internal energy keeps its rate sigma : L / rho, so eq. (13)'s identity and the total
+energy stay exact; what it does change is the density the EOS sees, so e and rho are no longer
+related by the adiabat alone (with a barotropic EOS the removed compression energy stays in e).
+SPHinXsys takes twice this interface-velocity jump (p_jump / rhobar cbar); sphv keeps the
+linearised solver's value.
 """
 from __future__ import annotations
 
@@ -36,10 +51,12 @@ from collections import namedtuple
 import numpy as np
 
 from ..registry import Param, register
-from . import Dissipation, pair_model
+from . import Dissipation, continuity_model, pair_model
 
 #: the pair term's data: the limiter's eta, pressures and sound speeds of the particles
 RiemannAcoustic = namedtuple("RiemannAcoustic", "eta limited P cs")
+#: the continuity term's data: pressures and sound speeds
+RiemannContinuity = namedtuple("RiemannContinuity", "P cs")
 
 
 @pair_model(RiemannAcoustic)
@@ -59,20 +76,44 @@ def _riemann_pair(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho):
     return -(mp * w0), -(mp * w1), -(mp * w2), -(0.5 * mp * (u0 * w0 + u1 * w1 + u2 * w2))
 
 
+@continuity_model(RiemannContinuity)
+def _riemann_continuity(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho):
+    if r2 <= 0.0:
+        return 0.0
+    P, cs = model.P, model.cs
+    za = rho[i] * cs[i]
+    zb = rho[j] * cs[j]
+    r = np.sqrt(r2)
+    jump = (u0 * d0 + u1 * d1 + u2 * d2) / r               # U_L - U_R
+    dstar = (0.5 * (za - zb) * jump + P[i] - P[j]) / (za + zb)   # U* - Ubar
+    # e_ab . grad_a W = -(x_a - x_b) . grad_a W / r
+    return 2.0 * rho[i] * m[j] / rho[j] * dstar * (d0 * w0 + d1 * w1 + d2 * w2) / r
+
+
 @register("dissipation", "riemann", params=[
     Param("eta", 3.0, "1", "limiter coefficient: beta = min(eta max(U_L - U_R, 0), cbar) (3 in Zhang, Hu & Adams "
           "2017)", low=0.0, why="eta scales the compression-only dissipation; a negative one would feed energy into "
           "every compression (0: no dissipation, the impedance-weighted pressure alone)"),
     Param("limiter", True, "1", "Zhang et al.'s low-dissipation limiter (true); false: the full linearised "
           "acoustic solver, beta = cbar in compression and expansion (dissipation Z (U_L - U_R)^2 / 2 per pair)"),
+    Param("continuity", False, "1", "the interface velocity U* in the continuity equation (Zhang et al. 2017): "
+          "diffuses the pressure, damping acoustic noise; false (default): the seed's drho/dt = -rho tr L (R2: U* "
+          "damps the Taylor-Green vortex's kinetic energy by 4 % more at 50 x 50 and does not lower its L1 error)"),
 ])
 class Riemann(Dissipation):
     """Low-dissipation acoustic Riemann solver (Zhang, Hu & Adams 2017) with impedance-weighted states."""
 
     budget_key = "riemann_dissipation_J"
 
-    def __init__(self, eta=3.0, limiter=True):
-        self.eta, self.limiter = float(eta), bool(limiter)
+    def __init__(self, eta=3.0, limiter=True, continuity=False):
+        self.eta, self.limiter, self.continuity = float(eta), bool(limiter), bool(continuity)
+
+    def allocate(self, p) -> None:
+        if self.continuity:
+            p.add("drho_d")
+
+    def continuity_term(self, p, h: float):
+        return RiemannContinuity(p["P"], p["cs"]) if self.continuity else None
 
     def term(self, p, h: float):
         return RiemannAcoustic(self.eta, self.limiter, p["P"], p["cs"])

@@ -41,7 +41,7 @@ from collections import namedtuple
 import numpy as np
 from numba import njit, prange
 
-from ..dissipation import pair_dissipation
+from ..dissipation import pair_continuity, pair_dissipation
 from ..kernels import kernel_fac, kernel_w
 from ..pairs import separation
 from ..thermal.pairwise import heat_pair
@@ -228,7 +228,7 @@ def _artificial_stress_pair(art, i, j, wq, mj, w0, w1, w2, box):
 
 @njit(parallel=True, cache=True)
 def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat, xsph, dvdt, L, de_av,
-                   dedt_th, xdot):
+                   dedt_th, xdot, cont=None, drho_d=None):
     """One pass over the pairs for the whole thermo-mechanical right-hand side (sphv.pairs):
 
     * always: the stress term (``B``: None for the kernel gradient, else the corrected-gradient
@@ -240,7 +240,9 @@ def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss,
       so eq. (13) still balances);
     * ``heat``: a conduction pair term (sphv.thermal.pairwise.PairHeat; None: off), its rate into
       ``dedt_th``: one pair loop for a thermo-mechanical evaluation;
-    * ``xsph``: an :data:`XSPH` (None: off), the smoothed velocity into ``xdot``.
+    * ``xsph``: an :data:`XSPH` (None: off), the smoothed velocity into ``xdot``;
+    * ``cont``: a dissipation model's continuity term (sphv.dissipation.pair_continuity; None: off),
+      its d rho / dt into ``drho_d``.
 
     A term's outputs are arguments of their own, not fields of its named tuple: numba 0.68 loses
     writes made through a named tuple's array attribute inside ``prange`` (reads are fine).
@@ -258,6 +260,7 @@ def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss,
         x0 = 0.0
         x1 = 0.0
         x2 = 0.0
+        rd = 0.0
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
             d0, d1, d2, r2 = separation(x, i, j, box)
@@ -307,6 +310,8 @@ def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss,
                 a1 += e1
                 a2 += e2
                 eav += ee
+            if cont is not None:
+                rd += pair_continuity(cont, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho)
         dvdt[i, 0] = a0
         dvdt[i, 1] = a1
         dvdt[i, 2] = a2
@@ -328,6 +333,8 @@ def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss,
             xdot[i, 0] = v[i, 0] + xsph.eps * x0
             xdot[i, 1] = v[i, 1] + xsph.eps * x1
             xdot[i, 2] = v[i, 2] + xsph.eps * x2
+        if cont is not None:
+            drho_d[i] = rd
 
 
 @njit(parallel=True, cache=True)

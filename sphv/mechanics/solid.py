@@ -161,14 +161,16 @@ class Mechanics(Module):
     def __init__(self, kernel, h, dim, domain, materials, eos="linear", strength=True, alpha=1.0, beta=2.0,
                  cfl=0.3, artificial_stress=0.0, artificial_stress_exponent=4.0, melt_min_pressure=None, xsph=0.0,
                  accel_factor=0.25, balsara=False, fuse_conduction=True, density="continuity", gradient="standard",
-                 dissipation=None, density_model=None, constitutive=None, viscosity=None, eos_model=None):
+                 dissipation=None, density_model=None, constitutive=None, viscosity=None, eos_model=None,
+                 regularisation=None):
         """The seed preset: its options build one plug-in of each kind (sphv.mechanics.kinds),
         unless the plug-in object is given: ``dissipation`` (default Monaghan with ``alpha``,
         ``beta``, ``balsara``), ``density_model`` (from ``density``), ``constitutive`` (elastic-plastic
         if ``strength``, else none), ``viscosity`` (newtonian), ``eos_model`` (the EOS ``eos`` with its
-        defaults)."""
+        defaults), ``regularisation`` (none: the seed's; sphv.regularisation)."""
         from ..dissipation.monaghan import Monaghan
         from ..errors import InputError
+        from ..regularisation import NoRegularisation
         from .kinds import Continuity, ElasticPlastic, Newtonian, NoStrength, Summation
         if density not in ("continuity", "summation"):
             raise InputError(f"unknown density method '{density}'", key="density", expected="continuity or summation")
@@ -180,6 +182,8 @@ class Mechanics(Module):
         self.constitutive = constitutive or (ElasticPlastic() if strength else NoStrength())
         self.viscosity = viscosity or Newtonian()
         self.dissipation = Monaghan(alpha, beta, balsara) if dissipation is None else dissipation
+        self.regularisation = regularisation or NoRegularisation()
+        self._nl = None                     # the neighbour lists of the last evaluation (the regularisation's)
         self.fuse_conduction = bool(fuse_conduction)
         self.conduction = None
         self.xsph = float(xsph)
@@ -203,6 +207,8 @@ class Mechanics(Module):
         self.L = np.array([m.latent_heat or 0.0 for m in materials])
         self.strength, self.cfl = self.constitutive.strength, float(cfl)
         self.budget = {"plastic_J": 0.0, "viscous_J": 0.0, self.dissipation.budget_key: 0.0}
+        if self.regularisation.active:
+            self.budget["regularisation_J"] = 0.0
         self.names = [getattr(m, "name", f"material {k}") for k, m in enumerate(materials)]
         self.dissipation_by_group = {}      # "material/melt|solid" -> J of the pair dissipation's heat
         self.art_eps = float(artificial_stress)
@@ -220,6 +226,7 @@ class Mechanics(Module):
         for name in ("P", "cs", "drhodt", "dedt_mech", "de_av", "eps_p"):
             p.add(name)
         self.dissipation.allocate(p)
+        self.regularisation.allocate(p)
         if "e0" not in p:
             p["e0"] = p.e.copy()
         p.add("phase", dtype=np.int8)
@@ -250,6 +257,7 @@ class Mechanics(Module):
         nr = p.n_real
         has_phase = self.has("f")
         kid = self.kernel.kid
+        self._nl = nl
         self.density_model.update(p, nl, self)
         B = None
         if self.corrected:
@@ -267,11 +275,15 @@ class Mechanics(Module):
         self.dissipation.prepare(p, self.h)
         xsph = XSPH(self.xsph, self.kernel.norm(self.dim, self.h)) if self.xsph > 0 else None
         heat = self._heat(p)
+        cont = None if self.summation else self.dissipation.continuity_term(p, self.h)
         momentum_sweep(self.box, p.x, p["v"], p.m, p.rho, p["sig"], B, nr, nl.off, nl.nbr, kid, self.h, self.s,
                        self.dissipation.term(p, self.h), art, heat, xsph, p["dvdt"], p["L"], p["de_av"],
-                       None if heat is None else p.add("dedt"), p["xdot"] if xsph is not None else None)
+                       None if heat is None else p.add("dedt"), p["xdot"] if xsph is not None else None,
+                       cont, None if cont is None else p["drho_d"])
         mechanics_rates(p.rho, p["sig"], p["S"], p["L"], p.mat, p["phase"], self.G, nr, has_phase, self.strength,
                         p["drhodt"], p["dSdt"], p["dedt_mech"], p["de_av"])
+        if cont is not None:
+            p["drhodt"][:nr] += p["drho_d"][:nr]
         if self.has("fixed"):            # clamped particles: held in place, their stress still evolves
             fx = p["fixed"][:nr]
             p["dvdt"][:nr][fx] = 0.0
@@ -304,6 +316,8 @@ class Mechanics(Module):
             dep = p["eps_p"][:nr] - before
             yielded = dep > 0
             b["plastic_J"] += float(np.sum(V[yielded] * self.Y[p.mat[:nr]][yielded] * dep[yielded]))
+        if self.regularisation.active and self._nl is not None:
+            b["regularisation_J"] += self.regularisation.apply(p, self._nl, self, dt)
 
     def state(self) -> dict:
         return {"budget": dict(self.budget), "dissipation_by_group": dict(self.dissipation_by_group)}

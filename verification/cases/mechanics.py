@@ -117,8 +117,9 @@ def case_m3(quick=False):
     return out
 
 
-def shear_wave(kernel, N, integrator, mu):
-    """Decaying transverse shear wave v_y = V0 sin(kx) exp(-nu k^2 t) in a periodic 1D viscous melt."""
+def shear_wave(kernel, N, integrator, mu, diss=None, reg=None):
+    """Decaying transverse shear wave v_y = V0 sin(kx) exp(-nu k^2 t) in a periodic 1D viscous melt;
+    ``diss``, ``reg``: a pair dissipation and a regularisation by spec (default: none of either)."""
     from sphv.materials import material_from_dict
     melt = material_from_dict({"name": "test melt", "density": "7870 kg/m^3", "heat_capacity": "560 J/(kg*K)",
                                "conductivity": "28 W/(m*K)", "viscosity": f"{mu} Pa*s",
@@ -134,8 +135,9 @@ def shear_wave(kernel, N, integrator, mu):
     kern = KERNELS[kernel]
     h = kern.h_factor * dx
     dom = Domain.box([0.0], [WAVELENGTH], [True])
-    mech = REGISTRY.get("mechanics", "seed")(kern, h, 1, dom, [melt], eos="linear", strength=False, alpha=0.0,
-                                              beta=0.0)
+    mech = REGISTRY.get("mechanics", "seed")(kern, h, 1, dom, [melt], eos="linear", strength=False,
+                                              dissipation=REGISTRY.from_spec("dissipation", diss or "none"),
+                                              regularisation=REGISTRY.from_spec("regularisation", reg or "none"))
     with Timer() as tm:
         s = Solver(p, [mech], kernel=kern, h=h, domain=dom, integrator=integrator)
         s.run(t_end)
@@ -153,11 +155,15 @@ def case_m5(quick=False):
     mu = 5.4         # Pa s: 1000x the seed's melt, so one decay time is ~1000 acoustic steps
     out = []
     kernels = ("cubic", "quintic") if quick else tuple(sorted(KERNELS))
-    for kern in kernels:
-        r = Result("M5", f"heun/{kern}", "1D periodic transverse shear wave in a Newtonian melt (mu = 5.4 Pa s)",
+    # no pair dissipation with each kernel; then the drop study's quintic with a Riemann solver and with
+    # particle shifting too: neither may pollute a smooth viscous flow
+    combos = [(k, None, None) for k in kernels] + [("quintic", "riemann", None), ("quintic", "riemann", "shifting")]
+    for kern, diss, reg in combos:
+        label = f"heun/{kern}" + (f"/{diss}" if diss else "") + (f"+{reg}" if reg else "")
+        r = Result("M5", label, "1D periodic transverse shear wave in a Newtonian melt (mu = 5.4 Pa s)",
                    "v_y = V0 sin(kx) exp(-nu k^2 t), nu = mu / rho")
         for N in (16, 32, 64, 128):
-            rate_err, l2, s, w = shear_wave(kern, N, "heun", mu)
+            rate_err, l2, s, w = shear_wave(kern, N, "heun", mu, diss and {"model": diss}, reg and {"model": reg})
             r.levels.append(Level(N, WAVELENGTH / N, {"L2": l2, "rate_err": rate_err}, w, s.p.n_real, s.stats.steps))
         mom = _lattice_moment(KERNELS[kern])
         r.metrics["lattice_first_moment"] = mom
@@ -430,11 +436,12 @@ def case_m2(quick=False):
     return out
 
 
-def drop_impact(V, N, integrator, t_frac=1.0):
+def drop_impact(V, N, integrator, t_frac=1.0, diss=None, reg=None):
     """2D plane-strain 36NHTU melt drop (R = 4 um, 1380 K) hitting a free iron block (300 K) at V.
     Full thermo-mechanics: MG EOS, Newtonian melt, elastic-plastic iron, artificial viscosity,
     pairwise conduction, enthalpy phase change.  Runs for t_frac * D / V; returns the energy and
-    momentum history."""
+    momentum history.  ``diss``, ``reg``: the pair dissipation and regularisation by spec (default: the
+    seed's Monaghan viscosity, no regularisation)."""
     steel, iron = seed_material()
     R = 4e-6
     dx = R / N
@@ -449,7 +456,10 @@ def drop_impact(V, N, integrator, t_frac=1.0):
     kern = KERNELS["quintic"]
     h = kern.h_factor * dx
     dom = Domain.open()
-    mech = REGISTRY.get("mechanics", "seed")(kern, h, 2, dom, [steel, iron], eos="mie-gruneisen")
+    mech = REGISTRY.get("mechanics", "seed")(
+        kern, h, 2, dom, [steel, iron], eos="mie-gruneisen",
+        dissipation=None if diss is None else REGISTRY.from_spec("dissipation", diss),
+        regularisation=REGISTRY.from_spec("regularisation", reg or "none"))
     cond = REGISTRY.get("thermal", "pairwise")(kern, h, 2, dom)
     hist = []
     with Timer() as tm:
@@ -475,12 +485,15 @@ def drop_impact(V, N, integrator, t_frac=1.0):
 @register("case", "M8", doc="Energy error of a 36NHTU drop impact at 100, 500 and 2000 m/s (the seed's <= 4 % criterion)")
 def case_m8(quick=False):
     out = []
-    for integ in ("heun", "euler"):
+    # the seed's Monaghan viscosity with both integrators; Heun with a Riemann solver, and with shifting
+    combos = [("heun", None, None), ("euler", None, None), ("heun", "riemann", None), ("heun", "riemann", "shifting")]
+    for integ, diss, reg in combos:
         for V in (100.0, 500.0, 2000.0):
-            r = Result(f"M8.{int(V)}", integ, f"2D melt drop (R = 4 um, 1380 K) on a free iron block, V = {V:g} m/s, "
+            label = integ + (f"/{diss}" if diss else "") + (f"+{reg}" if reg else "")
+            r = Result(f"M8.{int(V)}", label, f"2D melt drop (R = 4 um, 1380 K) on a free iron block, V = {V:g} m/s, "
                        "t = D/V", "exact: kinetic + internal energy and momentum are invariant")
             for N in (6, 10, 14):
-                hist, s, w = drop_impact(V, N, integ)
+                hist, s, w = drop_impact(V, N, integ, diss=diss and {"model": diss}, reg=reg and {"model": reg})
                 r.levels.append(Level(N, 4e-6 / N, {"energy_err": float(np.abs(hist[:, 2]).max()),
                                                     "energy_err_end": float(hist[-1, 2]),
                                                     "eq14_term": float(hist[-1, 4]),

@@ -1,0 +1,8 @@
+# As riemann.yaml, with particle shifting in the melt (sphv.regularisation.shifting: the melt only,
+# tangential at the free surface).
+#   sphv run materials/36NHTU.yaml --scene docs/scenes/riemann_shifting.yaml --resolution 12,16 --out runs/riemann_shifting
+physics:
+  dissipation: riemann
+  regularisation: shifting
+thermal_stage:
+  enabled: false
