@@ -13,7 +13,9 @@ acts on, A = ``coefficient`` (A = 2 is Sun et al.'s CFL Ma (2h)^2 for a support 
 as Lind et al.'s D = A h U dt; the default 8 is R2's measured best with the quintic spline at
 h = dx: the diffusion number D / dx^2 = A R U dt / dx^2 is then ~0.7 at Mach 0.1 and Courant 0.3,
 and A = 10 (0.8) starts to feed energy in), r = 0.2, n = 4 the anti-clumping term (Monaghan's tensile-instability
-factor, as Sun et al. use it).  The shift is at most ``max_shift`` dx a step.
+factor, as Sun et al. use it).  The shift is at most ``max_shift`` dx a step, and its diffusion
+number A R U dt / dx^2 at most ``max_diffusion`` (an explicit diffusion of the concentration: above
+order one it is unstable; it binds at high Mach number, a 2000 m/s drop).
 
 **Free surface.**  In a full neighbourhood sum_b V_b grad W = 0, but at a free surface C falls off
 outwards and the shift would push the surface particles out of the body.  A particle is on the
@@ -147,6 +149,10 @@ def shift_particles(x, v, m, rho, L, n_real, off, nbr, moves, surface, isolated,
           why="the factor must fall off with distance, so n > 0 (4 in Monaghan 2000, Sun et al. 2017)"),
     Param("max_shift", 0.1, "1", "largest shift of one step, in particle spacings dx", low=0.0, low_open=True,
           high=0.5, why="a shift beyond half a spacing in one step reorders particles rather than regularising"),
+    Param("max_diffusion", 0.7, "1", "largest diffusion number d / dx^2 of the shift d = A R U dt (the shift is a "
+          "diffusion of the particle concentration, explicit in time)", low=0.0, low_open=True, high=1.0,
+          why="an explicit diffusion step is unstable beyond a diffusion number of order one; R2 (Mach 0.1, A = 8) runs "
+          "at 0.65, A = 10 (0.82) starts to feed energy in, and a 2000 m/s drop (Mach ~0.4: 3.2) blew up without it"),
     Param("surface_threshold", 0.75, "1", "a particle is on the free surface where div r < threshold * dim "
           "(Lee et al. 2008: 0.75 in 2D, 0.8 in 3D)", low=0.0, high=1.0,
           why="div r is dim in a full neighbourhood and falls to about dim / 2 on a flat surface"),
@@ -160,8 +166,9 @@ class Shifting(Regularisation):
 
     active = True
 
-    def __init__(self, coefficient=8.0, anti_clumping=0.2, exponent=4.0, max_shift=0.1, surface_threshold=0.75,
-                 correct=True, solids=False):
+    def __init__(self, coefficient=8.0, anti_clumping=0.2, exponent=4.0, max_shift=0.1, max_diffusion=0.7,
+                 surface_threshold=0.75, correct=True, solids=False):
+        self.max_diffusion = float(max_diffusion)
         self.coefficient, self.r, self.n = float(coefficient), float(anti_clumping), float(exponent)
         self.max_shift, self.threshold = float(max_shift), float(surface_threshold)
         self.correct, self.solids = bool(correct), bool(solids)
@@ -204,7 +211,7 @@ class Shifting(Regularisation):
             surf[nr:] = surf[p.ghosts.src]
         isolated = divr[:nr] < 0.5 * self.threshold * dim
         U = float(np.sqrt(np.max(np.sum(p["v"][:nr][mv] ** 2, axis=1))))
-        d = self.coefficient * k.support * h * U * dt
+        d = min(self.coefficient * k.support * h * U * dt, self.max_diffusion * dx * dx)
         de = np.zeros(nr)
         shift_particles(p.x, p["v"], p.m, p.rho, p["L"], nr, nl.off, nl.nbr, mv, surf, isolated, divr,
                         p["grad_c"], p["shift"], p["grad_rho"], d, self.max_shift * dx, self.correct, de)

@@ -506,6 +506,10 @@ def case_m8(quick=False):
                 Check("max relative momentum change", max(lv.errors["momentum_err"] for lv in r.levels), "<=", 1e-10,
                       "free bodies, antisymmetric pair forces: round-off"),
             ]
+            if reg:
+                r.expect_fail("max relative momentum change", "the shifting's first-order velocity correction "
+                              "v += L dr is not pairwise: it changes the momentum by sum m L dr (correct: false keeps it "
+                              "exact, at the price of an inconsistent velocity field)")
             if integ == "euler":
                 r.checks.append(Check("|energy error - seed eq. (14) term| / term (finest)",
                                       abs(r.levels[-1].errors["energy_err_end"] - r.levels[-1].errors["eq14_term"])
