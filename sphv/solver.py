@@ -256,6 +256,14 @@ class Solver:
             self.step(dt)
             if self.moves and dt_auto:
                 dt_max = self.stable_dt()
+                if not (np.isfinite(dt_max) and dt_max > 0):
+                    # a blow-up: a NaN step would end the loop silently (t + NaN is not < t_end)
+                    st.t += dt
+                    st.steps += 1
+                    self._check_finite()
+                    name, _ = self.binding_limit()
+                    raise SimulationError(f"no usable time step ({dt_max}, set by {name})", step=st.steps, time=st.t,
+                                          particle=self._culprit())
             st.t += dt
             st.steps += 1
             st.dt = dt
@@ -313,6 +321,16 @@ class Solver:
             far = int(np.argmax(np.abs(x - np.median(x, axis=0)).max(axis=1)))
             raise SimulationError(f"particles spread over {np.prod(ext[:self.p.dim]):.3g} neighbour cells (a blow-up?); "
                                   f"the farthest is at {x[far, :self.p.dim]} m", step=st.steps, time=st.t, particle=far)
+
+    def _culprit(self):
+        """A real particle whose state no time step can follow (non-positive density, non-finite sound
+        speed or pressure), or None."""
+        for name, bad in (("rho", lambda a: ~(a > 0)), ("cs", lambda a: ~np.isfinite(a)), ("P", lambda a: ~np.isfinite(a))):
+            if name in self.p.fields:
+                hit = np.flatnonzero(bad(self.p.real(name)))
+                if hit.size:
+                    return int(hit[0])
+        return None
 
     def _check_finite(self):
         for y, _ in self.evolve:

@@ -83,3 +83,28 @@ def test_allocated_fields_count_as_writes():
     cond = REGISTRY.get("thermal", "pairwise")(kern, kern.h_factor * dx, 2, Domain.open())
     with pytest.raises(InputError, match="written by both"):
         Solver(p, [Allocates(), cond], kernel=kern, h=kern.h_factor * dx, domain=Domain.open())
+
+
+def test_a_state_gone_non_finite_stops_the_run_with_step_time_and_particle():
+    """A blow-up between the solver's finiteness checks makes the next time step NaN; t + NaN is not
+    < t_end, so the loop used to end quietly with NaN fields (a 2000 m/s drop with unbounded shifting
+    did).  The run must raise instead, naming the step, the time and a non-finite particle, for every
+    integrator."""
+    import pytest
+    from sphv.errors import SimulationError
+    for integ in ("euler", "heun"):
+        p, steel, dx = _block()
+        p["v"] = np.zeros((p.n, 3))
+        kern = KERNELS["cubic"]
+        h = kern.h_factor * dx
+        mech = REGISTRY.get("mechanics", "seed")(kern, h, 2, Domain.open(), [steel], eos="linear")
+        s = Solver(p, [mech], kernel=kern, h=h, domain=Domain.open(), integrator=integ)
+        victim = 17
+
+        def poison(sv):
+            if sv.stats.steps == 3:
+                sv.p["v"][victim, 0] = np.nan
+        with pytest.raises(SimulationError) as err:
+            s.run(1e3 * s.stable_dt(), callback=poison)
+        assert err.value.step == 4 and err.value.particle is not None and np.isfinite(err.value.time)
+        assert not np.isfinite(s.p.real("v")).all()
