@@ -83,9 +83,15 @@ def test_frames_read_with_vtk(smoke):
         assert 250 < T.min() and T.max() < 2000
 
 
-@pytest.mark.parametrize("stage,step", [("impact", 50), ("thermal", 3)])
-def test_restart_matches_uninterrupted(tmp_path, stage, step):
-    sc = _tiny()
+@pytest.mark.parametrize("stage,step,physics", [
+    ("impact", 50, {}), ("thermal", 3, {}),
+    # the plug-ins that act after a step (shifting reads the last build's neighbour lists) resume exactly too,
+    # with Euler as well (no evaluation inside its step: the lists must come from the restart's rebuild)
+    ("impact", 50, {"physics.dissipation": "riemann", "physics.regularisation": "shifting"}),
+    ("impact", 50, {"physics.dissipation": "riemann", "physics.regularisation": "shifting",
+                    "physics.integrator": "euler"})])
+def test_restart_matches_uninterrupted(tmp_path, stage, step, physics):
+    sc = _tiny(**physics)
     full = run_scene(sc, tmp_path / "full", quiet=True)
     with pytest.raises(Interrupted):
         run_scene(sc, tmp_path / "cut", quiet=True, interrupt_at=(stage, step))

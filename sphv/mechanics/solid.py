@@ -232,7 +232,7 @@ class Mechanics(Module):
         p.add("phase", dtype=np.int8)
 
     def prepare(self, p, nl):
-        pass
+        self._nl = nl          # the lists of this build (a restart rebuilds them before any evaluation)
 
     def fuse(self, modules):
         """Take over a pairwise conduction module's pair loop (same kernel and h): its rate is then
@@ -257,7 +257,6 @@ class Mechanics(Module):
         nr = p.n_real
         has_phase = self.has("f")
         kid = self.kernel.kid
-        self._nl = nl
         self.density_model.update(p, nl, self)
         B = None
         if self.corrected:
