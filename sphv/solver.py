@@ -254,19 +254,17 @@ class Solver:
         while st.t < t_end * (1 - 1e-14):
             dt = min(dt_max, t_end - st.t)
             self.step(dt)
+            st.t += dt
+            st.steps += 1
+            st.dt = dt
             if self.moves and dt_auto:
                 dt_max = self.stable_dt()
                 if not (np.isfinite(dt_max) and dt_max > 0):
                     # a blow-up: a NaN step would end the loop silently (t + NaN is not < t_end)
-                    st.t += dt
-                    st.steps += 1
                     self._check_finite()
                     name, _ = self.binding_limit()
                     raise SimulationError(f"no usable time step ({dt_max}, set by {name})", step=st.steps, time=st.t,
                                           particle=self._culprit())
-            st.t += dt
-            st.steps += 1
-            st.dt = dt
             if st.steps % check_every == 0 or st.t >= t_end * (1 - 1e-14):
                 self._check_finite()
                 st.history.append({"step": st.steps, "t": st.t, "dt": dt, "energy_error": self.energy_error()})

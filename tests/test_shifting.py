@@ -52,12 +52,13 @@ def test_correction_energy_is_booked(seed, n, dim, periodic, jitter):
     if dim == 3:
         n = min(n, 8)
     s, mech, reg, dx = _block(seed, n, dim, jitter, periodic)
-    E0 = _energy(s)
-    mom0 = np.sum(s.p.m[:, None] * s.p["v"], axis=0)[:]
+    E0, e0 = _energy(s), s.p.real("e").copy()
+    ke0 = 0.5 * np.sum(s.p.real("m") * np.sum(s.p.real("v") ** 2, axis=1))
     booked = reg.apply(s.p, s.nl, mech, 1e-3)
-    E1 = _energy(s)
-    scale = np.sum(s.p.real("m") * s.p.real("e"))
-    assert abs((E1 - E0) - booked) <= 1e-12 * scale
+    assert np.array_equal(s.p.real("e"), e0)              # e is carried, not corrected
+    ke1 = 0.5 * np.sum(s.p.real("m") * np.sum(s.p.real("v") ** 2, axis=1))
+    assert abs((ke1 - ke0) - booked) <= 1e-12 * ke0          # the booked energy is the kinetic energy's change
+    assert abs((_energy(s) - E0) - booked) <= 1e-12 * abs(E0)  # and the only change of the total
 
 
 @settings(max_examples=10, deadline=None)

@@ -183,7 +183,7 @@ class Mechanics(Module):
         self.viscosity = viscosity or Newtonian()
         self.dissipation = Monaghan(alpha, beta, balsara) if dissipation is None else dissipation
         self.regularisation = regularisation or NoRegularisation()
-        self._nl = None                     # the neighbour lists of the last evaluation (the regularisation's)
+        self._nl = None                     # the neighbour lists of the last build (the regularisation's)
         self.fuse_conduction = bool(fuse_conduction)
         self.conduction = None
         self.xsph = float(xsph)

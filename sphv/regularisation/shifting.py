@@ -96,8 +96,7 @@ def concentration_sweep(box, x, m, rho, mat, n_real, off, nbr, kid, h, s, R, n, 
 
 
 @njit(parallel=True, cache=True)
-def shift_particles(x, v, m, rho, L, n_real, off, nbr, moves, surface, isolated, divr, gc, sh, grho, d, cap, correct,
-                    out_de):
+def shift_particles(x, v, m, rho, L, n_real, off, nbr, moves, surface, isolated, gc, sh, grho, d, cap, correct, out_de):
     """Move the particles that ``moves`` by -d sh (projected tangentially near a surface, capped at
     ``cap``), correcting v and rho to first order when ``correct``; ``out_de``: the kinetic energy each
     particle's correction added (J).  Reads only i's own data and its neighbours' surface flags."""
@@ -213,6 +212,6 @@ class Shifting(Regularisation):
         U = float(np.sqrt(np.max(np.sum(p["v"][:nr][mv] ** 2, axis=1))))
         d = min(self.coefficient * k.support * h * U * dt, self.max_diffusion * dx * dx)
         de = np.zeros(nr)
-        shift_particles(p.x, p["v"], p.m, p.rho, p["L"], nr, nl.off, nl.nbr, mv, surf, isolated, divr,
-                        p["grad_c"], p["shift"], p["grad_rho"], d, self.max_shift * dx, self.correct, de)
+        shift_particles(p.x, p["v"], p.m, p.rho, p["L"], nr, nl.off, nl.nbr, mv, surf, isolated, p["grad_c"],
+                        p["shift"], p["grad_rho"], d, self.max_shift * dx, self.correct, de)
         return float(np.sum(de))
