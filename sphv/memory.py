@@ -134,7 +134,9 @@ def scene_memory(sc, ppd: int | None = None) -> dict:
     g_i, g_t = _ghosts(sc, dx, reach_i * dx), _ghosts(sc, dx, reach_t * dx)
     nl_i = n * (8.0 + 8.0 * candidates(reach_i))
     nl_t = n * (8.0 + 8.0 * candidates(reach_t))
-    summation = (sc.physics.density or {}).get("model", sc.physics.mechanics.get("density", "continuity")) == "summation"
+    dens = sc.physics.density
+    dens = {"model": dens} if isinstance(dens, str) else (dens or {})      # a bare name or {model: NAME, ...}
+    summation = dens.get("model", sc.physics.mechanics.get("density", "continuity")) == "summation"
     evolved = 14 - summation                                 # v, x, rho, S (6), e
     rates = evolved + (1 if sc.physics.thermal else 0)       # + the conduction rate of e
     multi = REGISTRY.get("integrator", sc.physics.integrator).evaluations > 1

@@ -161,3 +161,25 @@ def test_every_kind_in_a_scene_builds_the_preset_bit_for_bit(tmp_path):
     f.write_text(base + "  density: {model: lagrangian}\n")
     with pytest.raises(InputError, match="physics.density.model"):
         build(load_scene(f))
+
+
+def test_every_plugin_by_bare_name_loads_explains_and_builds(tmp_path):
+    """A scene may name each kind's plug-in by its bare name (``density: summation``) as well as by a
+    mapping; every registered plug-in of every scene kind, given either way, must pass the scene's
+    own checks, its memory estimate (``sphv run --explain``) and the build.  (A bare ``density:``
+    name used to crash the memory estimate with an AttributeError.)"""
+    from sphv.registry import REGISTRY
+    from sphv.scene import PRESET_OPTIONS, build, explain, load_scene
+    tried = 0
+    for kind in PRESET_OPTIONS:
+        for name in REGISTRY.names(kind):
+            for spec in (name, f"{{model: {name}}}"):
+                f = tmp_path / "s.yaml"
+                f.write_text(f"drop: {{particles_per_diameter: 8}}\ngeometry: 2d\nphysics:\n  thermal: null\n"
+                             f"  {kind}: {spec}\n")
+                sc = load_scene(f)
+                assert explain(sc)["memory_estimate_bytes"] > 0, (kind, spec)
+                p, mods, kw, _ = build(sc)
+                assert p.n_real > 0
+                tried += 1
+    assert tried >= 2 * len(PRESET_OPTIONS)
