@@ -8,8 +8,8 @@ solid) moves by
     dr_a = -A R U dt  sum_b V_b [1 + r (W_ab / W(dx))^n] grad_a W_ab
 
 along minus the gradient of the particle concentration C = sum_b V_b W_ab: towards where particles
-are sparse.  R is the kernel's support radius, U the largest particle speed of the set the model
-acts on, A = ``coefficient`` (A = 2 is Sun et al.'s CFL Ma (2h)^2 for a support 2h, the same form
+are sparse.  R is the kernel's support radius, U the largest speed of a particle of the set the
+model acts on relative to that set's mean velocity (Galilean invariant: ``speed_scale``), A = ``coefficient`` (A = 2 is Sun et al.'s CFL Ma (2h)^2 for a support 2h, the same form
 as Lind et al.'s D = A h U dt; the default 8 is R2's measured best with the quintic spline at
 h = dx: the diffusion number D / dx^2 = A R U dt / dx^2 is then ~0.7 at Mach 0.1 and Courant 0.3,
 and A = 10 (0.8) starts to feed energy in), r = 0.2, n = 4 the anti-clumping term (Monaghan's tensile-instability
@@ -191,6 +191,21 @@ class Shifting(Regularisation):
             mv &= ~p["fixed"][:nr]
         return mv
 
+    @staticmethod
+    def speed_scale(p, mv, mech) -> float:
+        """U: the largest speed of a moved particle relative to the moved set's mass-weighted mean
+        velocity, so that the shift is Galilean invariant (a drop in free flight is not shifted;
+        R3).  Along the normal of a symmetry plane the mean is zero by symmetry (the mirrored half
+        moves the other way), so that component of the mean is not subtracted: a quarter then
+        shifts as the full body does."""
+        v = p["v"][:p.n_real][mv]
+        m = p.m[:p.n_real][mv]
+        vbar = (m[:, None] * v).sum(axis=0) / m.sum()
+        geometry = getattr(mech, "geometry", None)
+        for plane in (geometry.mirrors if geometry is not None else ()):
+            vbar[plane.axis] = 0.0
+        return float(np.sqrt(np.max(np.sum((v - vbar) ** 2, axis=1))))
+
     def apply(self, p, nl, mech, dt: float) -> float:
         nr = p.n_real
         mv = self.movable(p, mech)
@@ -209,7 +224,7 @@ class Shifting(Regularisation):
         if p.ghosts is not None and p.ghosts.n:
             surf[nr:] = surf[p.ghosts.src]
         isolated = divr[:nr] < 0.5 * self.threshold * dim
-        U = float(np.sqrt(np.max(np.sum(p["v"][:nr][mv] ** 2, axis=1))))
+        U = self.speed_scale(p, mv, mech)
         d = min(self.coefficient * k.support * h * U * dt, self.max_diffusion * dx * dx)
         de = np.zeros(nr)
         shift_particles(p.x, p["v"], p.m, p.rho, p["L"], nr, nl.off, nl.nbr, mv, surf, isolated, p["grad_c"],
