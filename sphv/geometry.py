@@ -25,6 +25,8 @@ from .registry import register
 class Cartesian:
     """Cartesian coordinates in 1, 2 (plane strain) or 3 dimensions, with optional symmetry planes."""
 
+    name = "cartesian"
+
     def __init__(self, dim: int, domain=None, symmetry=()):
         from .neighbours import Domain
         if dim not in (1, 2, 3):
@@ -42,8 +44,84 @@ class Cartesian:
     def source_terms(self, p) -> None:
         """Terms added after the pair sweep: none in Cartesian coordinates."""
 
+    def ring_radius(self, p):
+        """None: no ring weights (the sweeps' compile-time switch; see Axisymmetric)."""
+        return None
+
+    def pair_density(self, p) -> np.ndarray:
+        """The density the pair sweeps take: rho itself."""
+        return p.rho
+
     def radius(self, x) -> np.ndarray:
         """Distance from the impact axis (the last coordinate is the axis direction): the lateral
         coordinates' norm (|x| in 2D)."""
         x = np.asarray(x, float)
         return np.linalg.norm(x[:, :self.dim - 1], axis=1)
+
+
+@register("geometry", "axisymmetric")
+class Axisymmetric:
+    """Axisymmetric (r, z) coordinates: 2D particles in the half-plane r = x[0] >= 0, z = x[1] the axis
+    direction, each standing for its ring (mass m = 2 pi r rho dA, so every budget, sum m e or
+    sum m v^2 / 2, is the 3D body's).
+
+    The pair sweeps run in 2D on the *ring-weighted* fields (REFERENCES.md 10c; García-Senz et al.
+    2012, Omang et al. 2006): a module that supports the geometry passes
+
+    * the areal density ``eta = 2 pi r rho`` where a Cartesian sweep takes rho, so that the volume
+      weight m_b / eta_b is the particle's area dA_b (a ghost's from its real root's radius);
+    * ``ring_radius(p)``, the radius r_b >= 0 of every particle (a ghost behind the axis has its
+      root's), for the terms whose flux crosses a ring: a pair's conductance is 2 pi (r_a + r_b) / 2
+      times its 2D one, symmetric in a and b, so each pair, a particle and a ghost of another
+      included, exchanges m_a de_a = -m_b de_b.  (The signed radius, a weight linear through the
+      axis, was tried: it breaks that symmetry for the pairs across the axis, and an insulated sphere
+      lost 8e-6 of its energy in 29 steps, with the same error: A1's errors sit at the surface, not
+      the axis.)
+
+    The axis is a mirror (Symmetry(0, 0, 'lo'), the symmetry-plane machinery): scalars even, v_r odd.
+    Further mirrors (z = const) may be given.
+    """
+
+    dim = 2
+    name = "axisymmetric"
+
+    def __init__(self, domain=None, symmetry=()):
+        from .boundaries import Symmetry
+        from .neighbours import Domain
+        self.domain = domain or Domain.open()
+        if len(self.domain.periodic) and self.domain.periodic[0]:
+            raise ValueError("the radial direction of an axisymmetric geometry cannot be periodic")
+        self.box = box_of(self.domain.length, 2)
+        planes = [s for s in symmetry if s.axis != 0]
+        self.mirrors = [Symmetry(0, 0.0, "lo"), *planes]
+
+    @staticmethod
+    def ring_volume(x, area) -> np.ndarray:
+        """The ring volume 2 pi r dA of particles at (r, z) = ``x`` with cross-section ``area`` (m^2)."""
+        return 2.0 * np.pi * np.asarray(x, float)[:, 0] * area
+
+    def volume(self, p, n: int | None = None) -> np.ndarray:
+        """Ring volumes m / rho of the first ``n`` (default: the real) particles, m^3."""
+        n = p.n_real if n is None else n
+        return p.m[:n] / p.rho[:n]
+
+    def ring_radius(self, p) -> np.ndarray:
+        """Radius |x[0]| of every particle, real and ghost (a mirror ghost behind the axis has its
+        root's radius)."""
+        return np.abs(p.x[:, 0])
+
+    def pair_density(self, p) -> np.ndarray:
+        """eta = 2 pi r rho of every particle, r the radius of its real root (a mirror ghost's volume
+        weight m / eta is then its root's area dA)."""
+        nr = p.n_real
+        r = np.abs(p.x[:, 0]).copy()
+        if p.ghosts is not None and p.ghosts.n:
+            r[nr:] = np.abs(p.x[p.ghosts.src, 0])
+        return 2.0 * np.pi * r * p.rho
+
+    def source_terms(self, p) -> None:
+        """The hoop terms belong to the modules that support the geometry (they need their own fields)."""
+
+    def radius(self, x) -> np.ndarray:
+        """Distance from the axis: r = x[0]."""
+        return np.abs(np.asarray(x, float)[:, 0])

@@ -23,6 +23,8 @@ The other hooks default to doing nothing: ``allocate(p)`` (create the fields it 
 (``kinetic_energy(p)``); at most one does.  ``dt_refresh``: how often a costly time-step bound is
 re-evaluated (the solver sets 10 when particles move).  ``geometry``: the scene's geometry object
 (sphv.geometry), set by the solver before ``allocate``; volumes and masses come from it.
+``geometries``: the geometries (their registered names) the module supports; the solver refuses a
+scene whose geometry a module does not support, naming the module (nothing falls back silently).
 """
 from __future__ import annotations
 
@@ -36,6 +38,7 @@ class Module:
     fused = False
     dt_refresh = 1
     geometry = None
+    geometries: tuple = ("cartesian",)
     present: dict = {}
 
     def has(self, field: str) -> bool:

@@ -74,6 +74,11 @@ class Solver:
         for mod in self.modules:
             if not isinstance(mod, Module):
                 raise TypeError(f"{type(mod).__name__} is not a sphv.module.Module (the module protocol)")
+            gname = getattr(geometry, "name", "cartesian")
+            if gname not in mod.geometries:
+                raise InputError(f"the {type(mod).__name__} module does not support the {gname} geometry "
+                                 f"(it supports: {', '.join(mod.geometries)})", key="geometry",
+                                 expected=" or ".join(mod.geometries))
         if sum(mod.carries_momentum for mod in self.modules) > 1:
             raise InputError("two modules carry the momentum (two mechanics modules in one scene)")
         for mod in self.modules:           # a module may take over another's pair loop (fused sweeps),

@@ -30,6 +30,10 @@ class Check:
     tol: float
     reason: str
 
+    def __post_init__(self):
+        if self.op not in ("<=", ">="):      # any other op would silently be read as ">="
+            raise ValueError(f"check {self.name!r}: op must be '<=' or '>=', not {self.op!r}")
+
     @property
     def passed(self) -> bool:
         if not math.isfinite(self.value):
@@ -137,7 +141,7 @@ def pairwise_orders(dx, err) -> list[float]:
 #: The quick set (`sphv verify --quick`, the test suite): every case except the 2D FEM Stefan
 #: reference of S4, whose scikit-fem solve alone takes about two minutes.  (M1, M2 and the M6
 #: material-point checks are property tests in tests/.)
-QUICK_CASES = ("C1", "C2", "C3", "C4", "C5", "S1", "S2", "S3", "M1", "M2", "M3", "M5", "M6", "R1", "R3")
+QUICK_CASES = ("C1", "C2", "C3", "C4", "C5", "S1", "S2", "S3", "M1", "M2", "M3", "M5", "M6", "R1", "R3", "A1")
 
 
 class Timer:

@@ -92,9 +92,19 @@ def second_moment(x, m, rho, n_real, off, nbr, box, kid, h, s, eta2, M):
         M[i] = -acc / len(box)
 
 
+@njit(cache=True, inline="always")
+def ring_weight(rw, i, j):
+    """The pair's ring factor 2 pi (r_i + r_j) / 2 (axisymmetric, radii >= 0: sphv.geometry), or 1
+    where ``rw`` is None (Cartesian: numba prunes the branch when it compiles that signature)."""
+    if rw is None:
+        return 1.0
+    return np.pi * (rw[i] + rw[j])
+
+
 @njit(parallel=True, cache=True)
-def pairwise_dedt(x, m, rho, T, k, u, mat, kir, M, n_real, off, nbr, box, kid, h, s, eta2, out):
-    """de/dt of the real particles (``u``, ``mat``, ``kir``: the Kirchhoff form, see pair_conduction)."""
+def pairwise_dedt(x, m, rho, T, k, u, mat, kir, M, n_real, off, nbr, box, kid, h, s, eta2, out, rw=None):
+    """de/dt of the real particles (``u``, ``mat``, ``kir``: the Kirchhoff form, see pair_conduction;
+    ``rw``: ring radii with rho the areal density eta, or None)."""
     ih = 1.0 / h
     for i in prange(n_real):
         acc = 0.0
@@ -108,21 +118,21 @@ def pairwise_dedt(x, m, rho, T, k, u, mat, kir, M, n_real, off, nbr, box, kid, h
             d0, d1, d2, r2 = separation(x, i, j, box)
             fac = kernel_fac(kid, len(box), np.sqrt(r2) * ih)
             q = pair_conduction(Ti, T[j], ki, k[j], ui, u[j] if kir else 0.0, mi == mat[j], kir)
-            acc += 2.0 * m[j] * q * fac * r2 / ((Mi + M[j]) * (r2 + eta2) * rho[j])
+            acc += 2.0 * m[j] * q * ring_weight(rw, i, j) * fac * r2 / ((Mi + M[j]) * (r2 + eta2) * rho[j])
         out[i] = s * acc / rho[i]
 
 
 @njit(parallel=True, cache=True)
-def pairwise_rowsum(x, m, rho, k, c, mat, kir, M, n_real, off, nbr, box, kid, h, s, eta2, out):
+def pairwise_rowsum(x, m, rho, k, c, mat, kir, M, n_real, off, nbr, box, kid, h, s, eta2, out, rw=None):
     """Half the Gershgorin row sums D_a of the (linearised) map T -> dT/dt: forward Euler is stable
-    for dt <= 1/max D."""
+    for dt <= 1/max D (``rw``: as pairwise_dedt; a ring factor counts with its magnitude)."""
     for i in prange(n_real):
         acc = 0.0
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
             F, r2 = pair_F(x, i, j, box, kid, h, s, eta2)
             kbar = pair_conductance(k[i], k[j], mat[i] == mat[j], kir)
-            acc += m[j] / rho[j] * kbar * abs(F) / (0.5 * (M[i] + M[j]))
+            acc += m[j] / rho[j] * kbar * abs(ring_weight(rw, i, j)) * abs(F) / (0.5 * (M[i] + M[j]))
         out[i] = acc / (rho[i] * c[i])
 
 
@@ -153,9 +163,15 @@ class ThermalBase(Module):
           "above it the step may be unstable"),
 ])
 class Pairwise(ThermalBase):
-    """Cleary-Monaghan pairwise conduction (harmonic-mean conductivity), exact pairwise energy exchange."""
+    """Cleary-Monaghan pairwise conduction (harmonic-mean conductivity), exact pairwise energy exchange.
+
+    Axisymmetric (r, z) (sphv.geometry.Axisymmetric): eta de/dt = div(2 pi r k grad T) in the
+    plane, the 2D operator on the areal density eta = 2 pi r rho with each pair's conductance
+    weighted by 2 pi (r_a + r_b) / 2.  Each pair still exchanges
+    m_a de_a = -m_b de_b (ring masses): an insulated body conserves its energy to round-off."""
 
     optional_reads = ("kirchhoff", "f")
+    geometries = ("cartesian", "axisymmetric")
 
     def __init__(self, kernel, h, dim, domain, renormalize=True, eta=0.1, dt_factor=0.5):
         super().__init__(kernel, h, dim, domain, eta, dt_factor)
@@ -170,11 +186,18 @@ class Pairwise(ThermalBase):
         self._dt = None
         M = p.add("M_lap", fill=1.0)
         if self.renormalize:
-            second_moment(p.x, p.m, p.rho, p.n_real, nl.off, nl.nbr, *self._args(), M)
+            second_moment(p.x, p.m, self._rho(p), p.n_real, nl.off, nl.nbr, *self._args(), M)
             if p.ghosts is not None and p.ghosts.n:
                 M[p.n_real:] = M[p.ghosts.src]
         else:
             M[:] = 1.0
+
+    def _rho(self, p):
+        """The density of the pair sums: rho, or eta = 2 pi r rho in (r, z) (sphv.geometry)."""
+        return p.rho if self.geometry is None else self.geometry.pair_density(p)
+
+    def _rw(self, p):
+        return None if self.geometry is None else self.geometry.ring_radius(p)
 
     def kirchhoff_args(self, p):
         """(u, mat, kir): the Kirchhoff potential when the phase model writes one."""
@@ -186,8 +209,8 @@ class Pairwise(ThermalBase):
         out = p.add("dedt")
         if self.fused:
             return
-        pairwise_dedt(p.x, p.m, p.rho, p.T, p.k, *self.kirchhoff_args(p), p["M_lap"], p.n_real, nl.off, nl.nbr,
-                      *self._args(), out)
+        pairwise_dedt(p.x, p.m, self._rho(p), p.T, p.k, *self.kirchhoff_args(p), p["M_lap"], p.n_real, nl.off,
+                      nl.nbr, *self._args(), out, self._rw(p))
 
     def bound_properties(self, p):
         """(k, c) for the time-step bound.  With phase change, k and c of a particle change as it melts
@@ -215,7 +238,8 @@ class Pairwise(ThermalBase):
         D = np.empty(p.n_real)
         _, mat, kir = self.kirchhoff_args(p)
         k, c = self.bound_properties(p)
-        pairwise_rowsum(p.x, p.m, p.rho, k, c, mat, kir, p["M_lap"], p.n_real, nl.off, nl.nbr, *self._args(), D)
+        pairwise_rowsum(p.x, p.m, self._rho(p), k, c, mat, kir, p["M_lap"], p.n_real, nl.off, nl.nbr, *self._args(),
+                        D, self._rw(p))
         dmax = D.max() if D.size else 0.0
         self._dt = self.dt_factor / dmax if dmax > 0 else np.inf
         return {"conduction": self._dt}
