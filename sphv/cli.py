@@ -255,7 +255,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--scene", help="scene YAML (see sphv/scene.py); default: the built-in seed scene")
     r.add_argument("--velocity", help="impact velocity, m/s; a comma list runs a study, e.g. 100,150,200")
     r.add_argument("--resolution", help="particles per drop diameter (even, >= 8); a comma list runs a study")
-    r.add_argument("--geometry", choices=("quarter", "full", "2d"), help="override the scene's geometry")
+    r.add_argument("--geometry", choices=("quarter", "full", "2d", "axisymmetric"), help="override the scene's geometry")
     r.add_argument("--out", default="runs/drop", help="output folder (frames, checkpoint, summary, figures)")
     r.add_argument("--restart", help="resume from a checkpoint.npz")
     r.add_argument("--explain", action="store_true", help="print the resolved scene(s) and estimates; run nothing")

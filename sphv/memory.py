@@ -55,11 +55,13 @@ def _ghosts(sc, dx, reach) -> float:
     """Mirror ghosts behind the two symmetry planes of a quarter scene (sphv.boundaries.add_mirrors):
     the images of the real particles closer than ``reach`` to x = 0, to y = 0, and (images of
     images) to both."""
-    if sc.geometry != "quarter":
+    if sc.geometry not in ("quarter", "axisymmetric"):
         return 0.0
     nxh = int(np.round(0.5 * sc.substrate.width / dx))
     nz = int(np.round(sc.substrate.thickness / dx))
     ng = max(0, min(nxh, math.ceil(reach / dx - 0.5)))       # lattice columns (i + 1/2) dx < reach
+    if sc.geometry == "axisymmetric":                        # the axis mirror: ng columns of block and drop
+        return ng * (nz + sc.drop.diameter / dx)
     sub = nz * (2 * ng * nxh + ng * ng)
     rho = 0.5 * sc.drop.diameter / dx                         # the drop in lattice units
     a = min(reach / dx, rho)
@@ -114,6 +116,8 @@ def scene_memory(sc, ppd: int | None = None) -> dict:
     nz = int(np.round(sc.substrate.thickness / dx))
     if dim == 2:
         n_sub, n_drop = 2.0 * nxh * nz, math.pi / 4 * ppd ** 2
+        if sc.geometry == "axisymmetric":                    # the half-plane r > 0
+            n_sub, n_drop = n_sub / 2, n_drop / 2
     else:
         n_sub, n_drop = 4.0 * nxh * nxh * nz, math.pi / 6 * ppd ** 3
         if sc.geometry == "quarter":

@@ -37,7 +37,7 @@ def cross_section(ax, x, mat, f, sc, title="", spread=None):
     mat = np.asarray(mat)[sel]
     f = np.asarray(f)[sel] if f is not None else np.zeros(sel.sum())
     col = np.where(mat == 1, "0.6", np.where(f >= 1.0, "tab:red", np.where(f > 0, "tab:orange", "tab:green")))
-    if sc.geometry == "quarter":
+    if sc.geometry in ("quarter", "axisymmetric"):      # mirrored about the axis
         X, Z, col = np.r_[X, -X], np.r_[Z, Z], np.r_[col, col]
     um = 1e6
     half = (0.5 * (spread or 2.5) * sc.drop.diameter + 3 * dx) * um

@@ -17,7 +17,8 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
       width: 32 um                     # full width of the square (2D: of the strip) block
       thickness: 6 um
       bottom: fixed                    # fixed: the lowest layers (one kernel support) are clamped; free
-    geometry: quarter                  # quarter: 3D with symmetry planes x = 0, y = 0; full: 3D; 2d: plane strain
+    geometry: quarter                  # quarter: 3D with symmetry planes x = 0, y = 0; full: 3D; 2d: plane strain;
+                                       # axisymmetric: (r, z) rings about the impact axis (2D cost)
     physics:
       kernel: quintic                  # lattice first moment 1 at h = dx: no gradient bias (see M3/M5)
       integrator: heun
@@ -165,7 +166,7 @@ class Scene(_Strict):
     name: str = "drop-impact"
     drop: DropSpec = Field(default_factory=DropSpec)
     substrate: SubstrateSpec = Field(default_factory=SubstrateSpec)
-    geometry: Literal["quarter", "full", "2d"] = "quarter"
+    geometry: Literal["quarter", "full", "2d", "axisymmetric"] = "quarter"
     physics: PhysicsSpec = Field(default_factory=PhysicsSpec)
     stop: StopSpec = Field(default_factory=StopSpec)
     thermal_stage: ThermalStageSpec = Field(default_factory=ThermalStageSpec)
@@ -175,7 +176,7 @@ class Scene(_Strict):
 
     @property
     def dim(self) -> int:
-        return 2 if self.geometry == "2d" else 3
+        return 2 if self.geometry in ("2d", "axisymmetric") else 3
 
     @property
     def dx(self) -> float:
@@ -325,6 +326,9 @@ def positions(sc: Scene):
     if sc.geometry == "quarter":
         blk = blk[(blk[:, 0] > 0) & (blk[:, 1] > 0)]
         drop = drop[(drop[:, 0] > 0) & (drop[:, 1] > 0)]
+    elif sc.geometry == "axisymmetric":          # the half-plane r = x > 0 of the 2D section
+        blk = blk[blk[:, 0] > 0]
+        drop = drop[drop[:, 0] > 0]
     x = np.concatenate([blk, drop])
     return x, np.r_[np.zeros(len(blk), bool), np.ones(len(drop), bool)], thick
 
@@ -343,7 +347,11 @@ def build(sc: Scene):
     x, is_drop, thick = positions(sc)
     mat = np.where(is_drop, 0, 1).astype(np.int32)
     T0 = np.where(is_drop, sc.drop.temperature, sc.substrate.temperature)
-    p = make_particles(x, dx ** dim, [steel, sub], mat, T0, dim)
+    if sc.geometry == "axisymmetric":          # ring masses m = 2 pi r rho dA (sphv.geometry.Axisymmetric)
+        from .geometry import Axisymmetric
+        p = make_particles(x, Axisymmetric.ring_volume(x, dx * dx), [steel, sub], mat, T0, dim)
+    else:
+        p = make_particles(x, dx ** dim, [steel, sub], mat, T0, dim)
     p["v"] = np.zeros((p.n, 3))
     p["v"][is_drop, dim - 1] = -sc.drop.velocity
     kern = REGISTRY.get("kernel", sc.physics.kernel)
@@ -362,8 +370,10 @@ def build(sc: Scene):
         modules.append(th.obj(kern, h, dim, dom, **th.options(sc.physics.thermal_options, source=sc.source,
                                                                  key="physics.thermal_options")))
     sym = [Symmetry(0, 0.0, "lo"), Symmetry(1, 0.0, "lo")] if sc.geometry == "quarter" else []
+    geometry = (REGISTRY.get("geometry", "axisymmetric")(dom) if sc.geometry == "axisymmetric"
+                else REGISTRY.get("geometry", "cartesian")(dim, dom, sym))
     kw = dict(kernel=kern, h=h, domain=dom, integrator=sc.physics.integrator, phase=sc.physics.phase,
-              geometry=REGISTRY.get("geometry", "cartesian")(dim, dom, sym))
+              geometry=geometry)
     return p, modules, kw, (steel, sub)
 
 

@@ -64,23 +64,125 @@ def test_ring_masses_are_the_3d_body():
     assert abs(vol.sum() / (4 / 3 * np.pi * R ** 3) - 1) < 5 * (dx / R) ** 1     # a lattice's staircase surface
 
 
-def test_a_module_without_axisymmetric_support_refuses_it():
-    """The mechanics does not support (r, z) yet: the solver refuses, naming the module, exit code 2."""
-    from sphv.materials import load_material
+def _steel():
     from pathlib import Path
-    steel = load_material(Path(__file__).resolve().parents[1] / "materials" / "36NHTU.yaml")
+
+    from sphv.materials import load_material
+    return load_material(Path(__file__).resolve().parents[1] / "materials" / "36NHTU.yaml")
+
+
+def test_unsupported_modules_and_options_refuse_the_geometry():
+    """The seed's conduction scheme does not support (r, z), and the mechanics refuses the options its
+    (r, z) form does not cover yet: the solver stops with one message naming them, exit code 2."""
+    steel = _steel()
     k = KERNELS["quintic"]
     x = np.array([[0.5e-6, 0.0], [1.5e-6, 0.0]])
     geom = Axisymmetric()
     p = make_particles(x, geom.ring_volume(x, 1e-12), [steel], 0, 1380.0, 2)
-    mech = REGISTRY.get("mechanics", "seed")(k, 1e-6, 2, Domain.open(), [steel])
+    th = REGISTRY.get("thermal", "seed")(k, 1e-6, 2, Domain.open())
     with pytest.raises(InputError, match="does not support the axisymmetric geometry") as e:
-        Solver(p, [mech], kernel=k, h=1e-6, geometry=geom)
+        Solver(p, [th], kernel=k, h=1e-6, geometry=geom)
     assert e.value.exit_code == 2
-    for name in ("seed",):
-        th = REGISTRY.get("thermal", name)(k, 1e-6, 2, Domain.open())
-        with pytest.raises(InputError, match="axisymmetric"):
-            Solver(p, [th], kernel=k, h=1e-6, geometry=geom)
+    for opts in ({"density": "summation"}, {"xsph": 0.5}, {"artificial_stress": 0.3}):
+        mech = REGISTRY.get("mechanics", "seed")(k, 1e-6, 2, Domain.open(), [steel], **opts)
+        with pytest.raises(InputError, match="axisymmetric mechanics does not support"):
+            Solver(p, [mech], kernel=k, h=1e-6, geometry=Axisymmetric())
+
+
+def _ring_mechanics(x, area, v, rho_factor, strength, dissipation, gradient="standard", seed=0, S_amp=0.0):
+    steel = _steel()
+    k = KERNELS["quintic"]
+    dx = np.sqrt(np.mean(area))
+    h = k.h_factor * dx
+    geom = Axisymmetric()
+    p = make_particles(x, geom.ring_volume(x, area), [steel], 0, 1380.0, 2)
+    p["v"] = v
+    p["rho"] = p.rho * rho_factor
+    p["m"] = p.m * rho_factor              # a compressed state: the particle keeps its area dA = m / eta
+    diss = REGISTRY.from_spec("dissipation", dissipation)
+    mech = REGISTRY.get("mechanics", "seed")(k, h, 2, Domain.open(), [steel], eos="mie-gruneisen",
+                                              strength=strength, dissipation=diss, gradient=gradient)
+    if S_amp:
+        rng = np.random.default_rng(seed)
+        p.add("S", (6,))
+        S = rng.normal(0, S_amp, (p.n, 6))
+        S[:, 4:] = 0.0                         # (r, z): no r-theta or z-theta shear
+        S[:, :3] -= S[:, :3].mean(axis=1, keepdims=True)
+        p["S"] = S
+    return Solver(p, [mech], kernel=k, h=h, geometry=geom, integrator="heun"), mech
+
+
+@settings(max_examples=25, deadline=None)
+@given(n=st.integers(2, 200), seed=st.integers(0, 2 ** 31), strength=st.booleans(),
+       dissipation=st.sampled_from(["monaghan", "riemann", "none"]), corrected=st.booleans())
+def test_ring_mechanics_conserves_z_momentum_and_energy_to_round_off(n, seed, strength, dissipation, corrected):
+    """Random rings, many within the kernel support of the axis (mirror ghosts among the neighbours),
+    random velocities, densities and deviatoric stress: one evaluation gives sum m dv_z/dt = 0
+    (no z-force from the hoop terms or the axis) and sum m (v . dv/dt + de/dt) = 0 (the pair terms,
+    the hoop terms and the axis's signed r-row all book their work)."""
+    rng = np.random.default_rng(seed)
+    L = 1e-5
+    x = rng.random((n, 2)) * L
+    dx = L / np.sqrt(n)
+    area = dx * dx * rng.uniform(0.7, 1.3, n)
+    v = np.zeros((n, 3))
+    v[:, :2] = rng.normal(0, 50.0, (n, 2))
+    s, mech = _ring_mechanics(x, area, v, rng.uniform(0.98, 1.02, n), strength, dissipation,
+                              "corrected" if corrected else "standard", seed, 1e8 if strength else 0.0)
+    p = s.p
+    nr = p.n_real
+    m, vv, a = p.m[:nr], p["v"][:nr], p["dvdt"][:nr]
+    fz = m * a[:, 1]
+    assert abs(fz.sum()) <= 1e-12 * (np.abs(fz).sum() + 1e-300)
+    power = m * (np.sum(vv * a, axis=1) + p["dedt_mech"][:nr])
+    scale = np.sum(np.abs(m * np.sum(vv * a, axis=1))) + np.sum(np.abs(m * p["dedt_mech"][:nr])) + 1e-300
+    assert abs(power.sum()) <= 1e-11 * scale
+
+
+def _block(n_r, n_z, dx):
+    from sphv.particles import lattice
+    return lattice([0.0, -0.5 * n_z * dx], [n_r * dx, 0.5 * n_z * dx], dx)
+
+
+def test_uniform_pressure_exerts_no_force_beside_the_axis():
+    """A compressed block at rest (uniform P = 5.6 GPa): away from the free surface the pair term and
+    the hoop term cancel, the axis particles included, to the quintic lattice's first moment
+    (a few 1e-3 of P / (rho dx)); with |r| as the r-row's ring weight it was 1.07 P / (rho dx) at r = dx / 2."""
+    dx = 2.5e-7
+    x = _block(20, 40, dx)
+    s, mech = _ring_mechanics(x, np.full(len(x), dx * dx), np.zeros((len(x), 3)), 1.03, True, "riemann")
+    p = s.p
+    nr = p.n_real
+    P = p["P"][:nr]
+    assert np.ptp(P) <= 1e-9 * P.mean() and P.mean() > 1e9
+    xr = p.x[:nr]
+    interior = (xr[:, 0] < 20 * dx - 4 * dx) & (np.abs(xr[:, 1]) < 20 * dx - 4 * dx)
+    scale = P.mean() / (p.rho[:nr].mean() * dx)
+    acc = np.abs(p["dvdt"][:nr][interior, :2]).max() / scale
+    assert acc <= 5e-3, acc
+    assert interior[xr[:, 0] < dx].any()
+
+
+def test_uniform_expansion_has_the_exact_divergence_on_and_off_the_axis():
+    """v_r = a r, v_z = b z: with the corrected gradient tr L = 2a + b to round-off on every particle
+    whose neighbourhood is full (the axis ones included: v_r is odd across the axis mirror, a linear
+    field), and L_tt = v_r / r = a exactly."""
+    dx = 2.5e-7
+    x = _block(16, 32, dx)
+    a, b = 1e6, -3e5
+    v = np.zeros((len(x), 3))
+    v[:, 0] = a * x[:, 0]
+    v[:, 1] = b * x[:, 1]
+    s, mech = _ring_mechanics(x, np.full(len(x), dx * dx), v, 1.0, False, "none", "corrected")
+    p = s.p
+    nr = p.n_real
+    L = p["L"][:nr]
+    xr = p.x[:nr]
+    interior = (xr[:, 0] < 16 * dx - 4 * dx) & (np.abs(xr[:, 1]) < 16 * dx - 4 * dx)
+    div = L[:, 0] + L[:, 4] + L[:, 8]
+    assert np.abs(div[interior] - (2 * a + b)).max() <= 1e-9 * abs(2 * a + b)
+    assert np.abs(L[interior, 8] - a).max() <= 1e-12 * a
+    assert interior[xr[:, 0] < dx].any()
 
 
 def test_a_check_with_an_unknown_operator_is_refused():

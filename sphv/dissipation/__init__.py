@@ -86,8 +86,10 @@ class Dissipation:
     def prepare(self, p, h: float) -> None:
         """Per-particle work before the sweep (after the stress is assembled: ``cs``, ``L`` are there)."""
 
-    def term(self, p, h: float):
-        """The named tuple of the pair term, or None (no dissipation)."""
+    def term(self, p, h: float, ring=None):
+        """The named tuple of the pair term, or None (no dissipation).  ``ring``: in axisymmetric (r, z)
+        coordinates the particles' ring radii |r| (the sweep then takes the areal density
+        eta = 2 pi r rho for rho, sphv.geometry.Axisymmetric), else None."""
         return None
 
     def continuity_term(self, p, h: float):

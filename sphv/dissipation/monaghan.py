@@ -68,7 +68,9 @@ class Monaghan(Dissipation):
         if self.balsara:
             balsara(p["L"], p["cs"], h, p.n, p["f_av"])
 
-    def term(self, p, h: float):
+    def term(self, p, h: float, ring=None):
+        """(r, z): Pi_ab over the mean areal density (eta_a + eta_b) / 2 is the ring-weighted form as it
+        stands (a viscous pressure ~ rho Pi, times 2 pi r), so ``ring`` changes nothing."""
         if not (self.alpha > 0.0 or self.beta > 0.0):
             return None
         return MonaghanAV(self.alpha, self.beta, float(h), 0.01 * h * h, p["cs"], p["f_av"])

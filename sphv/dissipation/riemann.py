@@ -53,8 +53,9 @@ import numpy as np
 from ..registry import Param, register
 from . import Dissipation, continuity_model, pair_model
 
-#: the pair term's data: the limiter's eta, pressures and sound speeds of the particles
-RiemannAcoustic = namedtuple("RiemannAcoustic", "eta limited P cs")
+#: the pair term's data: the limiter's eta, pressures and sound speeds of the particles, and in (r, z)
+#: their ring radii (None in Cartesian coordinates)
+RiemannAcoustic = namedtuple("RiemannAcoustic", "eta limited P cs ring", defaults=(None,))
 #: the continuity term's data: pressures and sound speeds
 RiemannContinuity = namedtuple("RiemannContinuity", "P cs")
 
@@ -64,14 +65,20 @@ def _riemann_pair(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho):
     if r2 <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
     P, cs = model.P, model.cs
-    za = rho[i] * cs[i]
-    zb = rho[j] * cs[j]
+    ra = 1.0
+    rb = 1.0
+    if model.ring is not None:          # (r, z): rho is eta = 2 pi r rho; the states are physical
+        ra = 2.0 * np.pi * model.ring[i]
+        rb = 2.0 * np.pi * model.ring[j]
+    za = rho[i] / ra * cs[i]
+    zb = rho[j] / rb * cs[j]
     zs = za + zb
     jump = (u0 * d0 + u1 * d1 + u2 * d2) / np.sqrt(r2)      # U_L - U_R = (v_a - v_b) . e_ab
     cbar = 0.5 * (cs[i] + cs[j])
     beta = min(model.eta * max(jump, 0.0), cbar) if model.limited else cbar
     pstar = (zb * P[i] + za * P[j]) / zs + za * zb / zs * (beta / cbar) * jump
-    pi = (2.0 * pstar - P[i] - P[j]) / (rho[i] * rho[j])
+    # (r, z): the pair's ring factor 2 pi (r_a + r_b) / 2, symmetric, so the exchange stays pairwise
+    pi = 0.5 * (ra + rb) * (2.0 * pstar - P[i] - P[j]) / (rho[i] * rho[j])
     mp = m[j] * pi
     return -(mp * w0), -(mp * w1), -(mp * w2), -(0.5 * mp * (u0 * w0 + u1 * w1 + u2 * w2))
 
@@ -115,5 +122,7 @@ class Riemann(Dissipation):
     def continuity_term(self, p, h: float):
         return RiemannContinuity(p["P"], p["cs"]) if self.continuity else None
 
-    def term(self, p, h: float):
-        return RiemannAcoustic(self.eta, self.limiter, p["P"], p["cs"])
+    def term(self, p, h: float, ring=None):
+        """(r, z) (``ring``): P* from the physical states (impedances rho c with rho = eta / (2 pi r)),
+        its pair force weighted by the ring factor pi (r_a + r_b): a uniform pressure exerts none."""
+        return RiemannAcoustic(self.eta, self.limiter, p["P"], p["cs"], ring)

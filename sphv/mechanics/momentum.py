@@ -226,9 +226,22 @@ def _artificial_stress_pair(art, i, j, wq, mj, w0, w1, w2, box):
     return rxx * w0 + rxy * w1 + rxz * w2, rxy * w0 + ryy * w1 + ryz * w2, rxz * w0 + ryz * w1 + rzz * w2
 
 
+@njit(cache=True, inline="always")
+def _stress_row0_j(sig, B, j, c, w0, w1, w2, box):
+    """c (sigma_b . grad W)_0, or c (sigma_b B_b . grad W)_0: the r-row of b's share of the stress term."""
+    if B is None:
+        if len(box) == 1:
+            return c * sig[j, 0] * w0
+        return c * (sig[j, 0] * w0 + sig[j, 3] * w1 + sig[j, 4] * w2)
+    b0 = B[j, 0] * w0 + B[j, 3] * w1 + B[j, 4] * w2
+    b1 = B[j, 3] * w0 + B[j, 1] * w1 + B[j, 5] * w2
+    b2 = B[j, 4] * w0 + B[j, 5] * w1 + B[j, 2] * w2
+    return c * (sig[j, 0] * b0 + sig[j, 3] * b1 + sig[j, 4] * b2)
+
+
 @njit(parallel=True, cache=True)
 def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat, xsph, dvdt, L, de_av,
-                   dedt_th, xdot, cont=None, drho_d=None):
+                   dedt_th, xdot, cont=None, drho_d=None, axis_q=None):
     """One pass over the pairs for the whole thermo-mechanical right-hand side (sphv.pairs):
 
     * always: the stress term (``B``: None for the kernel gradient, else the corrected-gradient
@@ -242,7 +255,17 @@ def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss,
       ``dedt_th``: one pair loop for a thermo-mechanical evaluation;
     * ``xsph``: an :data:`XSPH` (None: off), the smoothed velocity into ``xdot``;
     * ``cont``: a dissipation model's continuity term (sphv.dissipation.pair_continuity; None: off),
-      its d rho / dt into ``drho_d``.
+      its d rho / dt into ``drho_d``;
+    * ``axis_q``: axisymmetric (r, z) (None: Cartesian).  The caller passes the ring-weighted fields
+      (m the ring masses, rho the areal density eta = 2 pi r rho, sig the ring stress 2 pi r sigma;
+      sphv.mechanics.solid.Mechanics.compute).  A neighbour behind the axis (x_b[0] < 0, a mirror
+      ghost) enters the r-row of the stress term with the opposite sign: the ring weight of the
+      r-row is then the signed radius, linear through the axis, so a uniform pressure exerts no
+      force on the particles beside the axis (with |r| its kink left ~1 P / (rho dx) there); the
+      z-row keeps |r|, which keeps the z-momentum exact.  The r-row's ghost velocities that this
+      pairs with are accumulated per particle into ``axis_q`` (n, 2): Q_k = sum over those ghosts
+      of V_b v_b,r dW/dx_k (times B_a, as L), and the caller adds -2 (sigma_rr Q_0 + sigma_rz Q_1) / rho to de/dt,
+      which keeps eq. (13), the total energy, exact.
 
     A term's outputs are arguments of their own, not fields of its named tuple: numba 0.68 loses
     writes made through a named tuple's array attribute inside ``prange`` (reads are fine).
@@ -261,6 +284,8 @@ def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss,
         x1 = 0.0
         x2 = 0.0
         rd = 0.0
+        qa0 = 0.0
+        qa1 = 0.0
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
             d0, d1, d2, r2 = separation(x, i, j, box)
@@ -271,13 +296,18 @@ def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss,
             w2 = f * d2
             c = m[j] / (rho[i] * rho[j])
             t0, t1, t2 = _stress_pair(sig, B, i, j, c, w0, w1, w2, box)
+            vj = m[j] / rho[j]
+            if axis_q is not None:
+                if x[j, 0] < 0.0:           # behind the axis: the r-row with the signed ring weight
+                    t0 -= 2.0 * _stress_row0_j(sig, B, j, c, w0, w1, w2, box)
+                    qa0 += vj * v[j, 0] * w0
+                    qa1 += vj * v[j, 0] * w1
             a0 += t0
             a1 += t1
             a2 += t2
             u0 = v[j, 0] - v[i, 0]
             u1 = v[j, 1] - v[i, 1]
             u2 = v[j, 2] - v[i, 2]
-            vj = m[j] / rho[j]
             g[0] += vj * u0 * w0
             g[3] += vj * u1 * w0
             g[6] += vj * u2 * w0
@@ -335,6 +365,13 @@ def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss,
             xdot[i, 2] = v[i, 2] + xsph.eps * x2
         if cont is not None:
             drho_d[i] = rd
+        if axis_q is not None:
+            if B is not None:        # as L: the gradient columns times B_a
+                axis_q[i, 0] = qa0 * B[i, 0] + qa1 * B[i, 3]
+                axis_q[i, 1] = qa0 * B[i, 3] + qa1 * B[i, 1]
+            else:
+                axis_q[i, 0] = qa0
+                axis_q[i, 1] = qa1
 
 
 @njit(parallel=True, cache=True)

@@ -154,6 +154,7 @@ class Mechanics(Module):
     """The seed's symmetrised SPH mechanics: EOS, elastic-plastic solid, viscous melt, eq. (11)."""
 
     carries_momentum = True
+    geometries = ("cartesian", "axisymmetric")
     reads = ("x", "v", "m", "rho", "e", "mat")
     optional_reads = ("f", "fixed")          # a phase model's liquid fraction; clamped particles
     writes = ("dvdt", "drhodt", "dSdt", "dedt_mech", "sig", "P", "cs", "L")
@@ -216,8 +217,26 @@ class Mechanics(Module):
         self.w_dp = kernel.shape(self.dim, 1.0 / kernel.h_factor)
         self.constitutive.check(self.G, materials)
 
+    @property
+    def axisymmetric(self) -> bool:
+        return getattr(self.geometry, "name", "cartesian") == "axisymmetric"
+
+    def _check_axisymmetric(self):
+        """The options the (r, z) form does not cover yet are refused, by name (nothing falls back)."""
+        from ..errors import InputError
+        bad = [name for name, on in (("density: summation", self.summation),
+                                     ("artificial_stress", self.art_eps > 0), ("xsph", self.xsph > 0),
+                                     ("riemann continuity", getattr(self.dissipation, "continuity", False)),
+                                     ("regularisation", self.regularisation.active)) if on]
+        if bad:
+            raise InputError(f"the axisymmetric mechanics does not support {', '.join(bad)} yet", key="geometry",
+                             expected="cartesian geometry for these options")
+
     def allocate(self, p):
         """The state and work fields this module owns, created before the solver checks them."""
+        if self.axisymmetric:
+            self._check_axisymmetric()
+            p.add("axis_q", (2,))
         for name, shape in (("v", (3,)), ("S", (6,)), ("sig", (6,)), ("L", (9,)), ("dvdt", (3,)), ("dSdt", (6,)),
                             ("R_art", (6,)), *((("xdot", (3,)),) if self.xsph > 0 else ())):
             p.add(name, shape)
@@ -251,17 +270,21 @@ class Mechanics(Module):
         if c is None:
             return None
         u, mat, kir = c.kirchhoff_args(p)
-        return PairHeat(p.T, p.k, u, mat, kir, p["M_lap"], c.eta2)
+        return PairHeat(p.T, p.k, u, mat, kir, p["M_lap"], c.eta2, self.geometry.ring_radius(p)
+                        if self.axisymmetric else None)
 
     def compute(self, p, nl):
         nr = p.n_real
         has_phase = self.has("f")
         kid = self.kernel.kid
         self.density_model.update(p, nl, self)
+        axi = self.axisymmetric
+        # the density of the pair sums: rho, or in (r, z) the areal density eta = 2 pi r rho (sphv.geometry)
+        rho_s = self.geometry.pair_density(p) if axi else p.rho
         B = None
         if self.corrected:
             B = p["B_corr"]
-            corrected_gradient_matrix(p.x, p.m, p.rho, nr, nl.off, nl.nbr, self.box, kid, self.h, self.s, B)
+            corrected_gradient_matrix(p.x, p.m, rho_s, nr, nl.off, nl.nbr, self.box, kid, self.h, self.s, B)
             if p.ghosts is not None and p.ghosts.n:
                 sync_mirrors(p, ("B_corr",))
         # over ghosts too (mirror ghosts carry their sources' reflected state, so theirs is the reflected stress)
@@ -275,12 +298,19 @@ class Mechanics(Module):
         xsph = XSPH(self.xsph, self.kernel.norm(self.dim, self.h)) if self.xsph > 0 else None
         heat = self._heat(p)
         cont = None if self.summation else self.dissipation.continuity_term(p, self.h)
-        momentum_sweep(self.box, p.x, p["v"], p.m, p.rho, p["sig"], B, nr, nl.off, nl.nbr, kid, self.h, self.s,
-                       self.dissipation.term(p, self.h), art, heat, xsph, p["dvdt"], p["L"], p["de_av"],
+        ring = self.geometry.ring_radius(p) if axi else None
+        sig_s = p["sig"] * (2.0 * np.pi * ring)[:, None] if axi else p["sig"]
+        momentum_sweep(self.box, p.x, p["v"], p.m, rho_s, sig_s, B, nr, nl.off, nl.nbr, kid, self.h, self.s,
+                       self.dissipation.term(p, self.h, ring), art, heat, xsph, p["dvdt"], p["L"], p["de_av"],
                        None if heat is None else p.add("dedt"), p["xdot"] if xsph is not None else None,
-                       cont, None if cont is None else p["drho_d"])
+                       cont, None if cont is None else p["drho_d"], p["axis_q"] if axi else None)
+        if axi:
+            self._hoop(p)
         mechanics_rates(p.rho, p["sig"], p["S"], p["L"], p.mat, p["phase"], self.G, nr, has_phase, self.strength,
                         p["drhodt"], p["dSdt"], p["dedt_mech"], p["de_av"])
+        if axi:     # the work of the r-row's signed ring weight behind the axis (momentum_sweep, axis_q)
+            sg, q = p["sig"][:nr], p["axis_q"][:nr]
+            p["dedt_mech"][:nr] -= 2.0 * (sg[:, 0] * q[:, 0] + sg[:, 3] * q[:, 1]) / p.rho[:nr]
         if cont is not None:
             p["drhodt"][:nr] += p["drho_d"][:nr]
         if self.has("fixed"):            # clamped particles: held in place, their stress still evolves
@@ -288,6 +318,19 @@ class Mechanics(Module):
             p["dvdt"][:nr][fx] = 0.0
             if self.xsph > 0:
                 p["xdot"][:nr][fx] = 0.0
+
+    def _hoop(self, p):
+        """The hoop terms of (r, z) after the sweep: the hoop strain rate L_tt = v_r / r in the
+        out-of-plane slot of L (so the continuity -rho tr L, the stress power sigma : L / rho, the
+        Jaumann rate and the melt's viscous stress all see it), and the hoop stress's
+        acceleration -sigma_tt / (rho r) on v_r (rho r dv_r/dt = d(r sigma_rr)/dr + d(r sigma_rz)/dz
+        - sigma_tt; the pair sweep gives the divergence).  Their powers cancel particle by particle:
+        -m v_r sigma_tt / (rho r) + m sigma_tt L_tt / rho = 0.  r is floored at 1e-3 h against a
+        division by zero on the axis (where v_r = 0 by symmetry)."""
+        nr = p.n_real
+        r = np.maximum(p.x[:nr, 0], 1e-3 * self.h)
+        p["L"][:nr, 8] = p["v"][:nr, 0] / r
+        p["dvdt"][:nr, 0] -= p["sig"][:nr, 2] / (p.rho[:nr] * r)
 
     def post_step(self, p, dt):
         nr = p.n_real
@@ -354,7 +397,15 @@ class Mechanics(Module):
         speed = p["cs"][:nr] + np.linalg.norm(p["v"][:nr], axis=1)
         mu = self.mu[p.mat[:nr]]
         amax = float(np.sqrt(np.max(np.sum(p["dvdt"][:nr] ** 2, axis=1))))
-        return {"acoustic": self.cfl * self.h / speed.max(),
+        parts = {}
+        if self.axisymmetric:
+            # (r, z): the hoop stress adds a stiffness ~ rho c^2 / r^2 (a ring's own breathing, frequency
+            # ~ c / r) to the pair term's ~ 2 c / h, so the step shrinks by 1 / (1 + h / (2 r)) beside the
+            # axis (half at r = dx / 2; measured: a strained drop without dissipation gained energy
+            # exponentially at cfl 0.3, ran stable at 0.15)
+            r = np.maximum(p.x[:nr, 0], 1e-3 * self.h)
+            parts["axis"] = self.cfl * float(np.min(self.h / (speed * (1.0 + self.h / (2.0 * r)))))
+        return {**parts, "acoustic": self.cfl * self.h / speed.max(),
                 "viscous": 0.125 * np.min(p.rho[:nr][mu > 0] / mu[mu > 0]) * self.h ** 2 if np.any(mu > 0) else np.inf,
                 "acceleration": self.accel_factor * np.sqrt(self.h / amax) if amax > 0 and self.accel_factor > 0
                 else np.inf}

@@ -68,8 +68,9 @@ def pair_F(x, i, j, box, kid, h, s, eta2):
 
 
 #: the conduction pair term of a fused sweep (sphv.mechanics.momentum): temperatures, conductivities,
-#: the Kirchhoff potential (u, mat, kir: see pair_conduction), the second moments M, (eta h)^2
-PairHeat = namedtuple("PairHeat", "T k u mat kir M eta2")
+#: the Kirchhoff potential (u, mat, kir: see pair_conduction), the second moments M, (eta h)^2, and in
+#: (r, z) the ring radii (None in Cartesian coordinates; see ring_weight)
+PairHeat = namedtuple("PairHeat", "T k u mat kir M eta2 ring", defaults=(None,))
 
 
 @njit(cache=True, inline="always")
@@ -78,7 +79,7 @@ def heat_pair(heat, i, j, m, rho, f, r2):
     qc = pair_conduction(heat.T[i], heat.T[j], heat.k[i], heat.k[j], heat.u[i], heat.u[j],
                          heat.mat[i] == heat.mat[j], heat.kir)
     M = heat.M
-    return 2.0 * m[j] * qc * f * r2 / ((M[i] + M[j]) * (r2 + heat.eta2) * rho[j])
+    return 2.0 * m[j] * qc * ring_weight(heat.ring, i, j) * f * r2 / ((M[i] + M[j]) * (r2 + heat.eta2) * rho[j])
 
 
 @njit(parallel=True, cache=True)

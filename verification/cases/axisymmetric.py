@@ -251,3 +251,192 @@ def case_a1(quick=False):
                 Check("T range final / initial", spread, "<=", 0.9, "the conduction did act (the test is not vacuous)")]
     out.append(r)
     return out
+
+
+# ---------------------------------------------------------------------------------------------------
+# A3: the breathing mode of a free elastic sphere
+
+def lamb_breathing(steel):
+    """(omega, k, c_L, c_T) of the fundamental radial mode of a free sphere of radius R_BODY:
+    u = A j1(k s), sigma_ss(R) = 0 gives x cot x = 1 - x^2 c_L^2 / (4 c_T^2), x = k R = omega R / c_L
+    (Lamb 1882; REFERENCES.md 10c), its first root by brentq."""
+    from scipy.optimize import brentq
+    G = steel.shear_modulus
+    K = steel.youngs_modulus * G / (3 * (3 * G - steel.youngs_modulus))
+    cL = np.sqrt((K + 4 * G / 3) / steel.density)
+    cT = np.sqrt(G / steel.density)
+    g = (cL / cT) ** 2 / 4
+
+    def f(x):
+        return x * np.cos(x) - np.sin(x) * (1 - g * x * x)
+    xs = np.linspace(0.05, 2 * np.pi, 2000)
+    fs = f(xs)
+    i = np.flatnonzero(np.sign(fs[:-1]) != np.sign(fs[1:]))[0]
+    x = brentq(f, xs[i], xs[i + 1])
+    return x * cL / R_BODY, x / R_BODY, cL, cT
+
+
+def breathing(n, V0=0.1, kernel="quintic", dissipation="none"):
+    """(period error, energy drift, solver, wall s): a 36NHTU sphere (linear EOS, elastic, no
+    dissipation) with the mode's velocity v = V0 j1(k s) s_hat / j1max, ``n`` spacings across R;
+    the quarter period is the first zero of the mode's amplitude sum m v . s_hat j1(k s)."""
+    from scipy.special import spherical_jn
+    steel, _ = seed_material()
+    omega, k, cL, cT = lamb_breathing(steel)
+    dx = R_BODY / n
+    x = lattice([0.0, -R_BODY], [R_BODY, R_BODY], dx)
+    d = np.hypot(x[:, 0], x[:, 1])
+    x, d = x[d < R_BODY], d[d < R_BODY]
+    geom = Axisymmetric()
+    p = make_particles(x, geom.ring_volume(x, dx * dx), [steel], 0, 1380.0, 2)
+    shape = spherical_jn(1, k * d)
+    shat = x / d[:, None]
+    v = np.zeros((len(x), 3))
+    v[:, :2] = V0 * shape[:, None] * shat / shape.max()
+    p["v"] = v
+    kern = KERNELS[kernel]
+    h = kern.h_factor * dx
+    mech = REGISTRY.get("mechanics", "seed")(kern, h, 2, Domain.open(), [steel], eos="linear", strength=True,
+                                              dissipation=REGISTRY.from_spec("dissipation", dissipation),
+                                              viscosity=REGISTRY.get("viscosity", "none")())
+    amp = []
+    with Timer() as tm:
+        s = Solver(p, [mech], kernel=kern, h=h, geometry=geom, integrator="heun")
+        E0 = s.total_energy()
+        KE0 = mech.kinetic_energy(s.p)
+
+        def record(sv):
+            xr = sv.p.real("x")[:, :2]
+            dd = np.hypot(xr[:, 0], xr[:, 1])
+            proj = np.sum(sv.p.real("v")[:, :2] * xr / dd[:, None], axis=1)
+            amp.append((sv.stats.t, float(np.sum(sv.p.real("m") * proj * spherical_jn(1, k * dd)))))
+        record(s)
+        s.run(0.4 * 2 * np.pi / omega, callback=record)
+    a = np.array(amp)
+    i = np.flatnonzero(a[:, 1] < 0)[0]
+    t0 = a[i - 1, 0] + (0 - a[i - 1, 1]) / (a[i, 1] - a[i - 1, 1]) * (a[i, 0] - a[i - 1, 0])
+    period = 4 * t0
+    drift = (s.total_energy() - E0) / KE0
+    return period * omega / (2 * np.pi) - 1.0, drift, s, tm.s
+
+
+@register("case", "A3", doc="Axisymmetric elasticity: the breathing mode of a free elastic sphere vs Lamb's (1882) "
+                            "frequency equation")
+def case_a3(quick=False):
+    steel, _ = seed_material()
+    omega, k, cL, cT = lamb_breathing(steel)
+    r = Result("A3", "quintic/heun/none", "(r, z) free 36NHTU sphere, breathing mode (linear EOS, elastic)",
+               "Lamb (1882): x cot x = 1 - x^2 cL^2 / (4 cT^2), x = omega R / cL")
+    for n in ((8, 16, 32) if quick else (8, 16, 32, 64)):
+        err, drift, s, wall = breathing(n)
+        r.levels.append(Level(n, R_BODY / n, {"period": abs(err), "period_signed": err, "energy": abs(drift)},
+                              wall, s.p.n_real, s.stats.steps))
+    fin = r.levels[-1].errors
+    r.metrics.update({"period_exact_s": 2 * np.pi / omega, "x_root": k * R_BODY, "c_L": cL, "c_T": cT})
+    r.checks = [
+        Check("|period / T_Lamb - 1| (finest)", fin["period"], "<=", 1e-2, "the issue's bound (1 % at the finest level)"),
+        Check("order of the period error", r.order("period"), ">=", 1.0,
+              "a free surface (a particle deficit within h of it) gives the wave speed there an O(h) error: "
+              "first order at least"),
+        Check("energy drift |dE| / KE0 (finest)", fin["energy"], "<=", 1e-3,
+              "the pair, hoop and axis terms book their work exactly; Heun's time error is what is left"),
+    ]
+    return [r]
+
+
+# ---------------------------------------------------------------------------------------------------
+# A2: the axis and the symmetry
+
+def _block_solver(n_r, n_z, dx, rho_factor, v, gradient="standard", dissipation="riemann", strength=True):
+    steel, _ = seed_material()
+    x = lattice([0.0, -0.5 * n_z * dx], [n_r * dx, 0.5 * n_z * dx], dx)
+    geom = Axisymmetric()
+    p = make_particles(x, geom.ring_volume(x, dx * dx), [steel], 0, 1380.0, 2)
+    p["rho"] = p.rho * rho_factor
+    p["m"] = p.m * rho_factor                   # compressed at its lattice: each ring keeps its area
+    p["v"] = v(x)
+    kern = KERNELS["quintic"]
+    h = kern.h_factor * dx
+    mech = REGISTRY.get("mechanics", "seed")(kern, h, 2, Domain.open(), [steel], eos="mie-gruneisen",
+                                              strength=strength, gradient=gradient,
+                                              dissipation=REGISTRY.from_spec("dissipation", dissipation))
+    return Solver(p, [mech], kernel=kern, h=h, geometry=geom, integrator="heun"), x, dx
+
+
+def _interior(x, n_r, n_z, dx, margin=4):
+    return (x[:, 0] < (n_r - margin) * dx) & (np.abs(x[:, 1]) < (0.5 * n_z - margin) * dx)
+
+
+@register("case", "A2", doc="Axisymmetric axis and symmetry: uniform pressure, uniform expansion, a drop at rest "
+                            "and in translation along the axis")
+def case_a2(quick=False):
+    out = []
+    sizes = (8, 16, 32)
+    # uniform pressure: the pair term and the hoop term cancel beside the axis
+    r = Result("A2", "uniform-pressure/quintic", "(r, z) block compressed by 3 % at rest (P ~ 5 GPa)",
+               "equilibrium: no force away from the free surface, the axis included")
+    for n in sizes:
+        s, x, dx = _block_solver(n, 2 * n, 1e-5 / n, 1.03, lambda x: np.zeros((len(x), 3)))
+        nr = s.p.n_real
+        inside = _interior(x, n, 2 * n, dx)
+        P = s.p["P"][:nr]
+        scale = P.mean() / (s.p.rho[:nr].mean() * dx)
+        err = float(np.abs(s.p["dvdt"][:nr][inside, :2]).max() / scale)
+        r.levels.append(Level(n, dx, {"force": err}, 0.0, nr, 0))
+    r.checks = [Check("max |a| / (P / (rho dx)) inside (every level)", max(lv.errors["force"] for lv in r.levels),
+                      "<=", 5e-3, "the quintic lattice's first moment at h = dx differs from 1 by ~1e-3 and the "
+                      "hoop term divides it by r (1.6e-3 at r = dx / 2); with |r| as the r-row weight it was 1.07")]
+    out.append(r)
+    # uniform expansion: div v = 2a + b exactly with the corrected gradient
+    r = Result("A2", "uniform-expansion/quintic/corrected", "(r, z) block, v_r = a r, v_z = b z",
+               "div v = 2a + b, L_tt = a")
+    a, b = 1e6, -3e5
+    for n in sizes:
+        def v(x):
+            u = np.zeros((len(x), 3))
+            u[:, 0] = a * x[:, 0]
+            u[:, 1] = b * x[:, 1]
+            return u
+        s, x, dx = _block_solver(n, 2 * n, 1e-5 / n, 1.0, v, "corrected", "none", False)
+        nr = s.p.n_real
+        inside = _interior(x, n, 2 * n, dx)
+        L = s.p["L"][:nr]
+        div = L[:, 0] + L[:, 4] + L[:, 8]
+        r.levels.append(Level(n, dx, {"div": float(np.abs(div[inside] - (2 * a + b)).max() / abs(2 * a + b)),
+                                      "hoop": float(np.abs(L[inside, 8] - a).max() / a)}, 0.0, nr, 0))
+    r.checks = [Check("max |div v - (2a + b)| / |2a + b| inside (every level)",
+                      max(lv.errors["div"] for lv in r.levels), "<=", 1e-10,
+                      "the corrected gradient is exact for a linear field, and v_r is odd across the axis mirror "
+                      "(a linear field through it): round-off"),
+                Check("max |L_tt - a| / a inside", max(lv.errors["hoop"] for lv in r.levels), "<=", 1e-12,
+                      "L_tt = v_r / r, exact for v_r = a r")]
+    out.append(r)
+    # a drop at rest on nothing and a drop translating along the axis: no spurious motion
+    for V in (0.0, 150.0):
+        r = Result("A2", f"drop-{'rest' if V == 0 else 'translation'}/riemann", f"(r, z) 36NHTU drop, v_z = -{V:g} m/s",
+                   "exact equilibrium (Galilean invariance)")
+        for n in (8, 12, 16):
+            steel, _ = seed_material()
+            dx = 8e-6 / n
+            x = lattice([0.0, -4e-6], [4e-6, 4e-6], dx)
+            x = x[np.hypot(x[:, 0], x[:, 1]) < 4e-6]
+            geom = Axisymmetric()
+            p = make_particles(x, geom.ring_volume(x, dx * dx), [steel], 0, 1380.0, 2)
+            v0 = np.array([0.0, -V, 0.0])
+            p["v"] = np.tile(v0, (len(x), 1))
+            kern = KERNELS["quintic"]
+            h = kern.h_factor * dx
+            mech = REGISTRY.get("mechanics", "seed")(kern, h, 2, Domain.open(), [steel], eos="mie-gruneisen",
+                                                      dissipation=REGISTRY.from_spec("dissipation", "riemann"))
+            s = Solver(p, [mech], kernel=kern, h=h, geometry=geom, integrator="heun")
+            s.run(np.inf, callback=lambda sv: sv.stats.steps >= 1000)
+            dv = float(np.abs(s.p.real("v") - v0).max() / steel.sound_speed)
+            dxs = float(np.abs(s.p.real("x")[:, :2] - x - v0[:2] * s.stats.t).max() / dx)
+            r.levels.append(Level(n, dx, {"velocity": dv, "shape": dxs}, 0.0, s.p.n_real, s.stats.steps))
+        r.checks = [Check("max |v - v0| / c over 1000 steps (every level)", max(lv.errors["velocity"] for lv in r.levels),
+                          "<=", 1e-6, "the issue's bound; every pair term and the hoop terms vanish (P = 0, no "
+                          "relative motion, v_r = 0)"),
+                    Check("max |x - x0 - v0 t| / dx", max(lv.errors["shape"] for lv in r.levels), "<=", 1e-6,
+                          "the drop stays spherical: it moves as a rigid body")]
+        out.append(r)
+    return out
