@@ -25,7 +25,8 @@ its named tuple and its overload: the sweep does not change.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import njit, types
+from numba.extending import overload
 
 from .neighbours import _min_image
 
@@ -57,3 +58,36 @@ def separation(x, i, j, box):
         d2 = _min_image(x[i, 2] - x[j, 2], period(box, 2))
         r2 += d2 * d2
     return d0, d1, d2, r2
+
+
+# --- ring weights of axisymmetric (r, z) sweeps (sphv.geometry.Axisymmetric) -------------------------
+# Generic functions overloaded on the type of ``ring``: None (Cartesian) compiles to the constant 1,
+# an array of ring radii to the weight, so a Cartesian sweep pays nothing (a None inside a named tuple
+# is not pruned by numba's dead-branch pass; an overload on its type is).
+
+def ring_factor(ring, i, j):
+    """The pair's ring factor pi (r_i + r_j) (2 pi times the mean radius), or 1 without rings."""
+    if ring is None:
+        return 1.0
+    return np.pi * (ring[i] + ring[j])
+
+
+def ring_circumference(ring, i):
+    """2 pi r_i, or 1 without rings."""
+    if ring is None:
+        return 1.0
+    return 2.0 * np.pi * ring[i]
+
+
+@overload(ring_factor, inline="always")
+def _ring_factor(ring, i, j):
+    if isinstance(ring, types.NoneType):
+        return lambda ring, i, j: 1.0
+    return lambda ring, i, j: np.pi * (ring[i] + ring[j])
+
+
+@overload(ring_circumference, inline="always")
+def _ring_circumference(ring, i):
+    if isinstance(ring, types.NoneType):
+        return lambda ring, i: 1.0
+    return lambda ring, i: 2.0 * np.pi * ring[i]

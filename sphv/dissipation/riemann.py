@@ -50,6 +50,7 @@ from collections import namedtuple
 
 import numpy as np
 
+from ..pairs import ring_circumference
 from ..registry import Param, register
 from . import Dissipation, continuity_model, pair_model
 
@@ -65,11 +66,8 @@ def _riemann_pair(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho):
     if r2 <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
     P, cs = model.P, model.cs
-    ra = 1.0
-    rb = 1.0
-    if model.ring is not None:          # (r, z): rho is eta = 2 pi r rho; the states are physical
-        ra = 2.0 * np.pi * model.ring[i]
-        rb = 2.0 * np.pi * model.ring[j]
+    ra = ring_circumference(model.ring, i)      # (r, z): rho is eta = 2 pi r rho; the states are physical
+    rb = ring_circumference(model.ring, j)      # (1.0 without rings)
     za = rho[i] / ra * cs[i]
     zb = rho[j] / rb * cs[j]
     zs = za + zb

@@ -34,7 +34,7 @@ from numba import njit, prange
 
 from ..kernels import kernel_fac
 from ..module import Module
-from ..pairs import box_of, separation
+from ..pairs import box_of, ring_factor, separation
 from ..registry import Param, register
 
 
@@ -96,10 +96,8 @@ def second_moment(x, m, rho, n_real, off, nbr, box, kid, h, s, eta2, M):
 @njit(cache=True, inline="always")
 def ring_weight(rw, i, j):
     """The pair's ring factor 2 pi (r_i + r_j) / 2 (axisymmetric, radii >= 0: sphv.geometry), or 1
-    where ``rw`` is None (Cartesian: numba prunes the branch when it compiles that signature)."""
-    if rw is None:
-        return 1.0
-    return np.pi * (rw[i] + rw[j])
+    where ``rw`` is None (Cartesian: sphv.pairs.ring_factor compiles to the constant)."""
+    return ring_factor(rw, i, j)
 
 
 @njit(parallel=True, cache=True)
