@@ -5,7 +5,7 @@
     sphv explain FILE.yaml                                      validate a material or scene file, print it in SI
     sphv run MATERIAL.yaml [--velocity V,..] [--resolution N,..] [--scene FILE] [--out DIR] [--restart CKPT]
                                                                 the drop-impact study (sphv.impact)
-    sphv bench conduction|stefan|mechanics|impact|bar|tgv [--quick] [--out DIR]   benchmarks
+    sphv bench conduction|stefan|mechanics|impact|bar|tgv|axisymmetric [--quick] [--out DIR]   benchmarks
 
 Bad input gives one message (file, key, expected value and unit) and exit code 2, no traceback.
 """
@@ -144,7 +144,7 @@ def cmd_bench(args) -> int:
     try:
         mod = importlib.import_module(f"benchmarks.{args.name}")
     except ModuleNotFoundError:
-        raise InputError(f"unknown benchmark '{args.name}'; available: conduction, stefan, mechanics, impact, bar, tgv", key="bench") from None
+        raise InputError(f"unknown benchmark '{args.name}'; available: conduction, stefan, mechanics, impact, bar, tgv, axisymmetric", key="bench") from None
     mod.main(quick=args.quick, out=Path(args.out))
     return 0
 

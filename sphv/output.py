@@ -42,32 +42,63 @@ def frame_data(p, attached=None) -> dict:
     return {k: np.ascontiguousarray(v, dtype=np.float64 if v.dtype.kind == "f" else np.int32) for k, v in out.items()}
 
 
-class FrameWriter:
-    """Writes ``DIR/frames/frame_NNNNN.vtu`` and keeps ``DIR/particles.pvd`` up to date."""
+def revolve(pts, data, copies: int):
+    """An axisymmetric (r, z) frame revolved into a 3D point cloud: each ring at ``copies`` azimuths
+    theta_k = 2 pi k / copies, (x, y, z) = (r cos theta, r sin theta, z), its velocity
+    (v_r cos theta, v_r sin theta, v_z); scalars repeated."""
+    th = 2.0 * np.pi * np.arange(copies) / copies
+    c, s = np.repeat(np.cos(th), len(pts)), np.repeat(np.sin(th), len(pts))
+    r, z = np.tile(pts[:, 0], copies), np.tile(pts[:, 1], copies)
+    out = {}
+    for k, v in data.items():
+        if k == "velocity":
+            vr, vz = np.tile(v[:, 0], copies), np.tile(v[:, 1], copies)
+            out[k] = np.ascontiguousarray(np.c_[vr * c, vr * s, vz])
+        else:
+            out[k] = np.ascontiguousarray(np.tile(v, copies))
+    return np.ascontiguousarray(np.c_[r * c, r * s, z]), out
 
-    def __init__(self, out: Path, frames=None):
+
+class FrameWriter:
+    """Writes ``DIR/frames/frame_NNNNN.vtu`` and keeps ``DIR/particles.pvd`` up to date; with
+    ``revolve`` > 0 (an axisymmetric run) also the frames revolved into 3D point clouds of that many
+    azimuthal copies, ``DIR/frames3d/`` and ``DIR/particles3d.pvd``."""
+
+    def __init__(self, out: Path, frames=None, revolve: int = 0):
         self.out = Path(out)
         (self.out / "frames").mkdir(parents=True, exist_ok=True)
         self.frames = list(frames or [])       # (time, relative file name)
+        self.revolve = int(revolve)
+        if self.revolve:
+            (self.out / "frames3d").mkdir(parents=True, exist_ok=True)
 
     def write(self, p, t: float, attached=None) -> Path:
         i = len(self.frames)
         name = f"frames/frame_{i:05d}.vtu"
         pts = np.ascontiguousarray(p.fields["x"][:p.n_real], dtype=np.float64)
         cells = [("vertex", np.arange(len(pts), dtype=np.int64)[:, None])]
-        meshio.write(self.out / name, meshio.Mesh(pts, cells, point_data=frame_data(p, attached)), binary=True)
+        data = frame_data(p, attached)
+        meshio.write(self.out / name, meshio.Mesh(pts, cells, point_data=data), binary=True)
         self.frames.append((float(t), name))
         self._pvd()
+        if self.revolve:
+            p3, d3 = revolve(pts, data, self.revolve)
+            c3 = [("vertex", np.arange(len(p3), dtype=np.int64)[:, None])]
+            meshio.write(self.out / name.replace("frames/", "frames3d/"), meshio.Mesh(p3, c3, point_data=d3),
+                         binary=True)
+            self._pvd(revolved=True)
         return self.out / name
 
-    def _pvd(self):
+    def _pvd(self, revolved=False):
+        files = [(t, f.replace("frames/", "frames3d/") if revolved else f) for t, f in self.frames]
         rows = "\n".join(f'    <DataSet timestep="{t:.9e}" group="" part="0" file={quoteattr(f)}/>'
-                         for t, f in self.frames)
+                         for t, f in files)
         text = ('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n'
                 f"  <Collection>\n{rows}\n  </Collection>\n</VTKFile>\n")
-        tmp = self.out / "particles.pvd.tmp"
+        name = "particles3d.pvd" if revolved else "particles.pvd"
+        tmp = self.out / f"{name}.tmp"
         tmp.write_text(text)
-        os.replace(tmp, self.out / "particles.pvd")
+        os.replace(tmp, self.out / name)
 
 
 def save_checkpoint(path: Path, state: dict, meta: dict) -> Path:

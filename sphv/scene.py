@@ -42,6 +42,7 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
       frame_every: 10 ns               # particle frames (VTU + PVD) during the impact
       thermal_frames: 10               # frames over the thermal stage
       checkpoint_every: 250            # steps
+      revolve: 0                       # axisymmetric: also frames revolved into 3D point clouds (copies)
 
 Detached fragments fly on for ever (there is no air): the stop criterion and the splat measures use
 only the particles *attached* to the substrate, i.e. connected to it through a chain of particles
@@ -159,6 +160,7 @@ class OutputSpec(_Strict):
     frame_every: float = "10 ns"
     thermal_frames: int = Field(10, ge=0)
     checkpoint_every: int = Field(250, ge=1)
+    revolve: int = Field(0, ge=0, le=720)     # axisymmetric: also write frames revolved into 3D (azimuthal copies)
     _f = field_validator("frame_every", mode="before")(_q("s"))
 
 
@@ -387,6 +389,8 @@ def explain(sc: Scene) -> dict:
     c = max(m.sound_speed or np.sqrt((m.bulk_modulus or m.youngs_modulus) / m.density) for m in (steel, sub))
     cfl = REGISTRY.plugin("mechanics", "seed").options(sc.physics.mechanics)["cfl"]
     dt = cfl * h / (c + sc.drop.velocity)
+    if sc.geometry == "axisymmetric":      # the axis limit: half the step beside the axis (Mechanics.stable_dt_parts)
+        dt *= 0.5
     t_imp = min(sc.stop.max_time, 3 * sc.drop.diameter / sc.drop.velocity)
     evals = REGISTRY.get("integrator", sc.physics.integrator).evaluations
     n = len(x)

@@ -190,3 +190,32 @@ def test_a_check_with_an_unknown_operator_is_refused():
     from verification.harness import Check
     with pytest.raises(ValueError, match="op must be"):
         Check("x", 1.0, "<", 2.0, "reason")
+
+
+def test_an_axisymmetric_scene_runs_and_writes_its_revolved_frames(tmp_path):
+    """geometry: axisymmetric end to end at 8 per diameter (a few ns): ring masses sum to the 3D drop,
+    the frames are the (r, z) section, and output.revolve writes 3D clouds (read back with meshio)
+    with the velocity turned with each copy."""
+    import meshio
+
+    from sphv.impact import run_scene
+    from sphv.scene import build, scene_from_dict
+    sc = scene_from_dict({"geometry": "axisymmetric", "drop": {"particles_per_diameter": 8},
+                          "thermal_stage": {"enabled": False}, "stop": {"max_time": "3 ns"},
+                          "output": {"frame_every": "1 ns", "revolve": 12}})
+    p, mods, kw, _ = build(sc)
+    drop = p.mat[:p.n] == 0
+    V = np.sum(p.m[drop] / p.rho[drop])
+    assert abs(V / (np.pi / 6 * sc.drop.diameter ** 3) - 1) < 0.1           # an 8 per diameter staircase
+    summ = run_scene(sc, tmp_path / "run", quiet=True)
+    assert summ["energy_error_max"] < 4e-2 and summ["geometry"] == "axisymmetric"
+    f2 = sorted((tmp_path / "run" / "frames").glob("*.vtu"))
+    f3 = sorted((tmp_path / "run" / "frames3d").glob("*.vtu"))
+    assert len(f2) == len(f3) >= 2 and (tmp_path / "run" / "particles3d.pvd").is_file()
+    m2, m3 = meshio.read(f2[-1]), meshio.read(f3[-1])
+    assert len(m3.points) == 12 * len(m2.points)
+    r3 = np.hypot(m3.points[:, 0], m3.points[:, 1])
+    assert np.allclose(np.sort(r3[:len(m2.points)]), np.sort(m2.points[:, 0]))
+    v2, v3 = m2.point_data["velocity"], m3.point_data["velocity"]
+    assert np.allclose(np.hypot(v3[:, 0], v3[:, 1]), np.tile(np.abs(v2[:, 0]), 12))
+    assert np.allclose(v3[:, 2], np.tile(v2[:, 1], 12))

@@ -440,3 +440,49 @@ def case_a2(quick=False):
                           "the drop stays spherical: it moves as a rigid body")]
         out.append(r)
     return out
+
+
+# ---------------------------------------------------------------------------------------------------
+# A6: the drop in (r, z) against the quarter-3D drop
+
+def drop_pair(ppd, dissipation="monaghan"):
+    """Summaries of the seed's 150 m/s drop (impact stage) in quarter 3D and in (r, z) at ``ppd``."""
+    import tempfile
+    from pathlib import Path
+
+    from sphv.impact import run_scene
+    from sphv.scene import scene_from_dict
+    out = {}
+    for geometry in ("quarter", "axisymmetric"):
+        physics = {} if dissipation == "monaghan" else {"dissipation": dissipation}
+        sc = scene_from_dict({"geometry": geometry, "drop": {"particles_per_diameter": ppd}, "physics": physics,
+                              "thermal_stage": {"enabled": False}})
+        with tempfile.TemporaryDirectory() as tmp:
+            out[geometry] = run_scene(sc, Path(tmp) / "run", quiet=True)
+    return out
+
+
+@register("case", "A6", doc="The seed's drop in (r, z) against the quarter-3D drop at equal resolution (12, 16 per "
+                            "diameter, 150 m/s): spread and end-of-impact crystallized fraction")
+def case_a6(quick=False):
+    out = []
+    for diss in ("monaghan", "riemann"):
+        r = Result("A6", f"{diss}/150m/s", "8 um 36NHTU drop at 150 m/s on iron: (r, z) against quarter 3D",
+                   "the quarter-3D run of the same scene at the same particles per diameter")
+        for ppd in (12, 16):
+            s = drop_pair(ppd, diss)
+            q, a = s["quarter"], s["axisymmetric"]
+            err = {"spread": abs(a["spread_factor_max"] / q["spread_factor_max"] - 1),
+                   "crystallized": abs(a["crystallized_fraction_end_of_impact"] - q["crystallized_fraction_end_of_impact"]),
+                   "spread_3d": q["spread_factor_max"], "spread_rz": a["spread_factor_max"],
+                   "cryst_3d": q["crystallized_fraction_end_of_impact"],
+                   "cryst_rz": a["crystallized_fraction_end_of_impact"]}
+            r.levels.append(Level(ppd, 8e-6 / ppd, err, q["wall_s"]["impact"] + a["wall_s"]["impact"],
+                                  q["particles"] + a["particles"], q["impact_steps"] + a["impact_steps"]))
+        r.checks = [Check("max |spread_rz / spread_3d - 1|", max(lv.errors["spread"] for lv in r.levels), "<=", 0.03,
+                          "the issue's bound: the same axisymmetric flow at the same resolution, until the 3D flow "
+                          "breaks the symmetry"),
+                    Check("max |crystallized_rz - crystallized_3d|", max(lv.errors["crystallized"] for lv in r.levels),
+                          "<=", 0.03, "the issue's bound")]
+        out.append(r)
+    return out
