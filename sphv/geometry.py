@@ -2,11 +2,13 @@
 coordinates rather than on the physics.
 
 * ``dim`` and ``box``: the dimension that picks the compiled sweeps (sphv.pairs) and the periods;
-* ``volume(p)``: particle volume weights, V = m / rho in Cartesian coordinates (the masses come from
-  the particle set, m = rho V); an axisymmetric (r, z) geometry will weight both with 2 pi r
-  (m = rho 2 pi r A), and energy budgets and splat measures then need no formula of their own;
-* ``source_terms(p)``: per-particle terms added after the pair sweep (none in Cartesian
-  coordinates; the hoop terms v_r / r, (sigma_rr - sigma_tt) / (rho r), (k / r) dT/dr in (r, z));
+* ``volume(p)``: particle volume weights, V = m / rho (the masses come from the particle set,
+  m = rho V; in axisymmetric (r, z) coordinates the ring's, m = rho 2 pi r A, so energy budgets and
+  splat measures need no formula of their own);
+* ``pair_density(p)`` and ``ring_radius(p)``: what the pair sweeps take for rho (rho, or the areal
+  density 2 pi r rho) and the ring radii of their ring weights (None in Cartesian coordinates);
+* ``source_terms(p)``: per-particle terms added after the pair sweep (none; the (r, z) hoop terms
+  belong to the modules, which own the fields: sphv.mechanics.solid.Mechanics._hoop);
 * ``mirrors``: the symmetry planes whose mirror ghosts it needs (the axis r = 0 will reuse them);
 * ``radius(x)``: distance from the impact axis (the spread of a splat).
 
@@ -76,7 +78,9 @@ class Axisymmetric:
       included, exchanges m_a de_a = -m_b de_b.  (The signed radius, a weight linear through the
       axis, was tried: it breaks that symmetry for the pairs across the axis, and an insulated sphere
       lost 8e-6 of its energy in 29 steps, with the same error: A1's errors sit at the surface, not
-      the axis.)
+      the axis.)  The mechanics' stress term does use the signed radius, in its r-row only, with the
+      work that this adds booked in the energy equation (sphv.mechanics.momentum.momentum_sweep):
+      there the kink of |r| left a uniform pressure pushing the axis particles.
 
     The axis is a mirror (Symmetry(0, 0, 'lo'), the symmetry-plane machinery): scalars even, v_r odd.
     Further mirrors (z = const) may be given.

@@ -76,7 +76,7 @@ def _checks(fin):
 @register("case", "R3", doc="A drop at rest on the substrate and a drop in uniform translation: no spurious motion")
 def case_r3(quick=False):
     out = []
-    ppds = (12, 16, 20) if quick else (12, 16, 24)
+    ppds = (12, 16) if quick else (12, 16, 24)         # a round-off check: no order to measure
     geometries = ("2d",) if quick else ("2d", "quarter")
     for geometry in geometries:
         for label, physics in VARIANTS.items():
