@@ -23,8 +23,21 @@ from .pairs import box_of
 from .registry import register
 
 
+class _Geometry:
+    """What every geometry shares: volumes from the particles' own masses and densities."""
+
+    def volume(self, p, n: int | None = None) -> np.ndarray:
+        """Particle volumes m / rho of the first ``n`` (default: the real) particles (an (r, z) ring's
+        volume with its ring mass)."""
+        n = p.n_real if n is None else n
+        return p.m[:n] / p.rho[:n]
+
+    def source_terms(self, p) -> None:
+        """Terms added after the pair sweep: none (the (r, z) hoop terms belong to the modules)."""
+
+
 @register("geometry", "cartesian")
-class Cartesian:
+class Cartesian(_Geometry):
     """Cartesian coordinates in 1, 2 (plane strain) or 3 dimensions, with optional symmetry planes."""
 
     name = "cartesian"
@@ -38,13 +51,9 @@ class Cartesian:
         self.box = box_of(self.domain.length, self.dim)
         self.mirrors = list(symmetry)
 
-    def volume(self, p, n: int | None = None) -> np.ndarray:
-        """Particle volumes m / rho of the first ``n`` (default: the real) particles."""
-        n = p.n_real if n is None else n
-        return p.m[:n] / p.rho[:n]
-
-    def source_terms(self, p) -> None:
-        """Terms added after the pair sweep: none in Cartesian coordinates."""
+    def particle_volume(self, x, dx: float):
+        """The volume of a lattice particle of spacing ``dx`` (m^dim), for building a particle set."""
+        return dx ** self.dim
 
     def ring_radius(self, p):
         """None: no ring weights (the sweeps' compile-time switch; see Axisymmetric)."""
@@ -62,7 +71,7 @@ class Cartesian:
 
 
 @register("geometry", "axisymmetric")
-class Axisymmetric:
+class Axisymmetric(_Geometry):
     """Axisymmetric (r, z) coordinates: 2D particles in the half-plane r = x[0] >= 0, z = x[1] the axis
     direction, each standing for its ring (mass m = 2 pi r rho dA, so every budget, sum m e or
     sum m v^2 / 2, is the 3D body's).
@@ -104,10 +113,9 @@ class Axisymmetric:
         """The ring volume 2 pi r dA of particles at (r, z) = ``x`` with cross-section ``area`` (m^2)."""
         return 2.0 * np.pi * np.asarray(x, float)[:, 0] * area
 
-    def volume(self, p, n: int | None = None) -> np.ndarray:
-        """Ring volumes m / rho of the first ``n`` (default: the real) particles, m^3."""
-        n = p.n_real if n is None else n
-        return p.m[:n] / p.rho[:n]
+    def particle_volume(self, x, dx: float) -> np.ndarray:
+        """The ring volume 2 pi r dx^2 of lattice particles at (r, z) = ``x`` (m^3)."""
+        return self.ring_volume(x, dx * dx)
 
     def ring_radius(self, p) -> np.ndarray:
         """Radius |x[0]| of every particle, real and ghost (a mirror ghost behind the axis has its
@@ -122,9 +130,6 @@ class Axisymmetric:
         if p.ghosts is not None and p.ghosts.n:
             r[nr:] = np.abs(p.x[p.ghosts.src, 0])
         return 2.0 * np.pi * r * p.rho
-
-    def source_terms(self, p) -> None:
-        """The hoop terms belong to the modules that support the geometry (they need their own fields)."""
 
     def radius(self, x) -> np.ndarray:
         """Distance from the axis: r = x[0]."""

@@ -137,7 +137,7 @@ class ImpactRun:
         else:
             frames = []
             (self.out / "scene.json").write_text(json.dumps(explain(sc), indent=1, default=float))
-        writer = FrameWriter(self.out, frames, sc.output.revolve if sc.geometry == "axisymmetric" else 0)
+        writer = FrameWriter(self.out, frames, sc.output.revolve)    # > 0 only in (r, z) (scene check)
         self.dx, self.dim = sc.dx, sc.dim
         if self.stage == "impact":
             if state is not None:

@@ -241,6 +241,9 @@ def _with_unit_defaults(data):
 
 def _check_physics(sc: Scene):
     from .registry import REGISTRY
+    if sc.output.revolve and sc.geometry != "axisymmetric":
+        raise InputError(f"revolved frames are for an axisymmetric scene, not a {sc.geometry} one", file=sc.source,
+                         key="output.revolve", expected="0, or geometry: axisymmetric")
     ph = sc.physics
     REGISTRY.plugin("kernel", ph.kernel, key="physics.kernel", source=sc.source)
     REGISTRY.plugin("integrator", ph.integrator, key="physics.integrator", source=sc.source)
@@ -349,18 +352,18 @@ def build(sc: Scene):
     x, is_drop, thick = positions(sc)
     mat = np.where(is_drop, 0, 1).astype(np.int32)
     T0 = np.where(is_drop, sc.drop.temperature, sc.substrate.temperature)
-    if sc.geometry == "axisymmetric":          # ring masses m = 2 pi r rho dA (sphv.geometry.Axisymmetric)
-        from .geometry import Axisymmetric
-        p = make_particles(x, Axisymmetric.ring_volume(x, dx * dx), [steel, sub], mat, T0, dim)
-    else:
-        p = make_particles(x, dx ** dim, [steel, sub], mat, T0, dim)
+    dom = Domain.open()
+    sym = [Symmetry(0, 0.0, "lo"), Symmetry(1, 0.0, "lo")] if sc.geometry == "quarter" else []
+    geometry = (REGISTRY.get("geometry", "axisymmetric")(dom) if sc.geometry == "axisymmetric"
+                else REGISTRY.get("geometry", "cartesian")(dim, dom, sym))
+    # the geometry's particle volume: dx^dim, or the ring's 2 pi r dx^2 (ring masses)
+    p = make_particles(x, geometry.particle_volume(x, dx), [steel, sub], mat, T0, dim)
     p["v"] = np.zeros((p.n, 3))
     p["v"][is_drop, dim - 1] = -sc.drop.velocity
     kern = REGISTRY.get("kernel", sc.physics.kernel)
     h = kern.h_factor * dx
     if sc.substrate.bottom == "fixed":
         p["fixed"] = (~is_drop) & (x[:, dim - 1] < -thick + kern.support * h)
-    dom = Domain.open()
     mech = REGISTRY.plugin("mechanics", "seed")
     kinds = {kind: REGISTRY.from_spec(kind, getattr(sc.physics, kind), source=sc.source, key=f"physics.{kind}")
              for kind in PRESET_OPTIONS if getattr(sc.physics, kind) is not None}
@@ -371,9 +374,6 @@ def build(sc: Scene):
         th = REGISTRY.plugin("thermal", sc.physics.thermal)
         modules.append(th.obj(kern, h, dim, dom, **th.options(sc.physics.thermal_options, source=sc.source,
                                                                  key="physics.thermal_options")))
-    sym = [Symmetry(0, 0.0, "lo"), Symmetry(1, 0.0, "lo")] if sc.geometry == "quarter" else []
-    geometry = (REGISTRY.get("geometry", "axisymmetric")(dom) if sc.geometry == "axisymmetric"
-                else REGISTRY.get("geometry", "cartesian")(dim, dom, sym))
     kw = dict(kernel=kern, h=h, domain=dom, integrator=sc.physics.integrator, phase=sc.physics.phase,
               geometry=geometry)
     return p, modules, kw, (steel, sub)

@@ -46,22 +46,40 @@ def test_ring_exchange_is_pairwise_to_round_off(n, seed, kernel, z_periodic, ren
     assert abs(np.sum(flux)) <= 1e-12 * scale
 
 
-def test_uniform_temperature_stays_uniform_up_to_the_axis():
-    """T = const: every pair's difference is zero, the axis included (the ring weights add no source)."""
-    s = _rings(200, 3, "quintic", False)
-    s.p.fields["e"][:] = s.p.c * 1000.0          # the state is e; T = e / c follows in evaluate
-    s.evaluate(s.p)
-    assert np.all(s.p["dedt"][:s.p.n_real] == 0.0)
+def test_the_ring_laplacian_of_r_squared_is_four():
+    """T = T0 + b r^2 on a ring lattice: the cylindrical Laplacian (1/r) d/dr (r dT/dr) = 4 b (a plane 2D
+    operator would give 2 b). Every particle two or more columns from the axis gets it to round-off (the
+    renormalised operator is exact for a quadratic, and the ring factor pi (r_a + r_b) is linear). The two
+    columns beside the axis carry the kink of |r| in the ring weight across the mirror: measured 5.65 %
+    (r = dx/2) and 0.63 % (3 dx/2) at every resolution, so it is a fixed local error in a layer whose
+    ring volume falls as dx^2; it must not grow with resolution."""
+    from sphv.particles import lattice
+    steel = _steel()
+    k = KERNELS["quintic"]
+    axis_err = []
+    for n in (10, 20, 40):
+        dx = 1e-5 / n
+        x = lattice([0.0, -1e-5], [1e-5, 1e-5], dx)
+        geom = Axisymmetric()
+        p = make_particles(x, geom.ring_volume(x, dx * dx), [steel], 0, 1000.0 + 1e12 * x[:, 0] ** 2, 2)
+        h = k.h_factor * dx
+        s = Solver(p, [REGISTRY.get("thermal", "pairwise")(k, h, 2, Domain.open())], kernel=k, h=h, geometry=geom)
+        err = np.abs(s.p["dedt"][:s.p.n_real] / (steel.conductivity * 4e12 / steel.density) - 1.0)
+        inside = (x[:, 0] < 1e-5 - 4 * dx) & (np.abs(x[:, 1]) < 1e-5 - 4 * dx)
+        assert err[inside & (x[:, 0] > 2 * dx)].max() <= 1e-9
+        axis_err.append(err[inside & (x[:, 0] < dx)].max())
+    assert axis_err[-1] <= axis_err[0] * (1 + 1e-6) and axis_err[0] < 0.1
 
 
 def test_ring_masses_are_the_3d_body():
-    """m = 2 pi r rho dA: a lattice half-disc of radius R in (r, z) has the sphere's mass to O(dx^2)."""
+    """m = 2 pi r rho dA: a lattice half-disc of radius R in (r, z) has the sphere's volume up to the
+    lattice's staircase surface (a few dx / R)."""
     from sphv.particles import lattice
     R, dx = 1e-5, 2.5e-7
     x = lattice([0.0, -R], [R, R], dx)
     x = x[np.hypot(x[:, 0], x[:, 1]) < R]
     vol = Axisymmetric().ring_volume(x, dx * dx)
-    assert abs(vol.sum() / (4 / 3 * np.pi * R ** 3) - 1) < 5 * (dx / R) ** 1     # a lattice's staircase surface
+    assert abs(vol.sum() / (4 / 3 * np.pi * R ** 3) - 1) < 5 * dx / R      # a lattice's staircase surface
 
 
 def _steel():
@@ -198,8 +216,11 @@ def test_an_axisymmetric_scene_runs_and_writes_its_revolved_frames(tmp_path):
     with the velocity turned with each copy."""
     import meshio
 
+    from sphv.errors import InputError
     from sphv.impact import run_scene
     from sphv.scene import build, scene_from_dict
+    with pytest.raises(InputError, match="output.revolve"):        # a Cartesian scene cannot be revolved
+        scene_from_dict({"output": {"revolve": 12}})
     sc = scene_from_dict({"geometry": "axisymmetric", "drop": {"particles_per_diameter": 8},
                           "thermal_stage": {"enabled": False}, "stop": {"max_time": "3 ns"},
                           "output": {"frame_every": "1 ns", "revolve": 12}})

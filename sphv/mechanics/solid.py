@@ -264,14 +264,13 @@ class Mechanics(Module):
                 self.conduction = mod
                 mod.fused = True
 
-    def _heat(self, p):
-        """The fused conduction pair term, or None."""
+    def _heat(self, p, ring=None):
+        """The fused conduction pair term (``ring``: the (r, z) ring radii, or None), or None."""
         c = self.conduction
         if c is None:
             return None
         u, mat, kir = c.kirchhoff_args(p)
-        return PairHeat(p.T, p.k, u, mat, kir, p["M_lap"], c.eta2, self.geometry.ring_radius(p)
-                        if self.axisymmetric else None)
+        return PairHeat(p.T, p.k, u, mat, kir, p["M_lap"], c.eta2, ring)
 
     def compute(self, p, nl):
         nr = p.n_real
@@ -279,8 +278,9 @@ class Mechanics(Module):
         kid = self.kernel.kid
         self.density_model.update(p, nl, self)
         axi = self.axisymmetric
-        # the density of the pair sums: rho, or in (r, z) the areal density eta = 2 pi r rho (sphv.geometry)
+        # the density of the pair sums: rho, or in (r, z) the areal density eta = 2 pi r rho, and the ring radii
         rho_s = self.geometry.pair_density(p) if axi else p.rho
+        ring = self.geometry.ring_radius(p) if axi else None
         B = None
         if self.corrected:
             B = p["B_corr"]
@@ -296,9 +296,8 @@ class Mechanics(Module):
             art = ArtificialStress(p["R_art"], self.art_n, self.w_dp)
         self.dissipation.prepare(p, self.h)
         xsph = XSPH(self.xsph, self.kernel.norm(self.dim, self.h)) if self.xsph > 0 else None
-        heat = self._heat(p)
+        heat = self._heat(p, ring)
         cont = None if self.summation else self.dissipation.continuity_term(p, self.h)
-        ring = self.geometry.ring_radius(p) if axi else None
         sig_s = p["sig"] * (2.0 * np.pi * ring)[:, None] if axi else p["sig"]
         momentum_sweep(self.box, p.x, p["v"], p.m, rho_s, sig_s, B, nr, nl.off, nl.nbr, kid, self.h, self.s,
                        self.dissipation.term(p, self.h, ring), art, heat, xsph, p["dvdt"], p["L"], p["de_av"],

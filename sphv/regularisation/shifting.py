@@ -9,8 +9,9 @@ solid) moves by
 
 along minus the gradient of the particle concentration C = sum_b V_b W_ab: towards where particles
 are sparse.  R is the kernel's support radius, U the largest speed of a particle of the set the
-model acts on relative to that set's mean velocity (Galilean invariant: ``speed_scale``), A = ``coefficient`` (A = 2 is Sun et al.'s CFL Ma (2h)^2 for a support 2h, the same form
-as Lind et al.'s D = A h U dt; the default 8 is R2's measured best with the quintic spline at
+model acts on relative to that set's mean velocity (Galilean invariant: ``speed_scale``),
+A = ``coefficient`` (A = 2 is Sun et al.'s CFL Ma (2h)^2 for a support 2h, the same form as Lind
+et al.'s D = A h U dt; the default 8 is R2's measured best with the quintic spline at
 h = dx: the diffusion number D / dx^2 = A R U dt / dx^2 is then ~0.7 at Mach 0.1 and Courant 0.3,
 and A = 10 (0.8) starts to feed energy in), r = 0.2, n = 4 the anti-clumping term (Monaghan's tensile-instability
 factor, as Sun et al. use it).  The shift is at most ``max_shift`` dx a step, and its diffusion

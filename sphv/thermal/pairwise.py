@@ -69,7 +69,7 @@ def pair_F(x, i, j, box, kid, h, s, eta2):
 
 #: the conduction pair term of a fused sweep (sphv.mechanics.momentum): temperatures, conductivities,
 #: the Kirchhoff potential (u, mat, kir: see pair_conduction), the second moments M, (eta h)^2, and in
-#: (r, z) the ring radii (None in Cartesian coordinates; see ring_weight)
+#: (r, z) the ring radii (None in Cartesian coordinates; sphv.pairs.ring_factor)
 PairHeat = namedtuple("PairHeat", "T k u mat kir M eta2 ring", defaults=(None,))
 
 
@@ -79,7 +79,7 @@ def heat_pair(heat, i, j, m, rho, f, r2):
     qc = pair_conduction(heat.T[i], heat.T[j], heat.k[i], heat.k[j], heat.u[i], heat.u[j],
                          heat.mat[i] == heat.mat[j], heat.kir)
     M = heat.M
-    return 2.0 * m[j] * qc * ring_weight(heat.ring, i, j) * f * r2 / ((M[i] + M[j]) * (r2 + heat.eta2) * rho[j])
+    return 2.0 * m[j] * qc * ring_factor(heat.ring, i, j) * f * r2 / ((M[i] + M[j]) * (r2 + heat.eta2) * rho[j])
 
 
 @njit(parallel=True, cache=True)
@@ -93,17 +93,10 @@ def second_moment(x, m, rho, n_real, off, nbr, box, kid, h, s, eta2, M):
         M[i] = -acc / len(box)
 
 
-@njit(cache=True, inline="always")
-def ring_weight(rw, i, j):
-    """The pair's ring factor 2 pi (r_i + r_j) / 2 (axisymmetric, radii >= 0: sphv.geometry), or 1
-    where ``rw`` is None (Cartesian: sphv.pairs.ring_factor compiles to the constant)."""
-    return ring_factor(rw, i, j)
-
-
 @njit(parallel=True, cache=True)
-def pairwise_dedt(x, m, rho, T, k, u, mat, kir, M, n_real, off, nbr, box, kid, h, s, eta2, out, rw=None):
+def pairwise_dedt(x, m, rho, T, k, u, mat, kir, M, n_real, off, nbr, box, kid, h, s, eta2, out, ring=None):
     """de/dt of the real particles (``u``, ``mat``, ``kir``: the Kirchhoff form, see pair_conduction;
-    ``rw``: ring radii with rho the areal density eta, or None)."""
+    ``ring``: ring radii, with rho the areal density eta, or None: sphv.pairs.ring_factor)."""
     ih = 1.0 / h
     for i in prange(n_real):
         acc = 0.0
@@ -117,21 +110,21 @@ def pairwise_dedt(x, m, rho, T, k, u, mat, kir, M, n_real, off, nbr, box, kid, h
             d0, d1, d2, r2 = separation(x, i, j, box)
             fac = kernel_fac(kid, len(box), np.sqrt(r2) * ih)
             q = pair_conduction(Ti, T[j], ki, k[j], ui, u[j] if kir else 0.0, mi == mat[j], kir)
-            acc += 2.0 * m[j] * q * ring_weight(rw, i, j) * fac * r2 / ((Mi + M[j]) * (r2 + eta2) * rho[j])
+            acc += 2.0 * m[j] * q * ring_factor(ring, i, j) * fac * r2 / ((Mi + M[j]) * (r2 + eta2) * rho[j])
         out[i] = s * acc / rho[i]
 
 
 @njit(parallel=True, cache=True)
-def pairwise_rowsum(x, m, rho, k, c, mat, kir, M, n_real, off, nbr, box, kid, h, s, eta2, out, rw=None):
+def pairwise_rowsum(x, m, rho, k, c, mat, kir, M, n_real, off, nbr, box, kid, h, s, eta2, out, ring=None):
     """Half the Gershgorin row sums D_a of the (linearised) map T -> dT/dt: forward Euler is stable
-    for dt <= 1/max D (``rw``: as pairwise_dedt; a ring factor counts with its magnitude)."""
+    for dt <= 1/max D (``ring``: as pairwise_dedt)."""
     for i in prange(n_real):
         acc = 0.0
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
             F, r2 = pair_F(x, i, j, box, kid, h, s, eta2)
             kbar = pair_conductance(k[i], k[j], mat[i] == mat[j], kir)
-            acc += m[j] / rho[j] * kbar * abs(ring_weight(rw, i, j)) * abs(F) / (0.5 * (M[i] + M[j]))
+            acc += m[j] / rho[j] * kbar * ring_factor(ring, i, j) * abs(F) / (0.5 * (M[i] + M[j]))
         out[i] = acc / (rho[i] * c[i])
 
 
@@ -195,7 +188,7 @@ class Pairwise(ThermalBase):
         """The density of the pair sums: rho, or eta = 2 pi r rho in (r, z) (sphv.geometry)."""
         return p.rho if self.geometry is None else self.geometry.pair_density(p)
 
-    def _rw(self, p):
+    def _ring(self, p):
         return None if self.geometry is None else self.geometry.ring_radius(p)
 
     def kirchhoff_args(self, p):
@@ -209,7 +202,7 @@ class Pairwise(ThermalBase):
         if self.fused:
             return
         pairwise_dedt(p.x, p.m, self._rho(p), p.T, p.k, *self.kirchhoff_args(p), p["M_lap"], p.n_real, nl.off,
-                      nl.nbr, *self._args(), out, self._rw(p))
+                      nl.nbr, *self._args(), out, self._ring(p))
 
     def bound_properties(self, p):
         """(k, c) for the time-step bound.  With phase change, k and c of a particle change as it melts
@@ -238,7 +231,7 @@ class Pairwise(ThermalBase):
         _, mat, kir = self.kirchhoff_args(p)
         k, c = self.bound_properties(p)
         pairwise_rowsum(p.x, p.m, self._rho(p), k, c, mat, kir, p["M_lap"], p.n_real, nl.off, nl.nbr, *self._args(),
-                        D, self._rw(p))
+                        D, self._ring(p))
         dmax = D.max() if D.size else 0.0
         self._dt = self.dt_factor / dmax if dmax > 0 else np.inf
         return {"conduction": self._dt}

@@ -233,11 +233,13 @@ def case_a1(quick=False):
             fin = r.levels[-1].errors
             r.checks = [
                 Check("L2 / (T0 - Ts) (finest)", fin["L2"], "<=", 1e-2,
-                      "the issue's bound; the renormalised pairwise operator is second order, the ring weights "
-                      "keep it so up to the axis, and the antisymmetric reservoir puts the surface at R to O(dx^2)"),
+                      "the issue's bound; the renormalised pairwise operator is second order away from the axis "
+                      "(the two columns beside it carry a fixed few-per-cent error from the kink of |r| in the ring "
+                      "weight, in a layer whose ring volume falls as dx^2), and the antisymmetric reservoir puts "
+                      "the surface at R to O(dx^2)"),
                 Check("order L2", r.order("L2"), ">=", 1.8,
-                      "the issue's bound: a second-order operator (the uniform start's jump at t = 0 is taken "
-                      "by the antisymmetric reservoir as the series takes it)"),
+                      "the issue's bound: a second-order operator in the ring-volume-weighted norm (the uniform "
+                      "start's jump at t = 0 is taken by the antisymmetric reservoir as the series takes it)"),
             ]
             out.append(r)
     dE, spread = insulated_energy(10 if quick else 20)
