@@ -7,7 +7,7 @@ by name from YAML.
     class Pairwise: ...
 
 Kinds used by sphv: ``kernel``, ``eos``, ``dissipation``, ``density``, ``constitutive``, ``viscosity``,
-``regularisation``, ``mechanics`` (the ``seed`` preset over those),
+``regularisation``, ``surface_tension``, ``mechanics`` (the ``seed`` preset over those),
 ``thermal``, ``phase``, ``integrator``, ``geometry``, and ``case``: the verification cases, which register from the ``verification`` package when the
 harness loads them (``verification.harness.load_cases``); the core never imports the harness.  A third-party package adds plug-ins by naming a module in the
 entry-point group ``sphv.plugins`` of its own ``pyproject.toml``::
@@ -34,6 +34,7 @@ BUILTIN_MODULES = (
     "sphv.eos",
     "sphv.dissipation",
     "sphv.regularisation",
+    "sphv.surface_tension",
     "sphv.geometry",
     "sphv.mechanics.solid",
     "sphv.mechanics.kinds",

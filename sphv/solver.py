@@ -233,10 +233,12 @@ class Solver:
         return float(np.sum(self.p.real("m") * self.p.real("e")))
 
     def total_energy(self) -> float:
-        """Kinetic plus internal (thermal, latent, stored elastic) energy of the real particles, J
-        (per unit length in 2D).  Fixed particles do no work (v = 0), so it is invariant."""
-        ke = self._mech.kinetic_energy(self.p) if self._mech is not None else 0.0
-        return ke + self.energy()
+        """Kinetic plus internal (thermal, latent, stored elastic) energy of the real particles, plus the
+        surface energy gained since the start (a surface-tension model's, sphv.surface_tension), J (per
+        unit length in 2D).  Fixed particles do no work (v = 0), so it is invariant."""
+        if self._mech is None:
+            return self.energy()
+        return self._mech.kinetic_energy(self.p) + self.energy() + self._mech.surface_energy()
 
     def energy_error(self) -> float:
         """The relative total-energy error of the seed's eqs. (13)-(14): (E - E0) / KE0, the change of
@@ -345,15 +347,16 @@ class Solver:
 
 
 def thermal_solver(particles, *, scheme="pairwise", options=None, kernel="cubic", h, domain=None,
-                   walls=(), integrator="euler", phase="none", phase_options=None) -> Solver:
-    """A conduction-only solver: one thermal scheme, nothing else."""
+                   walls=(), integrator="euler", phase="none", phase_options=None, geometry=None) -> Solver:
+    """A conduction-only solver: one thermal scheme, nothing else (``geometry``: sphv.geometry, default
+    Cartesian)."""
     kern = REGISTRY.get("kernel", kernel) if isinstance(kernel, str) else kernel
     plug = REGISTRY.plugin("thermal", scheme)
     opts = plug.options(options)
     dom = domain or neighbours.Domain.open()
     mod = plug.obj(kern, h, particles.dim, dom, **opts)
     return Solver(particles, [mod], kernel=kern, h=h, domain=dom, walls=walls, integrator=integrator,
-                  phase=phase, phase_options=phase_options)
+                  phase=phase, phase_options=phase_options, geometry=geometry)
 
 
 __all__ = ["Solver", "thermal_solver", "Wall"]

@@ -96,6 +96,26 @@ def disc_on_block_mesh(R, yc, W, H, hm, half=False, jitter=0.0, seed=0):
     return mesh, drop
 
 
+def half_disc_mesh(R, n):
+    """Triangulation of the half disc x >= 0, x^2 + y^2 <= R^2 (a sphere's (r, z) section): a square
+    grid of spacing R / n inside, n pi points on the arc, Delaunay, triangles with their centroid outside
+    dropped."""
+    hm = R / n
+    g = np.arange(0, n + 1) * hm
+    X, Y = np.meshgrid(g, np.r_[-g[::-1], g[1:]], indexing="ij")
+    X, Y = X.ravel(), Y.ravel()
+    keep = X ** 2 + Y ** 2 < (R - 0.5 * hm) ** 2
+    na = int(np.ceil(np.pi * R / hm))
+    th = np.linspace(-np.pi / 2, np.pi / 2, na + 1)
+    arc = np.c_[R * np.cos(th), R * np.sin(th)]
+    arc[[0, -1], 0] = 0.0
+    P = np.r_[np.c_[X[keep], Y[keep]], arc]
+    tri = Delaunay(P).simplices
+    c = P[tri].mean(axis=1)
+    tri = tri[(c[:, 0] ** 2 + c[:, 1] ** 2 < R ** 2) & (c[:, 0] > 0)]
+    return MeshTri(P.T.copy(), tri.T.copy())
+
+
 def refined_disc_mesh(mesh, R, yc, times=1):
     """Uniform refinement (each triangle into four) of a :func:`disc_on_block_mesh` mesh, the new
     nodes on the drop's arc moved radially onto the circle, so the levels are nested and the shapes of
@@ -673,7 +693,8 @@ class _Pattern:
 
 
 def stefan_fem(mesh, mat_elem, materials, T0_elem, t_end, nsteps, dirichlet=None, samples=(), callback=None,
-               tol=1e-10, max_newton=40, full_steps=12, time="bdf2", grading=1.0, stats=None, gmres_max=20):
+               tol=1e-10, max_newton=40, full_steps=12, time="bdf2", grading=1.0, stats=None, gmres_max=20,
+               axisymmetric=False):
     """Sharp-interface enthalpy FEM with the latent heat integrated exactly over each element.
 
     Unknowns: nodal temperatures, P1.  Energy of node i:
@@ -692,6 +713,14 @@ def stefan_fem(mesh, mat_elem, materials, T0_elem, t_end, nsteps, dirichlet=None
     :class:`NewtonError` when it does not converge.  Initial state: nodal T chosen (Newton) so that
     each node's energy is the lumped projection of rho e_a(T0) of the element-wise initial field.
 
+    ``axisymmetric``: the mesh is the (r, z) half-plane x = r >= 0 and every integral carries the ring
+    weight 2 pi r (the r-weighted weak form of (1/r) d/dr (r k dT/dr) + d/dz (k dT/dz)): the lumped
+    masses and the stiffness exactly (their integrands stay polynomial), the element measure as
+    2 pi r_centroid |e| (exact for a triangle).  The axis r = 0 needs no condition (the weight
+    vanishes there).  One approximation: an element's liquid fraction stays its area fraction of the
+    linear T_h, not its r-weighted one; the two differ by O(h / r) on the elements the front crosses, a
+    strip of width h, so the latent heat's error is O(h^2) globally and smooth in h.
+
     ``callback(t, T, phi)`` at the ``samples`` (phi: element liquid fractions).  Returns
     (T, phi, info) with info the lumped masses W (nodes, materials), element measures and stats.
     """
@@ -702,14 +731,21 @@ def stefan_fem(mesh, mat_elem, materials, T0_elem, t_end, nsteps, dirichlet=None
     T0_elem = np.broadcast_to(np.asarray(T0_elem, float), mat_elem.shape)
     meas = _element_measure(mesh)
     nv = mesh.t.shape[0]
+    if axisymmetric:
+        if mesh.dim() != 2 or mesh.p[0].min() < -1e-12 * np.ptp(mesh.p[0]):
+            raise ValueError("stefan_fem(axisymmetric=True) needs a 2D mesh of the half-plane r = x >= 0")
+        meas = meas * 2.0 * np.pi * mesh.p[0, mesh.t].mean(axis=0)
+
+    def ring(w):
+        return 2.0 * np.pi * w.x[0] if axisymmetric else 1.0
 
     @LinearForm
     def lump(v, w):
-        return w["g"] * v
+        return w["g"] * v * ring(w)
 
     @BilinearForm
     def stiff(u, v, w):
-        return w["g"] * dot(grad(u), grad(v))
+        return w["g"] * dot(grad(u), grad(v)) * ring(w)
 
     W = np.zeros((basis.N, nmat))
     Ks = []

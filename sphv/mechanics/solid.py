@@ -163,15 +163,17 @@ class Mechanics(Module):
                  cfl=0.3, artificial_stress=0.0, artificial_stress_exponent=4.0, melt_min_pressure=None, xsph=0.0,
                  accel_factor=0.25, balsara=False, fuse_conduction=True, density="continuity", gradient="standard",
                  dissipation=None, density_model=None, constitutive=None, viscosity=None, eos_model=None,
-                 regularisation=None):
+                 regularisation=None, surface_tension=None):
         """The seed preset: its options build one plug-in of each kind (sphv.mechanics.kinds),
         unless the plug-in object is given: ``dissipation`` (default Monaghan with ``alpha``,
         ``beta``, ``balsara``), ``density_model`` (from ``density``), ``constitutive`` (elastic-plastic
         if ``strength``, else none), ``viscosity`` (newtonian), ``eos_model`` (the EOS ``eos`` with its
-        defaults), ``regularisation`` (none: the seed's; sphv.regularisation)."""
+        defaults), ``regularisation`` (none: the seed's; sphv.regularisation), ``surface_tension``
+        (none: the seed's; sphv.surface_tension)."""
         from ..dissipation.monaghan import Monaghan
         from ..errors import InputError
         from ..regularisation import NoRegularisation
+        from ..surface_tension import NoSurfaceTension
         from .kinds import Continuity, ElasticPlastic, Newtonian, NoStrength, Summation
         if density not in ("continuity", "summation"):
             raise InputError(f"unknown density method '{density}'", key="density", expected="continuity or summation")
@@ -184,6 +186,7 @@ class Mechanics(Module):
         self.viscosity = viscosity or Newtonian()
         self.dissipation = Monaghan(alpha, beta, balsara) if dissipation is None else dissipation
         self.regularisation = regularisation or NoRegularisation()
+        self.surface_tension = surface_tension or NoSurfaceTension()
         self._nl = None                     # the neighbour lists of the last build (the regularisation's)
         self.fuse_conduction = bool(fuse_conduction)
         self.conduction = None
@@ -210,12 +213,15 @@ class Mechanics(Module):
         self.budget = {"plastic_J": 0.0, "viscous_J": 0.0, self.dissipation.budget_key: 0.0}
         if self.regularisation.active:
             self.budget["regularisation_J"] = 0.0
+        if self.surface_tension.active:
+            self.budget["surface_J"] = 0.0      # surface energy gained since the start (minus the capillary work)
         self.names = [getattr(m, "name", f"material {k}") for k, m in enumerate(materials)]
         self.dissipation_by_group = {}      # "material/melt|solid" -> J of the pair dissipation's heat
         self.art_eps = float(artificial_stress)
         self.art_n = float(artificial_stress_exponent) if self.art_eps > 0 else 0.0
         self.w_dp = kernel.shape(self.dim, 1.0 / kernel.h_factor)
         self.constitutive.check(self.G, materials)
+        self.surface_tension.setup(self, materials)
 
     @property
     def axisymmetric(self) -> bool:
@@ -246,6 +252,14 @@ class Mechanics(Module):
             p.add(name)
         self.dissipation.allocate(p)
         self.regularisation.allocate(p)
+        if self.surface_tension.active:
+            gname = getattr(self.geometry, "name", "cartesian")
+            if gname not in self.surface_tension.geometries:
+                from ..errors import InputError
+                raise InputError(f"the {self.surface_tension.name} surface tension does not support the {gname} "
+                                 f"geometry (it supports: {', '.join(self.surface_tension.geometries)})",
+                                 key="physics.surface_tension", expected="csf for an axisymmetric scene")
+            self.surface_tension.allocate(p, self)
         if "e0" not in p:
             p["e0"] = p.e.copy()
         p.add("phase", dtype=np.int8)
@@ -303,6 +317,8 @@ class Mechanics(Module):
                        self.dissipation.term(p, self.h, ring), art, heat, xsph, p["dvdt"], p["L"], p["de_av"],
                        None if heat is None else p.add("dedt"), p["xdot"] if xsph is not None else None,
                        cont, None if cont is None else p["drho_d"], p["axis_q"] if axi else None)
+        if self.surface_tension.active:
+            self.surface_tension.apply(p, nl, self, self.liquid(p))
         if axi:
             self._hoop(p)
         mechanics_rates(p.rho, p["sig"], p["S"], p["L"], p.mat, p["phase"], self.G, nr, has_phase, self.strength,
@@ -317,6 +333,19 @@ class Mechanics(Module):
             p["dvdt"][:nr][fx] = 0.0
             if self.xsph > 0:
                 p["xdot"][:nr][fx] = 0.0
+
+    def liquid(self, p):
+        """int8 over all particles: 1 where a particle is melt (the rule of ``assemble_stress``: every
+        particle without strength, else the phase model's melt label)."""
+        if not self.strength:
+            return np.ones(p.n, np.int8)
+        if self.has("f"):
+            return (p["phase"][:p.n] == 2).astype(np.int8)
+        return np.zeros(p.n, np.int8)
+
+    def surface_energy(self) -> float:
+        """The surface energy gained since the start, J (0 without surface tension)."""
+        return self.budget.get("surface_J", 0.0)
 
     def _hoop(self, p):
         """The hoop terms of (r, z) after the sweep: the hoop strain rate L_tt = v_r / r in the
@@ -357,6 +386,11 @@ class Mechanics(Module):
             dep = p["eps_p"][:nr] - before
             yielded = dep > 0
             b["plastic_J"] += float(np.sum(V[yielded] * self.Y[p.mat[:nr]][yielded] * dep[yielded]))
+        if self.surface_tension.active:
+            a = p["a_st"][:nr]
+            if self.has("fixed"):
+                a = np.where(p["fixed"][:nr, None], 0.0, a)
+            b["surface_J"] -= dt * float(np.sum(p.m[:nr] * np.sum(a * p["v"][:nr], axis=1)))
         if self.regularisation.active and self._nl is not None:
             b["regularisation_J"] += self.regularisation.apply(p, self._nl, self, dt)
 
@@ -404,6 +438,8 @@ class Mechanics(Module):
             # exponentially at cfl 0.3, ran stable at 0.15)
             r = np.maximum(p.x[:nr, 0], 1e-3 * self.h)
             parts["axis"] = self.cfl * float(np.min(self.h / (speed * (1.0 + self.h / (2.0 * r)))))
+        if self.surface_tension.active:
+            parts.update(self.surface_tension.dt_parts(p, self))
         return {**parts, "acoustic": self.cfl * self.h / speed.max(),
                 "viscous": 0.125 * np.min(p.rho[:nr][mu > 0] / mu[mu > 0]) * self.h ** 2 if np.any(mu > 0) else np.inf,
                 "acceleration": self.accel_factor * np.sqrt(self.h / amax) if amax > 0 and self.accel_factor > 0

@@ -206,7 +206,7 @@ T_END = 0.4e-6
 SAMPLE_T = (0.05e-6, 0.1e-6, 0.2e-6, 0.3e-6, 0.4e-6)
 
 
-def _half_positions(dx):
+def _half_positions(dx, W=W, H=H):
     blk = lattice([0.0, -H], [W / 2, 0.0], dx)
     top = lattice([0.0, 0.0], [W / 2, YC + R + dx], dx)
     top = top[top[:, 0] ** 2 + (top[:, 1] - YC) ** 2 < R ** 2]
@@ -248,7 +248,9 @@ def _axis_front_T(y, T, Tm):
     return float(y[i - 1] + (Tm - T[i - 1]) / (T[i] - T[i - 1]) * (y[i] - y[i - 1]))
 
 
-def _fem_s4(steel, iron, refine, nsteps):
+def _fem_s4(steel, iron, refine, nsteps, axisymmetric=False):
+    """One FEM level of S4 (``axisymmetric``: A4's sphere on a cylindrical block, the same section
+    read as (r, z) with the r-weighted weak form)."""
     mesh, drop = disc_on_block_mesh(R, YC, W, H, S4_BASE_HM, half=True)
     mesh, drop = refined_disc_mesh(mesh, R, YC, refine)
     axis = np.flatnonzero((np.abs(mesh.p[0]) < 1e-9 * W) & (mesh.p[1] >= 0))
@@ -257,7 +259,7 @@ def _fem_s4(steel, iron, refine, nsteps):
     with Timer() as tm:
         T, phi, info = stefan_fem(mesh, drop.astype(int), [iron, steel], np.where(drop, 1380.0, 300.0), T_END,
                                   nsteps, samples=SAMPLE_T, callback=lambda t, T, f: rec.append((T, f)),
-                                  grading=2.0, stats=st)
+                                  grading=2.0, stats=st, axisymmetric=axisymmetric)
     m = info["measure"]
     solid = [1.0 - float(np.sum((m * f)[drop]) / np.sum(m[drop])) for _, f in rec]
     front = [_axis_front_T(mesh.p[1, axis], Tn[axis], steel.melting_temperature) for Tn, _ in rec]
@@ -283,10 +285,10 @@ def richardson(q, ratio=2.0):
     return q[2] + (q[2] - q[1]) / (ratio ** p - 1.0), p, per
 
 
-def s4_reference(steel, iron):
+def s4_reference(steel, iron, axisymmetric=False):
     """The S4 reference: FEM on the nested levels, Richardson-extrapolated in h, with its error estimate
-    (see the checks' reasons) and the time error measured on one level."""
-    fem = [_fem_s4(steel, iron, k, S4_STEPS * 2 ** k) for k in S4_LEVELS]
+    (see the checks' reasons) and the time error measured on one level (``axisymmetric``: A4's)."""
+    fem = [_fem_s4(steel, iron, k, S4_STEPS * 2 ** k, axisymmetric) for k in S4_LEVELS]
     out = {"fem": fem}
     for key in ("solid", "front"):
         q = np.array([f[key] for f in fem])
@@ -298,8 +300,8 @@ def s4_reference(steel, iron):
         out[key + "_orders_per_sample"] = per_fine
         out[key + "_space_err"] = np.abs(fine - coarse)
     n0 = S4_STEPS * 2 ** S4_TIME_LEVEL
-    tl = [fem[S4_LEVELS.index(S4_TIME_LEVEL)], _fem_s4(steel, iron, S4_TIME_LEVEL, 2 * n0),
-          _fem_s4(steel, iron, S4_TIME_LEVEL, 4 * n0)]
+    tl = [fem[S4_LEVELS.index(S4_TIME_LEVEL)], _fem_s4(steel, iron, S4_TIME_LEVEL, 2 * n0, axisymmetric),
+          _fem_s4(steel, iron, S4_TIME_LEVEL, 4 * n0, axisymmetric)]
     out["time_levels"] = tl
     for key in ("solid", "front"):
         q = np.array([f[key] for f in tl])

@@ -1,0 +1,79 @@
+"""Surface tension (registry kind ``surface_tension``): the capillary force on the melt's free surface.
+
+A model is a plug-in class (subclass of :class:`SurfaceTension`) that the mechanics calls once per
+evaluation, after its momentum sweep: ``apply(p, nl, mech, liquid)`` adds the capillary acceleration
+of the real particles to ``dvdt`` and keeps it in ``a_st`` (the mechanics books its work).
+``liquid`` (int8 over real particles and ghosts) marks the particles that feel it: the melt (a
+phase model's label; in a scene without strength, every particle), of a material with a
+``surface_tension``.  A particle that crystallizes stops feeling it.
+
+Energy.  The capillary force does work on the flow; the mechanics keeps ``surface_J``, the
+surface energy gained since the start (minus that work: sum over steps of -dt sum m a_st . v), and
+adds it to the total energy, so the energy error stays meaningful with surface tension on.  A
+conservative model (``pairwise``) also has ``potential(p, nl, liquid)``, the pair potential itself,
+against which T3 checks the booking.
+
+* ``none``: no surface tension (the seed's: it names this as its main limitation).
+* ``csf``: continuum surface force for a free surface (Morris 2000; Brackbill et al. 1992), the
+  normal from the particle concentration, a reliable-normal filter, the curvature from the
+  divergence of the filtered unit normal (sphv.surface_tension.csf).
+* ``pairwise``: a cohesive pair force with a compact potential (Tartakovsky & Meakin 2005), its
+  strength derived from sigma for the kernel's support and the lattice (sphv.surface_tension.pairwise).
+
+In the contact of the melt with a solid (the substrate, crystallized melt) neither model puts a
+force: the concentration counts every particle (csf), the cohesion acts on every pair with a melt
+particle in it (pairwise), so the solid continues the melt and the contact line is left to the
+flow (no wetting model; the contact angle is not imposed).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..registry import register
+
+
+class SurfaceTension:
+    """The surface-tension protocol.  ``active``: whether ``apply`` does anything (a scene without
+    one pays nothing).  ``geometries``: the geometries it supports (the mechanics refuses others,
+    naming the model).  ``conserves_momentum``: whether its pair forces are equal and opposite."""
+
+    active = False
+    geometries = ("cartesian", "axisymmetric")
+    conserves_momentum = True
+    name = "none"
+
+    def setup(self, mech, materials) -> None:
+        """Once, when the mechanics is built: the materials' sigma (N/m) and whatever is derived from
+        the kernel and h."""
+
+    def allocate(self, p, mech) -> None:
+        pass
+
+    def apply(self, p, nl, mech, liquid) -> None:
+        """Add the capillary acceleration of the real particles to ``p["dvdt"]`` and store it in
+        ``p["a_st"]``."""
+
+    def potential(self, p, nl, mech, liquid):
+        """The model's potential energy (J), or None where the force has none (csf)."""
+        return None
+
+
+@register("surface_tension", "none")
+class NoSurfaceTension(SurfaceTension):
+    """No surface tension: the seed's (a free surface carries no capillary force)."""
+
+
+def material_sigma(materials) -> np.ndarray:
+    """Each material's surface tension, N/m (0 where the file gives none)."""
+    return np.array([float(getattr(m, "surface_tension", None) or 0.0) for m in materials])
+
+
+def lattice_spacing(p, mech) -> float:
+    """The particle spacing of the scene: the median over real particles of (particle volume)^(1/d),
+    the volume in the pair sums' measure (the area m / eta in (r, z))."""
+    nr = p.n_real
+    rho = mech.geometry.pair_density(p)[:nr] if mech.axisymmetric else p.rho[:nr]
+    return float(np.median((p.m[:nr] / rho) ** (1.0 / mech.dim)))
+
+
+from . import csf, pairwise  # noqa: E402,F401  (registers sphv's own models)

@@ -1,0 +1,184 @@
+"""Continuum surface force on a free surface (Brackbill, Kothe & Zemach 1992; Morris 2000, Int. J.
+Numer. Meth. Fluids 33, 333; REFERENCES.md 10d).
+
+Three passes (ordered stages, each a gather-only sweep):
+
+1. **Normal.**  n_a = grad C_a = sum_b V_b grad_a W_ab, the gradient of the particle concentration
+   C = sum_b V_b W_ab over every neighbour (any material: a solid continues the melt).  It vanishes
+   in the bulk and points inwards at a free surface with |n| ~ 1 / h: the surface's delta function
+   times its inward unit normal.
+2. **Reliable normals** (Morris's filter): N_a = 1 where |n_a| h > ``normal_threshold``, else 0; a
+   bulk particle's noisy n would otherwise give a normal without a surface.  The curvature from the
+   divergence of the filtered unit normal n^ = n / |n|, renormalised by the reliable neighbours'
+   share of the kernel (Morris 2000, eq. 27), since the free surface cuts the support:
+
+       kappa_a = -[sum_b N_b V_b (n^_b - n^_a) . grad_a W_ab] / [sum_b N_b V_b W_ab]   (+ -n^_r / r in (r, z))
+
+   (n^ inward, so kappa = -div n^ is positive on a convex drop; in (r, z) the azimuthal curvature
+   -n^_r / r is added).
+3. **Force.**  a_a = sigma kappa_a n_a / (S rho_a) on the melt particles with a reliable normal.
+
+**Calibration of the delta function.**  At a free surface the particles sample only the inside of
+the concentration's fall, so sum V |n| across the surface is S < 1 (the fall from C_bulk to the
+outermost layer's C, not to 0).  S is computed, not fitted: the sum over a column of the flat
+surface of the scene's lattice (spacing dx, the kernel at h, the filter applied), so that the force
+integrated across a flat layer is sigma kappa per unit area.
+
+The force is not a pair force: momentum is conserved only as far as the surface is symmetric (T3
+measures the departure).  Its work is booked as surface energy (sphv.surface_tension).
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from ..boundaries import sync_mirrors
+from ..kernels import kernel_fac, kernel_w
+from ..pairs import separation
+from ..registry import Param, register
+from . import SurfaceTension, lattice_spacing, material_sigma
+from .pairwise import capillary_dt
+
+
+@njit(parallel=True, cache=True)
+def normal_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, normal):
+    """n_a = sum_b V_b grad_a W_ab over every neighbour (gather only)."""
+    ih = 1.0 / h
+    for i in prange(n_real):
+        c0 = c1 = c2 = 0.0
+        for p in range(off[i], off[i + 1]):
+            j = nbr[p]
+            d0, d1, d2, r2 = separation(x, i, j, box)
+            if r2 == 0.0:
+                continue
+            f = s * kernel_fac(kid, len(box), np.sqrt(r2) * ih) * m[j] / rho[j]
+            c0 += f * d0
+            c1 += f * d1
+            c2 += f * d2
+        normal[i, 0] = c0
+        normal[i, 1] = c1
+        normal[i, 2] = c2
+
+
+@njit(parallel=True, cache=True)
+def curvature_sweep(box, x, m, rho, rho_phys, n_real, off, nbr, kid, h, s, w0, normal, thr, coef, axis_r,
+                    kappa, a_st):
+    """kappa_a from the reliable unit normals and the acceleration coef_a kappa_a n_a / rho_a on the
+    particles with coef_a > 0 (``coef`` = sigma / S on the melt, else 0) and a reliable normal;
+    ``axis_r``: the ring radii in (r, z) (adds the azimuthal curvature), or an empty array."""
+    ih = 1.0 / h
+    dim = len(box)
+    for i in prange(n_real):
+        a_st[i, 0] = 0.0
+        a_st[i, 1] = 0.0
+        a_st[i, 2] = 0.0
+        kappa[i] = 0.0
+        ni = np.sqrt(normal[i, 0] ** 2 + normal[i, 1] ** 2 + normal[i, 2] ** 2)
+        if coef[i] <= 0.0 or ni * h <= thr:
+            continue
+        u0, u1, u2 = normal[i, 0] / ni, normal[i, 1] / ni, normal[i, 2] / ni
+        div = 0.0
+        shep = w0 * m[i] / rho[i]
+        for p in range(off[i], off[i + 1]):
+            j = nbr[p]
+            nj = np.sqrt(normal[j, 0] ** 2 + normal[j, 1] ** 2 + normal[j, 2] ** 2)
+            if nj * h <= thr:
+                continue
+            d0, d1, d2, r2 = separation(x, i, j, box)
+            if r2 == 0.0:
+                continue
+            q = np.sqrt(r2) * ih
+            vj = m[j] / rho[j]
+            f = s * kernel_fac(kid, dim, q) * vj
+            div += f * ((normal[j, 0] / nj - u0) * d0 + (normal[j, 1] / nj - u1) * d1 + (normal[j, 2] / nj - u2) * d2)
+            shep += vj * s * h * h * kernel_w(kid, dim, q)
+        k = -div / shep
+        if axis_r.size > 0:
+            k -= u0 / max(axis_r[i], 1e-3 * h)
+        kappa[i] = k
+        c = coef[i] * k / rho_phys[i]
+        a_st[i, 0] = c * normal[i, 0]
+        a_st[i, 1] = c * normal[i, 1]
+        a_st[i, 2] = c * normal[i, 2]
+
+
+def delta_calibration(kernel, dim: int, h: float, dx: float, threshold: float) -> float:
+    """S = sum over a column of a flat free surface of the square / cubic lattice (spacing dx, the
+    body below the plane) of |n| dx, the filter applied: what the sampled delta function integrates
+    to across the surface."""
+    R = kernel.support * h
+    n = int(np.ceil(R / dx)) + 1
+    g = (np.arange(-n, n + 1)) * dx
+    layers = np.arange(n + 1)
+    total = 0.0
+    for k in layers:                        # the particle at depth (k + 1/2) dx below the surface
+        z_i = -(k + 0.5) * dx
+        axes = np.meshgrid(*([g] * (dim - 1) + [-(np.arange(2 * n + k + 2) + 0.5) * dx]), indexing="ij")
+        L = np.stack([a.ravel() for a in axes], axis=1)
+        rel = np.zeros_like(L)
+        rel[:, :-1] = -L[:, :-1]            # x_i - x_j with x_i at the origin of the tangential axes
+        rel[:, -1] = z_i - L[:, -1]
+        r = np.linalg.norm(rel, axis=1)
+        keep = (r > 0) & (r < R)
+        grad = kernel.grad(rel[keep], h, dim) * dx ** dim
+        nz = float(np.abs(grad[:, -1].sum()))
+        if nz * h > threshold:
+            total += nz * dx
+    return total
+
+
+@register("surface_tension", "csf", params=[
+    Param("normal_threshold", 0.1, "1", "Morris's reliable-normal filter: a normal counts where |grad C| h exceeds it "
+          "(Morris 2000 uses 0.01 for a colour jump between two fluids; a free surface's |grad C| h is ~0.3-0.5 "
+          "and a disordered bulk's noise reaches a few 0.01)", low=0.0, low_open=True, high=1.0,
+          why="0 would take every bulk particle's noise for a surface; at 1 no surface particle passes"),
+])
+class CSF(SurfaceTension):
+    """Continuum surface force for a free surface, with Morris's (2000) reliable-normal filter."""
+
+    active = True
+    conserves_momentum = False
+    name = "csf"
+
+    def __init__(self, normal_threshold=0.1):
+        self.threshold = float(normal_threshold)
+        self.S = None
+
+    def setup(self, mech, materials):
+        self.sigma = material_sigma(materials)
+
+    def allocate(self, p, mech):
+        self.dx = lattice_spacing(p, mech)
+        self.S = delta_calibration(mech.kernel, mech.dim, mech.h, self.dx, self.threshold)
+        p.add("a_st", (3,))
+        p.add("st_n", (3,))
+        p.add("kappa")
+
+    def apply(self, p, nl, mech, liquid):
+        nr = p.n_real
+        kern = mech.kernel
+        rho_s = mech.geometry.pair_density(p) if mech.axisymmetric else p.rho
+        normal_sweep(mech.box, p.x, p.m, rho_s, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s, p["st_n"])
+        if p.ghosts is not None and p.ghosts.n:
+            sync_mirrors(p, ("st_n",))
+        coef = np.where(liquid != 0, self.sigma[p.mat], 0.0) / self.S
+        w0 = kern.norm(mech.dim, mech.h) * kern.shape(mech.dim, 0.0)
+        axis_r = np.abs(p.x[:, 0]) if mech.axisymmetric else np.empty(0)
+        curvature_sweep(mech.box, p.x, p.m, rho_s, p.rho, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s, w0,
+                        p["st_n"], self.threshold, coef, axis_r, p["kappa"], p["a_st"])
+        p["dvdt"][:nr] += p["a_st"][:nr]
+
+    def surface_area(self, p, mech, liquid):
+        """The melt's surface measure sum V |n| / S over reliable normals (m^2, per unit length in 2D;
+        in (r, z) the ring volumes make it the revolved area)."""
+        nr = p.n_real
+        n = np.linalg.norm(p["st_n"][:nr], axis=1)
+        on = (liquid[:nr] != 0) & (n * mech.h > self.threshold)
+        V = mech.volume(p)
+        return float(np.sum(V[on] * n[on]) / self.S)
+
+    def dt_parts(self, p, mech) -> dict:
+        return {"capillary": capillary_dt(p, mech, self.sigma)}
+
+    def describe(self) -> dict:
+        return {"model": "csf", "delta_calibration_S": self.S, "normal_threshold": self.threshold}
