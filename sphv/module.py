@@ -20,7 +20,7 @@ The other hooks default to doing nothing: ``allocate(p)`` (create the fields it 
 ``fuse(modules)`` (take over another module's pair loop; that module's ``fused`` becomes True),
 ``post_step(p, dt)`` (corrections after the integrator's step), ``state()`` / ``set_state(s)``
 (what an exact restart needs).  ``carries_momentum``: the module owns the kinetic energy
-(``kinetic_energy(p)``, and ``surface_energy()``, the capillary work it booked); at most one does.  ``dt_refresh``: how often a costly time-step bound is
+(``kinetic_energy(p)``, and ``surface_energy(p)``, the surface energy gained since the start); at most one does.  ``dt_refresh``: how often a costly time-step bound is
 re-evaluated (the solver sets 10 when particles move).  ``geometry``: the scene's geometry object
 (sphv.geometry), set by the solver before ``allocate``; volumes and masses come from it.
 ``geometries``: the geometries (their registered names) the module supports; the solver refuses a
@@ -83,6 +83,6 @@ class Module:
     def kinetic_energy(self, p) -> float:
         return 0.0
 
-    def surface_energy(self) -> float:
+    def surface_energy(self, p) -> float:
         """Surface energy gained since the start, J (a momentum-carrying module with surface tension)."""
         return 0.0

@@ -29,9 +29,10 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
       # dissipation: {model: monaghan, alpha: 1.0, beta: 2.0, balsara: true}
                                        # a plug-in by kind (sphv list dissipation), or its bare name
                                        # (dissipation: riemann): eos, dissipation, density,
-                                       # constitutive, viscosity, regularisation (shifting) may each be
-                                       # named so; without them the seed
-                                       # preset's options (eos, alpha/beta/balsara, density, strength) choose
+                                       # constitutive, viscosity, regularisation (shifting), surface_tension
+                                       # (csf, pairwise: sphv list surface_tension) may each be named so;
+                                       # without them the seed preset's options (eos, alpha/beta/balsara,
+                                       # density, strength) choose, and there is no surface tension
     stop:
       max_speed: 50 m/s                # the seed's criterion, over the particles attached to the substrate
       max_time: 300 ns                 # cap of the impact stage
@@ -127,6 +128,7 @@ class PhysicsSpec(_Strict):
     constitutive: dict[str, Any] | str | None = None
     viscosity: dict[str, Any] | str | None = None
     regularisation: dict[str, Any] | str | None = None
+    surface_tension: dict[str, Any] | str | None = None
 
     @model_validator(mode="after")
     def _default_mechanics(self):
@@ -140,7 +142,7 @@ class PhysicsSpec(_Strict):
 
 #: the kinds a scene may name under physics, and the seed preset's options each one replaces
 PRESET_OPTIONS = {"eos": ("eos",), "dissipation": ("alpha", "beta", "balsara"), "density": ("density",),
-                  "constitutive": ("strength",), "viscosity": (), "regularisation": ()}
+                  "constitutive": ("strength",), "viscosity": (), "regularisation": (), "surface_tension": ()}
 
 
 class StopSpec(_Strict):

@@ -238,7 +238,7 @@ class Solver:
         unit length in 2D).  Fixed particles do no work (v = 0), so it is invariant."""
         if self._mech is None:
             return self.energy()
-        return self._mech.kinetic_energy(self.p) + self.energy() + self._mech.surface_energy()
+        return self._mech.kinetic_energy(self.p) + self.energy() + self._mech.surface_energy(self.p)
 
     def energy_error(self) -> float:
         """The relative total-energy error of the seed's eqs. (13)-(14): (E - E0) / KE0, the change of

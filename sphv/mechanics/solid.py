@@ -197,6 +197,8 @@ class Mechanics(Module):
                         ("e", "dedt_mech"))
         if self.summation:
             self.evolves = tuple(e for e in self.evolves if e[0] != "rho")
+        if self.surface_tension.active:     # the surface energy per unit mass, integrated like e (sphv.surface_tension)
+            self.evolves = self.evolves + (("e_st", "dedt_st"),)
         if self.xsph > 0:
             self.writes = self.writes + ("xdot",)
         self.kernel, self.h, self.dim = kernel, float(h), int(dim)
@@ -213,8 +215,6 @@ class Mechanics(Module):
         self.budget = {"plastic_J": 0.0, "viscous_J": 0.0, self.dissipation.budget_key: 0.0}
         if self.regularisation.active:
             self.budget["regularisation_J"] = 0.0
-        if self.surface_tension.active:
-            self.budget["surface_J"] = 0.0      # surface energy gained since the start (minus the capillary work)
         self.names = [getattr(m, "name", f"material {k}") for k, m in enumerate(materials)]
         self.dissipation_by_group = {}      # "material/melt|solid" -> J of the pair dissipation's heat
         self.art_eps = float(artificial_stress)
@@ -260,6 +260,8 @@ class Mechanics(Module):
                                  f"geometry (it supports: {', '.join(self.surface_tension.geometries)})",
                                  key="physics.surface_tension", expected="csf for an axisymmetric scene")
             self.surface_tension.allocate(p, self)
+            p.add("e_st")
+            p.add("dedt_st")
         if "e0" not in p:
             p["e0"] = p.e.copy()
         p.add("phase", dtype=np.int8)
@@ -304,6 +306,7 @@ class Mechanics(Module):
         # over ghosts too (mirror ghosts carry their sources' reflected state, so theirs is the reflected stress)
         assemble_stress(p.rho, p.e, p["e0"], p.mat, p["phase"], self.eos_model, self.eosc, self.G, self.mu, p["S"],
                         p["L"], p.n, p["P"], p["cs"], p["sig"], has_phase, self.strength, self.p_floor)
+        st = self.surface_tension
         art = None
         if self.art_eps > 0:
             artificial_stress_tensor(p["sig"], p.rho, self.art_eps, p.n, p["R_art"])
@@ -317,8 +320,8 @@ class Mechanics(Module):
                        self.dissipation.term(p, self.h, ring), art, heat, xsph, p["dvdt"], p["L"], p["de_av"],
                        None if heat is None else p.add("dedt"), p["xdot"] if xsph is not None else None,
                        cont, None if cont is None else p["drho_d"], p["axis_q"] if axi else None)
-        if self.surface_tension.active:
-            self.surface_tension.apply(p, nl, self, self.liquid(p))
+        if st.active:
+            st.apply(p, nl, self, self.liquid(p))
         if axi:
             self._hoop(p)
         mechanics_rates(p.rho, p["sig"], p["S"], p["L"], p.mat, p["phase"], self.G, nr, has_phase, self.strength,
@@ -326,6 +329,8 @@ class Mechanics(Module):
         if axi:     # the work of the r-row's signed ring weight behind the axis (momentum_sweep, axis_q)
             sg, q = p["sig"][:nr], p["axis_q"][:nr]
             p["dedt_mech"][:nr] -= 2.0 * (sg[:, 0] * q[:, 0] + sg[:, 3] * q[:, 1]) / p.rho[:nr]
+        if st.active:          # the surface energy's rate: minus the capillary force's power
+            p["dedt_st"][:nr] = -np.sum(p["a_st"][:nr] * p["v"][:nr], axis=1)
         if cont is not None:
             p["drhodt"][:nr] += p["drho_d"][:nr]
         if self.has("fixed"):            # clamped particles: held in place, their stress still evolves
@@ -343,9 +348,12 @@ class Mechanics(Module):
             return (p["phase"][:p.n] == 2).astype(np.int8)
         return np.zeros(p.n, np.int8)
 
-    def surface_energy(self) -> float:
-        """The surface energy gained since the start, J (0 without surface tension)."""
-        return self.budget.get("surface_J", 0.0)
+    def surface_energy(self, p) -> float:
+        """The surface energy gained since the start, J: sum m e_st (0 without surface tension)."""
+        if not self.surface_tension.active:
+            return 0.0
+        nr = p.n_real
+        return float(np.sum(p.m[:nr] * p["e_st"][:nr]))
 
     def _hoop(self, p):
         """The hoop terms of (r, z) after the sweep: the hoop strain rate L_tt = v_r / r in the
@@ -386,11 +394,6 @@ class Mechanics(Module):
             dep = p["eps_p"][:nr] - before
             yielded = dep > 0
             b["plastic_J"] += float(np.sum(V[yielded] * self.Y[p.mat[:nr]][yielded] * dep[yielded]))
-        if self.surface_tension.active:
-            a = p["a_st"][:nr]
-            if self.has("fixed"):
-                a = np.where(p["fixed"][:nr, None], 0.0, a)
-            b["surface_J"] -= dt * float(np.sum(p.m[:nr] * np.sum(a * p["v"][:nr], axis=1)))
         if self.regularisation.active and self._nl is not None:
             b["regularisation_J"] += self.regularisation.apply(p, self._nl, self, dt)
 
@@ -419,6 +422,7 @@ class Mechanics(Module):
         return {"kinetic_J": self.kinetic_energy(p), "internal_J": internal, "latent_J": latent,
                 "elastic_deviatoric_J": elastic, "thermal_J": internal - latent - elastic,
                 "fixed_boundary_work_J": 0.0, **self.budget,
+                **({"surface_J": self.surface_energy(p)} if self.surface_tension.active else {}),
                 "dissipation_by_material_and_state_J": dict(self.dissipation_by_group)}
 
     def stable_dt_parts(self, p, nl=None) -> dict:

@@ -2,16 +2,22 @@
 
 A model is a plug-in class (subclass of :class:`SurfaceTension`) that the mechanics calls once per
 evaluation, after its momentum sweep: ``apply(p, nl, mech, liquid)`` adds the capillary acceleration
-of the real particles to ``dvdt`` and keeps it in ``a_st`` (the mechanics books its work).
+of the real particles to ``dvdt`` and keeps it in ``a_st``.  (A surface stress in the symmetric
+momentum equation, T = sigma (|n| I - n n / |n|) delta (Lafaurie et al. 1994), would make momentum
+exact, but it is a tension along the surface, and on a free surface it clumps the surface particles:
+SPH's tensile instability; tried on T1, the static drop's parasitic current reached twice the
+capillary velocity.)
+
 ``liquid`` (int8 over real particles and ghosts) marks the particles that feel it: the melt (a
 phase model's label; in a scene without strength, every particle), of a material with a
 ``surface_tension``.  A particle that crystallizes stops feeling it.
 
-Energy.  The capillary force does work on the flow; the mechanics keeps ``surface_J``, the
-surface energy gained since the start (minus that work: sum over steps of -dt sum m a_st . v), and
-adds it to the total energy, so the energy error stays meaningful with surface tension on.  A
-conservative model (``pairwise``) also has ``potential(p, nl, liquid)``, the pair potential itself,
-against which T3 checks the booking.
+Energy.  The mechanics integrates a surface energy per unit mass ``e_st`` beside e, with the rate
+minus the capillary power, -a_st . v, and adds sum m e_st to the total energy: kinetic + internal +
+surface is then conserved to the integrator's error for a conservative force, and the energy error
+stays meaningful with surface tension on.  A conservative model (``pairwise``) also has
+``potential(p, nl, mech, liquid)``, its pair potential, against which the integrated surface energy
+can be checked.
 
 * ``none``: no surface tension (the seed's: it names this as its main limitation).
 * ``csf``: continuum surface force for a free surface (Morris 2000; Brackbill et al. 1992), the
@@ -20,8 +26,8 @@ against which T3 checks the booking.
 * ``pairwise``: a cohesive pair force with a compact potential (Tartakovsky & Meakin 2005), its
   strength derived from sigma for the kernel's support and the lattice (sphv.surface_tension.pairwise).
 
-In the contact of the melt with a solid (the substrate, crystallized melt) neither model puts a
-force: the concentration counts every particle (csf), the cohesion acts on every pair with a melt
+In the contact of the melt with a solid (the substrate, crystallized melt) no model puts a force:
+the concentration counts every particle (csf), the cohesion acts on every pair with a melt
 particle in it (pairwise), so the solid continues the melt and the contact line is left to the
 flow (no wetting model; the contact angle is not imposed).
 """
@@ -52,6 +58,13 @@ class SurfaceTension:
     def apply(self, p, nl, mech, liquid) -> None:
         """Add the capillary acceleration of the real particles to ``p["dvdt"]`` and store it in
         ``p["a_st"]``."""
+
+    def dt_parts(self, p, mech) -> dict:
+        """Its time-step limits, by name (s)."""
+        return {}
+
+    def describe(self) -> dict:
+        return {"model": self.name}
 
     def potential(self, p, nl, mech, liquid):
         """The model's potential energy (J), or None where the force has none (csf)."""

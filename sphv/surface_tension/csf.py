@@ -15,7 +15,7 @@ Three passes (ordered stages, each a gather-only sweep):
        kappa_a = -[sum_b N_b V_b (n^_b - n^_a) . grad_a W_ab] / [sum_b N_b V_b W_ab]   (+ -n^_r / r in (r, z))
 
    (n^ inward, so kappa = -div n^ is positive on a convex drop; in (r, z) the azimuthal curvature
-   -n^_r / r is added).
+   -n^_r / r is added, blended within h of the axis into the in-plane curvature, which it equals there).
 3. **Force.**  a_a = sigma kappa_a n_a / (S rho_a) on the melt particles with a reliable normal.
 
 **Calibration of the delta function.**  At a free surface the particles sample only the inside of
@@ -60,11 +60,24 @@ def normal_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, normal):
         normal[i, 2] = c2
 
 
+@njit(cache=True, inline="always")
+def reliability(a, h, thr):
+    """Morris's reliable-normal indicator, made continuous: 0 below |n| h = thr / 2, 1 above 3 thr / 2,
+    a smoothstep between (a hard switch turns a particle's force on and off as its |n| crosses the
+    threshold, which pumps energy into the surface)."""
+    t = (a * h / thr - 0.5)
+    if t <= 0.0:
+        return 0.0
+    if t >= 1.0:
+        return 1.0
+    return t * t * (3.0 - 2.0 * t)
+
+
 @njit(parallel=True, cache=True)
 def curvature_sweep(box, x, m, rho, rho_phys, n_real, off, nbr, kid, h, s, w0, normal, thr, coef, axis_r,
                     kappa, a_st):
-    """kappa_a from the reliable unit normals and the acceleration coef_a kappa_a n_a / rho_a on the
-    particles with coef_a > 0 (``coef`` = sigma / S on the melt, else 0) and a reliable normal;
+    """kappa_a from the reliable unit normals and the acceleration N_a coef_a kappa_a n_a / rho_a on the
+    particles with coef_a > 0 (``coef`` = sigma / S on the melt, else 0), N the reliability;
     ``axis_r``: the ring radii in (r, z) (adds the azimuthal curvature), or an empty array."""
     ih = 1.0 / h
     dim = len(box)
@@ -74,44 +87,51 @@ def curvature_sweep(box, x, m, rho, rho_phys, n_real, off, nbr, kid, h, s, w0, n
         a_st[i, 2] = 0.0
         kappa[i] = 0.0
         ni = np.sqrt(normal[i, 0] ** 2 + normal[i, 1] ** 2 + normal[i, 2] ** 2)
-        if coef[i] <= 0.0 or ni * h <= thr:
+        Ni = reliability(ni, h, thr)
+        if coef[i] <= 0.0 or Ni == 0.0:
             continue
         u0, u1, u2 = normal[i, 0] / ni, normal[i, 1] / ni, normal[i, 2] / ni
         div = 0.0
-        shep = w0 * m[i] / rho[i]
+        shep = Ni * w0 * m[i] / rho[i]
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
             nj = np.sqrt(normal[j, 0] ** 2 + normal[j, 1] ** 2 + normal[j, 2] ** 2)
-            if nj * h <= thr:
+            Nj = reliability(nj, h, thr)
+            if Nj == 0.0:
                 continue
             d0, d1, d2, r2 = separation(x, i, j, box)
             if r2 == 0.0:
                 continue
             q = np.sqrt(r2) * ih
-            vj = m[j] / rho[j]
+            vj = Nj * m[j] / rho[j]
             f = s * kernel_fac(kid, dim, q) * vj
             div += f * ((normal[j, 0] / nj - u0) * d0 + (normal[j, 1] / nj - u1) * d1 + (normal[j, 2] / nj - u2) * d2)
             shep += vj * s * h * h * kernel_w(kid, dim, q)
         k = -div / shep
         if axis_r.size > 0:
-            k -= u0 / max(axis_r[i], 1e-3 * h)
+            # the azimuthal curvature -n_r / r; within h of the axis blended into the in-plane one, which it
+            # equals on the axis by symmetry (-n_r / r -> the meridional curvature as r -> 0), since there a
+            # small error in n_r divided by a small r is a large force (a spurious normal at r = dx / 2 drove
+            # a static drop unstable)
+            ra = axis_r[i]
+            wa = min(ra / h, 1.0)
+            k += wa * (-u0 / max(ra, 1e-3 * h)) + (1.0 - wa) * k
         kappa[i] = k
-        c = coef[i] * k / rho_phys[i]
+        c = Ni * coef[i] * k / rho_phys[i]
         a_st[i, 0] = c * normal[i, 0]
         a_st[i, 1] = c * normal[i, 1]
         a_st[i, 2] = c * normal[i, 2]
 
 
-def delta_calibration(kernel, dim: int, h: float, dx: float, threshold: float) -> float:
-    """S = sum over a column of a flat free surface of the square / cubic lattice (spacing dx, the
-    body below the plane) of |n| dx, the filter applied: what the sampled delta function integrates
-    to across the surface."""
+def flat_surface_normals(kernel, dim: int, h: float, dx: float) -> np.ndarray:
+    """|n| of the particle layers under a flat free surface of the square / cubic lattice (spacing dx,
+    the body below the plane, the particles at depths (k + 1/2) dx), from the outermost inwards, over
+    the kernel's support."""
     R = kernel.support * h
     n = int(np.ceil(R / dx)) + 1
     g = (np.arange(-n, n + 1)) * dx
-    layers = np.arange(n + 1)
-    total = 0.0
-    for k in layers:                        # the particle at depth (k + 1/2) dx below the surface
+    out = []
+    for k in range(n + 1):                   # the particle at depth (k + 1/2) dx below the surface
         z_i = -(k + 0.5) * dx
         axes = np.meshgrid(*([g] * (dim - 1) + [-(np.arange(2 * n + k + 2) + 0.5) * dx]), indexing="ij")
         L = np.stack([a.ravel() for a in axes], axis=1)
@@ -121,17 +141,28 @@ def delta_calibration(kernel, dim: int, h: float, dx: float, threshold: float) -
         r = np.linalg.norm(rel, axis=1)
         keep = (r > 0) & (r < R)
         grad = kernel.grad(rel[keep], h, dim) * dx ** dim
-        nz = float(np.abs(grad[:, -1].sum()))
-        if nz * h > threshold:
-            total += nz * dx
-    return total
+        out.append(float(np.abs(grad[:, -1].sum())))
+    return np.array(out)
+
+
+def delta_calibration(kernel, dim: int, h: float, dx: float, threshold: float) -> float:
+    """S = sum over a column of a flat free surface of the scene's lattice of N |n| dx (N the
+    reliability): what the sampled delta function integrates to across the surface."""
+    nz = flat_surface_normals(kernel, dim, h, dx)
+    t = np.clip(nz * h / threshold - 0.5, 0.0, 1.0)
+    return float(np.sum(t * t * (3.0 - 2.0 * t) * nz) * dx)
 
 
 @register("surface_tension", "csf", params=[
-    Param("normal_threshold", 0.1, "1", "Morris's reliable-normal filter: a normal counts where |grad C| h exceeds it "
-          "(Morris 2000 uses 0.01 for a colour jump between two fluids; a free surface's |grad C| h is ~0.3-0.5 "
-          "and a disordered bulk's noise reaches a few 0.01)", low=0.0, low_open=True, high=1.0,
-          why="0 would take every bulk particle's noise for a surface; at 1 no surface particle passes"),
+    Param("normal_threshold", 0.2, "1", "Morris's reliable-normal filter, made continuous: a normal counts fully where "
+          "|grad C| h exceeds 1.5 times it, not at all below half of it (a smoothstep between). A flat free surface of "
+          "the quintic lattice at h = dx has |grad C| h = 0.46 in its outer layer and 0.04 in the next; Morris (2000) "
+          "switches at 0.01 for a colour jump between two fluids. A hard switch pumped energy into the surface: at 0.1 "
+          "(T2, 20 per diameter) 3.4 % of the oscillation energy in 3 periods and growing, and at 0.25 the static "
+          "drop's pressure missed Laplace's by 54 %",
+          low=0.0, low_open=True, high=0.6,
+          why="0 would take every bulk particle's noise for a surface; above 0.6 a flat surface's outer layer (0.46) "
+              "no longer counts fully"),
 ])
 class CSF(SurfaceTension):
     """Continuum surface force for a free surface, with Morris's (2000) reliable-normal filter."""
@@ -140,7 +171,7 @@ class CSF(SurfaceTension):
     conserves_momentum = False
     name = "csf"
 
-    def __init__(self, normal_threshold=0.1):
+    def __init__(self, normal_threshold=0.2):
         self.threshold = float(normal_threshold)
         self.S = None
 
@@ -173,9 +204,9 @@ class CSF(SurfaceTension):
         in (r, z) the ring volumes make it the revolved area)."""
         nr = p.n_real
         n = np.linalg.norm(p["st_n"][:nr], axis=1)
-        on = (liquid[:nr] != 0) & (n * mech.h > self.threshold)
-        V = mech.volume(p)
-        return float(np.sum(V[on] * n[on]) / self.S)
+        t = np.clip(n * mech.h / self.threshold - 0.5, 0.0, 1.0)
+        w = np.where(liquid[:nr] != 0, t * t * (3.0 - 2.0 * t), 0.0)
+        return float(np.sum(mech.volume(p) * w * n) / self.S)
 
     def dt_parts(self, p, mech) -> dict:
         return {"capillary": capillary_dt(p, mech, self.sigma)}

@@ -1,0 +1,264 @@
+"""Surface-tension cases (sphv.surface_tension; REFERENCES.md 10d), for both models (csf, pairwise).
+
+The drop: the seed's 36NHTU melt (rho 7870 kg/m^3, sigma 1.8 N/m, mu 5.4 mPa s), R = 4 um, as
+concentric shells of spacing dx = D / N (rings in 2D, Fibonacci-spread shells in 3D, each particle
+the drop's volume over their number): a smooth surface, since a lattice cut to a circle has a
+staircase whose corners carry a curvature ~ 1 / dx (measured with the CSF on a lattice disc: the
+summed capillary force 1.24, 1.44, 1.73 x sigma kappa A at 20, 40, 80 per diameter, against 1.030,
+1.016, 1.0065 on rings).  Linear EOS with a stand-in sound speed c = 400 m/s (the real melt's 4569
+m/s would need 11x the steps): the capillary flow's Mach number stays below 0.003 and the
+compressibility's correction to a Rayleigh frequency, (omega R / c)^2, is 0.2 %.  Quintic spline at
+h = dx, Heun.
+
+T1  Laplace pressure of a static drop: released at rest with p = 0, it settles (Monaghan's artificial
+    viscosity, 2 us ~ 4 capillary times sqrt(rho R^3 / sigma)); the mean mechanical pressure inside
+    r < R - 3h (the EOS pressure, plus the cohesion's virial for the pairwise model) against
+    sigma / R (2D), 2 sigma / R (3D); the parasitic current as a capillary number max|v| mu / sigma.
+T2  Rayleigh oscillation: released with the mode-2 potential flow of amplitude 5 % of R and the
+    Laplace pressure inside, the Riemann solver's low dissipation and the melt's viscosity; the period
+    from the zero crossings of the mass quadrupole against
+    omega^2 = n (n^2 - 1) sigma / (rho R^3) (2D), n (n - 1)(n + 2) sigma / (rho R^3) (3D).
+T3  Conservation over the oscillation (in T2's results): kinetic + internal + surface energy (the
+    integrated capillary work), and the net capillary force (zero to round-off for the pair force; the
+    CSF's departure reported).  (r, z): the section of a sphere as half rings, ring masses; the CSF
+    adds the azimuthal curvature -n_r / r.  The pairwise model refuses (r, z).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from sphv.kernels import KERNELS
+from sphv.neighbours import Domain
+from sphv.particles import make_particles
+from sphv.registry import REGISTRY, register
+from sphv.errors import SimulationError
+from sphv.solver import Solver
+
+from ..harness import Check, Level, Result, Timer
+from .common import seed_material
+
+R_DROP = 4e-6             # m
+C_STANDIN = 400.0         # m/s
+MODELS = ("csf", "pairwise")
+DEFAULT_MODEL = "csf"
+
+
+def shells(R, dx, dim):
+    """Concentric rings (2D) / shells (3D) at radii (k + 1/2) dx, each with round(perimeter / dx)
+    (round(area / dx^2)) points, evenly spread (rings staggered by half a step, shells on a Fibonacci
+    spiral).  Returns (points, volumes): each point the volume of its annulus (shell) over its count,
+    so the density is uniform ring by ring (rounding the count of an inner ring would otherwise leave it
+    20 % dense, a spurious normal at the centre)."""
+    pts, vol = [], []
+    for k in range(int(round(R / dx))):
+        r = (k + 0.5) * dx
+        if dim == 2:
+            n = max(1, int(round(2 * np.pi * r / dx)))
+            th = (np.arange(n) + 0.5 * (k % 2)) * 2 * np.pi / n
+            pts.append(np.c_[r * np.cos(th), r * np.sin(th)])
+            vol.append(np.full(n, np.pi * ((k + 1) ** 2 - k ** 2) * dx ** 2 / n))
+        else:
+            n = max(1, int(round(4 * np.pi * r * r / dx ** 2)))
+            i = np.arange(n) + 0.5
+            phi, th = np.arccos(1 - 2 * i / n), np.pi * (1 + 5 ** 0.5) * i
+            pts.append(r * np.c_[np.cos(th) * np.sin(phi), np.sin(th) * np.sin(phi), np.cos(phi)])
+            vol.append(np.full(n, 4.0 / 3.0 * np.pi * ((k + 1) ** 3 - k ** 3) * dx ** 3 / n))
+    return np.concatenate(pts), np.concatenate(vol)
+
+
+def half_rings(R, dx):
+    """The (r, z) section of a sphere: half rings r >= 0 at radii (k + 1/2) dx, round(pi rho / dx) points
+    each at the angles -pi/2 + (i + 1/2) pi / n (none on the axis; the axis mirror completes them).
+    Returns (points, areas): each point the area of its half annulus over its count."""
+    pts, area = [], []
+    for k in range(int(round(R / dx))):
+        rho = (k + 0.5) * dx
+        n = max(1, int(round(np.pi * rho / dx)))
+        th = -0.5 * np.pi + (np.arange(n) + 0.5) * np.pi / n
+        pts.append(np.c_[rho * np.cos(th), rho * np.sin(th)])
+        area.append(np.full(n, 0.5 * np.pi * ((k + 1) ** 2 - k ** 2) * dx ** 2 / n))
+    return np.concatenate(pts), np.concatenate(area)
+
+
+def rayleigh_omega(n, dim, sigma, rho, R=R_DROP):
+    k = n * (n * n - 1) if dim == 2 else n * (n - 1) * (n + 2)
+    return float(np.sqrt(k * sigma / (rho * R ** 3)))
+
+
+def capillary_drop(model, ppd, dim, *, laplace_start=False, mode_amplitude=0.0, dissipation="riemann",
+                   regularisation="none", options=None, geometry="cartesian"):
+    """(solver, mechanics, melt) for the drop at ``ppd`` per diameter, at rest with p = 0, or with the
+    Laplace pressure inside (``laplace_start``) and the n = 2 potential flow whose displacement
+    amplitude is ``mode_amplitude`` R (2D: phi ~ x^2 - y^2; 3D: axisymmetric about z, phi ~ 2z^2 - x^2 - y^2)."""
+    from sphv.geometry import Axisymmetric
+    melt, _ = seed_material()
+    dx = 2 * R_DROP / ppd
+    axi = geometry == "axisymmetric"
+    geom = Axisymmetric() if axi else None
+    if axi:                              # a sphere as its (r, z) section, ring volumes
+        x, area = half_rings(R_DROP, dx)
+        p = make_particles(x, geom.ring_volume(x, area), [melt], 0, 1380.0, 2)
+    else:
+        x, vol = shells(R_DROP, dx, dim)
+        p = make_particles(x, vol, [melt], 0, 1380.0, dim)
+    sphere = axi or dim == 3
+    sig, rho0 = melt.surface_tension, melt.density
+    K = rho0 * C_STANDIN ** 2
+    v = np.zeros((p.n, 3))
+    if mode_amplitude:
+        A = mode_amplitude * rayleigh_omega(2, 3 if sphere else 2, sig, rho0) / 2
+        if axi:                           # phi ~ 2 z^2 - r^2: v_r = -A r / 2, v_z = A z
+            v[:, 0], v[:, 1] = -A * x[:, 0] / 2, A * x[:, 1]
+        elif dim == 2:
+            v[:, 0], v[:, 1] = A * x[:, 0], -A * x[:, 1]
+        else:
+            v[:, 0], v[:, 1], v[:, 2] = -A * x[:, 0] / 2, -A * x[:, 1] / 2, A * x[:, 2]
+    p["v"] = v
+    if laplace_start:
+        p["rho"] = p.rho * (1 + sig * (2 if sphere else 1) / R_DROP / K)
+    kern = KERNELS["quintic"]
+    h = kern.h_factor * dx
+    mech = REGISTRY.get("mechanics", "seed")(
+        kern, h, dim, Domain.open(), [melt], strength=False,
+        eos_model=REGISTRY.plugin("eos", "linear").obj(bulk_modulus=K),
+        dissipation=REGISTRY.from_spec("dissipation", dissipation),
+        surface_tension=REGISTRY.plugin("surface_tension", model).obj(**(options or {})),
+        regularisation=REGISTRY.from_spec("regularisation", regularisation))
+    return Solver(p, [mech], kernel=kern, h=h, integrator="heun", geometry=geom), mech, melt
+
+
+def laplace(model, ppd, dim, t_settle=2e-6, geometry="cartesian", options=None, dissipation="monaghan"):
+    """T1 at one level: (errors, solver, wall s).  Monaghan's artificial viscosity settles the drop
+    (the equilibrium pressure does not depend on the dissipation; the low-dissipation Riemann solver
+    leaves the start's acoustic ringing, 4 % of the capillary speed after 2 us)."""
+    s, mech, melt = capillary_drop(model, ppd, dim, geometry=geometry, options=options, dissipation=dissipation)
+    with Timer() as tm:
+        s.run(t_settle)
+    x = s.p.real("x")[:, :dim]
+    centre = x.mean(0) if geometry == "cartesian" else np.array([0.0, np.average(x[:, 1], weights=s.p.real("m"))])
+    r = np.linalg.norm(x - centre, axis=1)
+    inner = r < R_DROP - KERNELS["quintic"].support * mech.h
+    P = s.p.real("P") + (s.p.real("P_st") if "P_st" in s.p else 0.0)
+    exact = melt.surface_tension * (2 if (dim == 3 or geometry == "axisymmetric") else 1) / R_DROP
+    vmax = float(np.linalg.norm(s.p.real("v"), axis=1).max())
+    u_cap = np.sqrt(melt.surface_tension / (melt.density * R_DROP))
+    err = {"pressure": abs(float(np.mean(P[inner])) / exact - 1), "pressure_ratio": float(np.mean(P[inner])) / exact,
+           "pressure_scatter": float(np.std(P[inner]) / exact), "capillary_number": vmax * melt.viscosity / melt.surface_tension,
+           "vmax_over_capillary_speed": vmax / u_cap}
+    return err, s, tm.s
+
+
+#: (label, dim, geometry, levels in particles per diameter): quick set, then the full set's additions
+CONFIGS_QUICK = (("2d", 2, "cartesian", (20, 30, 40)), ("rz", 2, "axisymmetric", (20, 30, 40)))
+CONFIGS_FULL = (("2d", 2, "cartesian", (20, 30, 40)), ("rz", 2, "axisymmetric", (20, 40, 80)),
+                ("3d", 3, "cartesian", (12, 16, 20)))
+
+
+def _configs(model, quick):
+    out = CONFIGS_QUICK if quick else CONFIGS_FULL
+    geoms = REGISTRY.plugin("surface_tension", model).obj.geometries
+    return [c for c in out if c[2] in geoms]
+
+
+@register("case", "T1", doc="Surface tension: the Laplace pressure of a static drop (2D, (r, z), 3D), and its "
+                            "parasitic currents as a capillary number")
+def case_t1(quick=False):
+    out = []
+    for model in MODELS:
+        for label, dim, geometry, levels in _configs(model, quick):
+            sphere = dim == 3 or geometry == "axisymmetric"
+            r = Result("T1", f"{model}/{label}", f"static 36NHTU melt drop, R = 4 um, {label}, settled 2 us",
+                       "Laplace: sigma / R (2D column), 2 sigma / R (sphere: 3D, (r, z))")
+            for n in levels:
+                err, s, wall = laplace(model, n, dim, geometry=geometry)
+                r.levels.append(Level(n, 2 * R_DROP / n, err, wall, s.p.n_real, s.stats.steps))
+            at20 = next((lv for lv in r.levels if lv.n == 20), r.levels[-1])
+            r.metrics.update({"pressure_ratio": [lv.errors["pressure_ratio"] for lv in r.levels],
+                              "capillary_number": [lv.errors["capillary_number"] for lv in r.levels],
+                              "model": s.modules[0].surface_tension.describe(), "sphere": sphere})
+            r.checks = [
+                Check(f"|dP / (sigma kappa) - 1| at {at20.n} per diameter", at20.errors["pressure"], "<=", 0.05,
+                      "the issue's bound; the CSF's summed force on shells is first order in dx / R (3 % at 20 in 2D)"),
+                Check("parasitic capillary number max|v| mu / sigma after 2 us (every level)",
+                      max(lv.errors["capillary_number"] for lv in r.levels), "<=", 1e-3,
+                      "negligible for the study: the seed's impacts have mu V / sigma = 0.3-0.6, a thousand times "
+                      "more (SPH CSF results in the literature lie at 1e-4-1e-3)"),
+            ]
+            out.append(r)
+    return out
+
+
+def oscillation(model, ppd, dim, periods=3.0, dissipation="riemann", regularisation="none", options=None,
+                geometry="cartesian"):
+    """T2/T3 at one level: (errors, solver, mechanics, record (t, quadrupole, KE, E, |net force|), wall s)."""
+    s, mech, melt = capillary_drop(model, ppd, dim, laplace_start=True, mode_amplitude=0.05, dissipation=dissipation,
+                                   regularisation=regularisation, options=options, geometry=geometry)
+    axi = geometry == "axisymmetric"
+    omega = rayleigh_omega(2, 3 if (axi or dim == 3) else 2, melt.surface_tension, melt.density)
+    T = 2 * np.pi / omega
+    rec = []
+
+    def record(sv):
+        x, m = sv.p.real("x"), sv.p.real("m")
+        a = sv.p.real("a_st")
+        if axi:                        # the ring masses' quadrupole sum m (2 z^2 - r^2); only F_z is a net force
+            z = x[:, 1] - np.sum(m * x[:, 1]) / m.sum()
+            q = np.sum(m * (2 * z ** 2 - x[:, 0] ** 2))
+            F = abs(np.sum(m * a[:, 1]))
+        else:
+            xc = x - np.sum(m[:, None] * x, 0) / m.sum()
+            q = (np.sum(m * (xc[:, 0] ** 2 - xc[:, 1] ** 2)) if dim == 2
+                 else np.sum(m * (2 * xc[:, 2] ** 2 - xc[:, 0] ** 2 - xc[:, 1] ** 2)))
+            F = np.abs(np.sum(m[:, None] * a, 0)).max()
+        rec.append((sv.stats.t, q, mech.kinetic_energy(sv.p), sv.total_energy(), F))
+    blew_up = None
+    with Timer() as tm:
+        s.run(1e-30)                 # one evaluation: the capillary forces of the start
+        record(s)
+        try:
+            s.run(periods * T, callback=record)
+        except SimulationError as exc:          # a blow-up is a failed level, not a crashed case
+            blew_up = str(exc)
+    a = np.array(rec)
+    q = a[:, 1] - a[:, 1].mean()
+    z = np.flatnonzero(np.sign(q[:-1]) != np.sign(q[1:]))
+    tz = np.array([a[i, 0] - q[i] * (a[i + 1, 0] - a[i, 0]) / (q[i + 1] - q[i]) for i in z])
+    period = 2 * float(np.mean(np.diff(tz))) if tz.size >= 3 else np.nan
+    KE0 = a[0, 2]
+    force_scale = np.sum(s.p.real("m") * np.linalg.norm(s.p.real("a_st"), axis=1))
+    err = {"period": abs(period / T - 1), "period_ratio": period / T,
+           "energy": float(np.max(np.abs(a[:, 3] - a[0, 3])) / KE0),
+           "net_force": float(a[:, 4].max() / max(force_scale, 1e-300))}
+    if blew_up is not None:
+        err = {k: float("nan") for k in err} | {"blew_up_at_periods": float(a[-1, 0] / T)}
+    return err, s, mech, a, tm.s
+
+
+@register("case", "T2", doc="Surface tension: Rayleigh's mode-2 oscillation of a melt drop (2D, (r, z), 3D), its "
+                            "period, and the energy and momentum over the oscillation (T3)")
+def case_t2(quick=False):
+    out = []
+    for model in MODELS:
+        for label, dim, geometry, levels in _configs(model, quick):
+            r = Result("T2", f"{model}/{label}", f"36NHTU melt drop, R = 4 um, mode 2 at 5 % of R, {label}, 3 periods",
+                       "Rayleigh: omega^2 = n(n^2-1) sigma/(rho R^3) (2D), n(n-1)(n+2) sigma/(rho R^3) (sphere)")
+            for n in levels:
+                err, s, mech, rec, wall = oscillation(model, n, dim, geometry=geometry)
+                r.levels.append(Level(n, 2 * R_DROP / n, err, wall, s.p.n_real, s.stats.steps))
+            fin = r.levels[-1].errors
+            r.metrics.update({"period_ratio": [lv.errors["period_ratio"] for lv in r.levels],
+                              "energy_error": [lv.errors["energy"] for lv in r.levels],
+                              "net_force": [lv.errors["net_force"] for lv in r.levels]})
+            r.checks = [
+                Check("|period / T_Rayleigh - 1| (finest)", fin["period"], "<=", 0.05, "the issue's bound"),
+                Check("max |E - E0| / KE0 over 3 periods (finest)", fin["energy"], "<=", 0.05,
+                      "kinetic + internal + surface energy (the integrated capillary work e_st); the dissipation's heat "
+                      "stays in the internal energy, so what is left is the CSF's non-conservation and the integrator's "
+                      "error; 5 % of the oscillation's energy"),
+            ]
+            if model == "pairwise":
+                r.checks.append(Check("max |sum m a_st| / sum m |a_st| (every level)",
+                                      max(lv.errors["net_force"] for lv in r.levels), "<=", 1e-10,
+                                      "equal and opposite pair forces: round-off"))
+            out.append(r)
+    return out
