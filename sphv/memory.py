@@ -32,6 +32,10 @@ _MECH_FIELDS = {        # sphv.mechanics.solid.Mechanics.allocate
     "P": 8, "cs": 8, "drhodt": 8, "dedt_mech": 8, "de_av": 8, "eps_p": 8, "f_av": 8, "e0": 8, "phase": 1,
 }
 _THERMAL_FIELDS = {"pairwise": {"M_lap": 8, "dedt": 8}, "seed": {"q": 24, "dedt": 8}}
+_SURFACE_FIELDS = {     # sphv.surface_tension: the model's allocate, and the mechanics' e_st, dedt_st
+    "csf": {"a_st": 24, "st_n": 24, "kappa": 8, "e_st": 8, "dedt_st": 8},
+    "pairwise": {"a_st": 24, "P_st": 8, "V0": 8, "e_st": 8, "dedt_st": 8},
+}
 
 
 def field_bytes(sc) -> dict[str, int]:
@@ -44,10 +48,16 @@ def field_bytes(sc) -> dict[str, int]:
     out.update(_MECH_FIELDS)
     if float(sc.physics.mechanics.get("xsph", 0.0) or 0.0) > 0:
         out["xdot"] = 24
+    if sc.geometry == "axisymmetric":
+        out["axis_q"] = 16                  # the axis ghosts' v_r gradient work (Mechanics.allocate)
     if sc.physics.mechanics.get("gradient") == "corrected":
         out["B_corr"] = 48                  # the inverse moment matrices
     if sc.physics.thermal:
         out.update(_THERMAL_FIELDS.get(sc.physics.thermal, {"dedt": 8}))
+    st = sc.physics.surface_tension
+    st = st.get("model") if isinstance(st, dict) else st
+    if st and st != "none":
+        out.update(_SURFACE_FIELDS.get(st, {"a_st": 24, "e_st": 8, "dedt_st": 8}))
     return out
 
 
@@ -61,7 +71,9 @@ def _ghosts(sc, dx, reach) -> float:
     nz = int(np.round(sc.substrate.thickness / dx))
     ng = max(0, min(nxh, math.ceil(reach / dx - 0.5)))       # lattice columns (i + 1/2) dx < reach
     if sc.geometry == "axisymmetric":                        # the axis mirror: ng columns of block and drop
-        return ng * (nz + sc.drop.diameter / dx)
+        rho = 0.5 * sc.drop.diameter / dx
+        chords = 2.0 * np.sqrt(np.clip(rho * rho - (np.arange(ng) + 0.5) ** 2, 0.0, None))   # the drop's columns
+        return ng * nz + float(np.sum(chords))
     sub = nz * (2 * ng * nxh + ng * ng)
     rho = 0.5 * sc.drop.diameter / dx                         # the drop in lattice units
     a = min(reach / dx, rho)
