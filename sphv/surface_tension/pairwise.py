@@ -2,17 +2,25 @@
 Nair & Poeschel 2018, Chem. Eng. Sci. 176, 192; REFERENCES.md 10d).
 
 Every pair (a, b) within R = the kernel's support (the neighbour lists' reach) with a melt particle
-in it feels the central force
+in it feels a central force derived from a pair potential,
 
-    F_ab = s V_a V_b cos(3 pi r / (2 R)) x_ab / r        (on a; x_ab = x_a - x_b, r = |x_ab|)
+    U_ab = s V_a V_b psi(r),   F_ab = -dU_ab/dr x_ab / r        (on a; x_ab = x_a - x_b, r = |x_ab|)
 
-with V = m / rho_0 the particles' reference volumes (constant, so the force derives from a
-potential): repulsive for r < R / 3, attractive beyond, zero at R.  Its potential is
+with V = m / rho_0 the particles' reference volumes (constant, so the force derives from U), of one
+of two shapes (``shape``):
 
-    U_ab = s V_a V_b psi(r),   psi(r) = -(2 R / (3 pi)) (1 + sin(3 pi r / (2 R)))    (psi(R) = 0)
+* ``cosine`` (Tartakovsky & Meakin): F = s V_a V_b cos(3 pi r / (2 R)), repulsive for r < R / 3,
+  attractive beyond, zero at R; psi(r) = -(2 R / (3 pi)) (1 + sin(3 pi r / (2 R))), psi(R) = 0.  Its
+  bulk cohesion is a large isotropic tension (the virial below, measured -45 x the Laplace pressure
+  of an R = 4 um drop at 40 per diameter), which the EOS has to carry;
+* ``balanced`` (the default): psi(r) = W(r, h) (a - r^2 / h^2), a repulsive core and an attractive
+  tail on the kernel's own scale, with a chosen so that the bulk virial sum_l l . F(l) of the scene's
+  lattice vanishes (``balanced_constant``; in the continuum a is the kernel's second moment / h^2):
+  no bulk cohesive pressure.
 
-and the force is equal and opposite, so linear and angular momentum are exact and kinetic +
-internal + sum U is conserved by the pair term (T3 tests both to round-off / integrator error).
+The force is equal and opposite and central, so linear and angular momentum are exact, and kinetic +
+internal + sum U is conserved by the pair term to the integrator's error (tests/test_surface_tension.py:
+momentum, torque and F = -grad U on random clouds).
 
 **Calibration (no fitting per run).**  Splitting a uniform body along a plane costs 2 sigma per
 unit area of the two new faces; for the lattice at spacing dx on which the scene is built, the pairs
