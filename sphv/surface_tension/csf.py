@@ -7,16 +7,18 @@ Three passes (ordered stages, each a gather-only sweep):
    C = sum_b V_b W_ab over every neighbour (any material: a solid continues the melt).  It vanishes
    in the bulk and points inwards at a free surface with |n| ~ 1 / h: the surface's delta function
    times its inward unit normal.
-2. **Reliable normals** (Morris's filter): N_a = 1 where |n_a| h > ``normal_threshold``, else 0; a
-   bulk particle's noisy n would otherwise give a normal without a surface.  The curvature from the
-   divergence of the filtered unit normal n^ = n / |n|, renormalised by the reliable neighbours'
-   share of the kernel (Morris 2000, eq. 27), since the free surface cuts the support:
+2. **Reliable normals** (Morris's filter, made continuous): N_a = smoothstep(|n_a| h / t - 1/2) with
+   t = ``normal_threshold`` (0 below t / 2, 1 above 3 t / 2); a bulk particle's noisy n would
+   otherwise give a normal without a surface, and a hard switch turns forces on and off (T2 measured
+   both).  The curvature from the divergence of the filtered unit normal n^ = n / |n|, renormalised by
+   the reliable neighbours' share of the kernel (as Morris 2000 does), since the free surface cuts the
+   support:
 
-       kappa_a = -[sum_b N_b V_b (n^_b - n^_a) . grad_a W_ab] / [sum_b N_b V_b W_ab]   (+ -n^_r / r in (r, z))
+       kappa_a = -[sum_b N_b V_b (n^_b - n^_a) . grad_a W_ab] / [sum_b N_b V_b W_ab]
 
    (n^ inward, so kappa = -div n^ is positive on a convex drop; in (r, z) the azimuthal curvature
    -n^_r / r is added, blended within h of the axis into the in-plane curvature, which it equals there).
-3. **Force.**  a_a = sigma kappa_a n_a / (S rho_a) on the melt particles with a reliable normal.
+3. **Force.**  a_a = N_a sigma kappa_a n_a / (S rho_a) on the melt particles.
 
 **Calibration of the delta function.**  At a free surface the particles sample only the inside of
 the concentration's fall, so sum V |n| across the surface is S < 1 (the fall from C_bulk to the
