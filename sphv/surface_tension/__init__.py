@@ -15,9 +15,7 @@ phase model's label; in a scene without strength, every particle), of a material
 Energy.  The mechanics integrates a surface energy per unit mass ``e_st`` beside e, with the rate
 minus the capillary power, -a_st . v, and adds sum m e_st to the total energy: kinetic + internal +
 surface is then conserved to the integrator's error for a conservative force, and the energy error
-stays meaningful with surface tension on.  A conservative model (``pairwise``) also has
-``potential(p, nl, mech, liquid)``, its pair potential, against which the integrated surface energy
-can be checked.
+stays meaningful with surface tension on.
 
 * ``none``: no surface tension (the seed's: it names this as its main limitation).
 * ``csf``: continuum surface force for a free surface (Morris 2000; Brackbill et al. 1992), the
@@ -41,11 +39,10 @@ from ..registry import register
 class SurfaceTension:
     """The surface-tension protocol.  ``active``: whether ``apply`` does anything (a scene without
     one pays nothing).  ``geometries``: the geometries it supports (the mechanics refuses others,
-    naming the model).  ``conserves_momentum``: whether its pair forces are equal and opposite."""
+    naming the model).  An active model sets ``sigma`` (N/m per material) in ``setup``."""
 
     active = False
     geometries = ("cartesian", "axisymmetric")
-    conserves_momentum = True
     name = "none"
 
     def setup(self, mech, materials) -> None:
@@ -60,15 +57,11 @@ class SurfaceTension:
         ``p["a_st"]``."""
 
     def dt_parts(self, p, mech) -> dict:
-        """Its time-step limits, by name (s)."""
-        return {}
+        """Its time-step limits, by name (s): the capillary one of an active model."""
+        return {"capillary": capillary_dt(p, mech, self.sigma)} if self.active else {}
 
     def describe(self) -> dict:
         return {"model": self.name}
-
-    def potential(self, p, nl, mech, liquid):
-        """The model's potential energy (J), or None where the force has none (csf)."""
-        return None
 
 
 @register("surface_tension", "none")
@@ -79,6 +72,17 @@ class NoSurfaceTension(SurfaceTension):
 def material_sigma(materials) -> np.ndarray:
     """Each material's surface tension, N/m (0 where the file gives none)."""
     return np.array([float(getattr(m, "surface_tension", None) or 0.0) for m in materials])
+
+
+def capillary_dt(p, mech, sigma) -> float:
+    """Brackbill et al.'s (1992) capillary limit 0.25 sqrt(rho h^3 / (2 pi sigma)) (s), over the
+    materials with a surface tension (the fastest capillary wave a spacing h can carry)."""
+    nr = p.n_real
+    sig = sigma[p.mat[:nr]]
+    on = sig > 0
+    if not on.any():
+        return np.inf
+    return 0.25 * float(np.sqrt(np.min(p.rho[:nr][on] / sig[on]) * mech.h ** 3 / (2.0 * np.pi)))
 
 
 def lattice_spacing(p, mech) -> float:

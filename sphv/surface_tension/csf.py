@@ -39,7 +39,6 @@ from ..kernels import kernel_fac, kernel_w
 from ..pairs import separation
 from ..registry import Param, register
 from . import SurfaceTension, lattice_spacing, material_sigma
-from .pairwise import capillary_dt
 
 
 @njit(parallel=True, cache=True)
@@ -170,7 +169,6 @@ class CSF(SurfaceTension):
     """Continuum surface force for a free surface, with Morris's (2000) reliable-normal filter."""
 
     active = True
-    conserves_momentum = False
     name = "csf"
 
     def __init__(self, normal_threshold=0.2):
@@ -200,18 +198,6 @@ class CSF(SurfaceTension):
         curvature_sweep(mech.box, p.x, p.m, rho_s, p.rho, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s, w0,
                         p["st_n"], self.threshold, coef, axis_r, p["kappa"], p["a_st"])
         p["dvdt"][:nr] += p["a_st"][:nr]
-
-    def surface_area(self, p, mech, liquid):
-        """The melt's surface measure sum V |n| / S over reliable normals (m^2, per unit length in 2D;
-        in (r, z) the ring volumes make it the revolved area)."""
-        nr = p.n_real
-        n = np.linalg.norm(p["st_n"][:nr], axis=1)
-        t = np.clip(n * mech.h / self.threshold - 0.5, 0.0, 1.0)
-        w = np.where(liquid[:nr] != 0, t * t * (3.0 - 2.0 * t), 0.0)
-        return float(np.sum(mech.volume(p) * w * n) / self.S)
-
-    def dt_parts(self, p, mech) -> dict:
-        return {"capillary": capillary_dt(p, mech, self.sigma)}
 
     def describe(self) -> dict:
         return {"model": "csf", "delta_calibration_S": self.S, "normal_threshold": self.threshold}

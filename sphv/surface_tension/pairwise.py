@@ -235,27 +235,7 @@ class Pairwise(SurfaceTension):
         p["P_st"][:nr] = vir / (2.0 * self.dim * p["V0"][:nr])
         p["dvdt"][:nr] += p["a_st"][:nr]
 
-    def potential(self, p, nl, mech, liquid):
-        nr = p.n_real
-        u = np.empty(nr)
-        cohesion_potential(mech.box, p.x, p["V0"], self._strength(p, liquid), nr, nl.off, nl.nbr, *self._args(), u)
-        return float(u.sum())
-
-    def dt_parts(self, p, mech) -> dict:
-        return {"capillary": capillary_dt(p, mech, self.sigma)}
-
     def describe(self) -> dict:
         return {"model": "pairwise", "shape": self.shape_name, "G_lattice": self.G_lattice,
                 "G_continuum": self.G_continuum, "calibration": self.calibration, "range_m": self.R,
                 "bulk_virial_integral": self.bulk_virial, "balanced_a": self.a}
-
-
-def capillary_dt(p, mech, sigma) -> float:
-    """Brackbill et al.'s (1992) capillary limit 0.25 sqrt(rho h^3 / (2 pi sigma)) (s), over the
-    materials with a surface tension (the fastest capillary wave a spacing h can carry)."""
-    nr = p.n_real
-    sig = sigma[p.mat[:nr]]
-    on = sig > 0
-    if not on.any():
-        return np.inf
-    return 0.25 * float(np.sqrt(np.min(p.rho[:nr][on] / sig[on]) * mech.h ** 3 / (2.0 * np.pi)))

@@ -504,8 +504,7 @@ def case_a4(quick=False):
     ring masses, pairwise conduction with the ring factor, the axis mirror; the block's sides and base
     are free surfaces (no exchange across them: insulated, as the FEM's natural boundary), since an
     (r, z) scene takes no mirror-ghost walls."""
-    from .fem_stefan import (H, R, SAMPLE_T, S4_LEVELS, W, YC, _axis_front, _fem_T_at, _half_positions,
-                             s4_reference)
+    from .fem_stefan import H, R, SAMPLE_T, S4_LEVELS, W, YC, _fem_T_at, _half_positions, disc_level, s4_reference
     from .stefan import numerics, stefan_variants
     steel, iron = seed_material()
     ref = s4_reference(steel, iron, axisymmetric=True)
@@ -528,27 +527,13 @@ def case_a4(quick=False):
             x, mat = _half_positions(dx)
             geom = Axisymmetric()
             p = make_particles(x, geom.ring_volume(x, dx * dx), [iron, steel], mat, np.where(mat == 1, 1380.0, 300.0), 2)
-            kern = KERNELS[num["kernel"]]
-            from sphv.solver import thermal_solver
-            solid, front = [], []
-            with Timer() as tm:
-                s = thermal_solver(p, scheme=scheme, options=sopts, kernel=kern, h=kern.h_factor * dx, phase=phase,
-                                   phase_options=popts, integrator=num["integrator"], geometry=geom)
-                drop = s.p.real("mat") == 1
-                md = s.p.real("m")[drop]
-                col = drop & (np.abs(x[:, 0] - dx / 2) < 1e-3 * dx)
-                E0 = s.energy()
-                for t in SAMPLE_T:
-                    s.run(t)
-                    fd = s.p.real("f")
-                    solid.append(1.0 - float(np.sum(md * fd[drop]) / md.sum()))
-                    front.append(_axis_front(x[col, 1], fd[col]))
+            s, solid, front, wall = disc_level(p, x, dx, num, scheme, sopts, phase, popts, geometry=geom)
             vol = s.p.real("m") / s.p.real("rho")
             errs = norms(s.p.real("T"), _fem_T_at(fin_fem, x), vol, 1080.0)
             errs["solid_err"] = float(np.max(np.abs(np.subtract(solid, ref["solid"]))))
             errs["front_err_dx"] = float(np.max(np.abs(np.subtract(front, ref["front"]))) / dx)
-            errs["energy"] = abs(s.energy() - E0) / E0
-            r.levels.append(Level(N, dx, errs, tm.s, s.p.n_real, s.stats.steps))
+            errs["energy"] = abs(s.energy() - s.E0) / s.E0
+            r.levels.append(Level(N, dx, errs, wall, s.p.n_real, s.stats.steps))
         r.metrics.update({
             "t": list(SAMPLE_T), "solid_fraction_sph": solid, "solid_fraction_fem": list(ref["solid"]),
             "front_sph": front, "front_fem": list(ref["front"]),

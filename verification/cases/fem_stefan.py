@@ -316,6 +316,26 @@ def s4_reference(steel, iron, axisymmetric=False):
     return out
 
 
+def disc_level(p, x, dx, num, scheme, sopts, phase, popts, **solver_kw):
+    """One SPH level of the melt disc (S4) or sphere (A4, ``geometry=``) on a block: the drop's solid
+    fraction (by mass) and its front beside the axis at SAMPLE_T.  ``solver_kw``: walls or geometry.
+    Returns (solver, solid fractions, fronts, wall s)."""
+    kern = KERNELS[num["kernel"]]
+    solid, front = [], []
+    with Timer() as tm:
+        s = thermal_solver(p, scheme=scheme, options=sopts, kernel=kern, h=kern.h_factor * dx, phase=phase,
+                           phase_options=popts, integrator=num["integrator"], **solver_kw)
+        drop = s.p.real("mat") == 1
+        md = s.p.real("m")[drop]
+        col = drop & (np.abs(x[:, 0] - dx / 2) < 1e-3 * dx)
+        for t in SAMPLE_T:
+            s.run(t)
+            fd = s.p.real("f")
+            solid.append(1.0 - float(np.sum(md * fd[drop]) / md.sum()))
+            front.append(_axis_front(x[col, 1], fd[col]))
+    return s, solid, front, tm.s
+
+
 def _fem_T_at(fem, pts):
     from matplotlib.tri import LinearTriInterpolator, Triangulation
     m = fem["mesh"]
@@ -354,23 +374,11 @@ def case_s4(quick=False):
             walls = [w for w in box_walls(2, [0.0, -H], [W / 2, 0.0], ["insulated", "insulated"], [(0, 0), (0, 0)])
                      if not (w.axis == 1 and w.side == "hi")]
             p = make_particles(x, dx * dx, [iron, steel], mat, np.where(mat == 1, 1380.0, 300.0), 2)
-            kern = KERNELS[num["kernel"]]
-            solid, front = [], []
-            with Timer() as tm:
-                s = thermal_solver(p, scheme=scheme, options=sopts, kernel=kern, h=kern.h_factor * dx, walls=walls,
-                                   phase=phase, phase_options=popts, integrator=num["integrator"])
-                drop = s.p.real("mat") == 1
-                md = s.p.real("m")[drop]
-                col = drop & (np.abs(x[:, 0] - dx / 2) < 1e-3 * dx)
-                for t in SAMPLE_T:
-                    s.run(t)
-                    fd = s.p.real("f")
-                    solid.append(1.0 - float(np.sum(md * fd[drop]) / md.sum()))
-                    front.append(_axis_front(x[col, 1], fd[col]))
+            s, solid, front, wall = disc_level(p, x, dx, num, scheme, sopts, phase, popts, walls=walls)
             errs = norms(s.p.real("T"), _fem_T_at(fin_fem, x), 1.0, 1080.0)
             errs["solid_err"] = float(np.max(np.abs(np.subtract(solid, ref["solid"]))))
             errs["front_err_dx"] = float(np.max(np.abs(np.subtract(front, ref["front"]))) / dx)
-            r.levels.append(level(N, dx, errs, s, tm.s))
+            r.levels.append(level(N, dx, errs, s, wall))
         fem_T_est, fem_T_extrap_est = _fem_T_estimate(ref, x)
         r.metrics.update({
             "t": list(SAMPLE_T), "solid_fraction_sph": solid, "solid_fraction_fem": list(ref["solid"]),
