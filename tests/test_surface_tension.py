@@ -167,3 +167,78 @@ def test_csf_static_drop_and_rayleigh_period_at_20_per_diameter():
     assert err["pressure"] <= 0.05 and err["capillary_number"] <= 1e-3, err
     err, *_ = oscillation("csf", 20, 2)
     assert err["period"] <= 0.05 and err["energy"] <= 0.05, err
+
+
+def test_rayleigh_plateau_reference_matches_the_published_numbers():
+    """T4's reference (verification/cases/surface_tension.py) against Rayleigh's (1878) published
+    figures (Eggers & Villermaux 2008, Rep. Prog. Phys. 71, 036601, sec. III.A): the fastest-growing
+    disturbance at kR = 0.697, lambda = 9.01 R, growing at 0.3433 sqrt(sigma / (rho R^3)); and the
+    long-wave limit sigma x^2 (1 - x^2) / (2 rho R^3), which I1(x) / I0(x) -> x / 2 gives."""
+    from verification.cases.surface_tension import fastest_wavelength, rayleigh_plateau_rate
+    x, lam = fastest_wavelength(1.0, 1.0, 1.0)
+    assert x == pytest.approx(0.697, abs=5e-4) and lam == pytest.approx(9.01, abs=5e-3)
+    assert rayleigh_plateau_rate(x, 1.0, 1.0, 1.0) == pytest.approx(0.3433, abs=5e-5)
+    small = 1e-3
+    assert rayleigh_plateau_rate(small, 1.0, 1.0, 1.0) ** 2 == pytest.approx(small ** 2 * (1 - small ** 2) / 2, rel=1e-6)
+    assert rayleigh_plateau_rate(1.2, 1.0, 1.0, 1.0) == 0.0          # shorter than the circumference: stable
+
+
+def test_csf_melt_column_is_unstable_in_rz():
+    """T4 at its coarsest level (6 across the radius, kR = 0.7, one e-folding): the (r, z) CSF column
+    must be Rayleigh-Plateau unstable.  Without the azimuthal curvature -n_r / r the column is stable
+    (gamma^2 ~ -x^2: no growth, a fitted rate <= 0), so the lower bound fails for that defect; the
+    measured rate is 0.75 of Rayleigh's (README, T4: the case fails its 10 % bound), and a rate above
+    Rayleigh's would be a spurious driving force."""
+    from verification.cases.surface_tension import column_growth
+    ratio, s, rec, _ = column_growth(0.7, 6, growth_times=1.0)
+    assert 0.5 < ratio < 1.0, ratio
+    assert np.all(np.isfinite(rec))
+
+
+def _stretched_disc_force_ratio(rings, ppd=20):
+    """The CSF's summed inward force over sigma kappa A on a 2D disc of R = 4 um whose rings are
+    R / rings apart, with the points on each ring D / ppd apart: a lattice stretched (rings < ppd / 2)
+    or squeezed normal to its surface."""
+    from sphv.mechanics.solid import Mechanics
+    from sphv.neighbours import Domain
+    from sphv.particles import make_particles
+    from sphv.registry import REGISTRY
+    from sphv.solver import Solver
+    from verification.cases.common import seed_material
+    steel, _ = seed_material()
+    R = 4e-6
+    dx, dr = 2 * R / ppd, R / rings
+    pts, vol = [], []
+    for i in range(rings):
+        r = (i + 0.5) * dr
+        n = max(1, int(round(2 * np.pi * r / dx)))
+        th = (np.arange(n) + 0.5 * (i % 2)) * 2 * np.pi / n
+        pts.append(np.c_[r * np.cos(th), r * np.sin(th)])
+        vol.append(np.full(n, np.pi * ((i + 1) ** 2 - i ** 2) * dr ** 2 / n))
+    p = make_particles(np.concatenate(pts), np.concatenate(vol), [steel], 0, 1380.0, 2)
+    p["v"] = np.zeros((p.n, 3))
+    k = KERNELS["quintic"]
+    mech = Mechanics(k, dx, 2, Domain.open(), [steel], strength=False,
+                     surface_tension=REGISTRY.plugin("surface_tension", "csf").obj())
+    s = Solver(p, [mech], kernel=k, h=dx, integrator="euler")
+    s.evaluate(s.p)
+    xr = s.p.real("x")[:, :2]
+    r = np.linalg.norm(xr, axis=1)
+    F = -np.sum(s.p.real("m") * np.sum(s.p.real("a_st")[:, :2] * xr / r[:, None], axis=1))
+    return F / (steel.surface_tension * 2 * np.pi)
+
+
+@pytest.mark.xfail(strict=True, reason="open defect (README, T4): the CSF's sampled delta function depends on "
+                   "the surface layer's spacing normal to the surface; measured 0.965 / 1.030 / 1.216 x sigma kappa A "
+                   "at 0.83 / 1.00 / 1.25 x the tangential spacing, 20 per diameter (d ln F / d ln s = 0.57), which "
+                   "weakens T4's Rayleigh-Plateau growth")
+def test_csf_force_does_not_depend_on_the_spacing_normal_to_the_surface():
+    """The capillary force is sigma kappa per unit area of surface whatever the particles' spacing
+    across it: a disc's summed force may differ from sigma kappa A by its discretisation error (3.0 %
+    at 20 per diameter on an unstretched disc, first order in dx / R: 1.6 % at 40), which a stretch
+    of the normal spacing by -17 / +25 % moves by about that fraction of itself (under 1 %); the bound,
+    3 % between the largest and the smallest, leaves a margin of three over that.  On a deforming
+    surface the layers' spacing changes with the flow (by eps on T4's column at amplitude eps R), and
+    a spacing-dependent force adds a spurious restoring pressure of the order of the physics'."""
+    ratios = [_stretched_disc_force_ratio(n) for n in (8, 10, 12)]     # radial spacing 1.25 / 1.0 / 0.83 x
+    assert max(ratios) / min(ratios) - 1 <= 0.03, ratios

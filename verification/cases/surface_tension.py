@@ -22,6 +22,11 @@ T3  Conservation over the oscillation (in T2's results): kinetic + internal + su
     integrated capillary work), and the net capillary force (zero to round-off for the pair force; the
     CSF's departure reported).  (r, z): the section of a sphere as half rings, ring masses; the CSF
     adds the azimuthal curvature -n_r / r.  The pairwise model refuses (r, z).
+T4  Rayleigh-Plateau: one wavelength of a periodic (r, z) melt column, started in Rayleigh's growing
+    mode at 2 % of R for five wavenumbers kR around the fastest (0.697); the growth rate of the
+    surface's cos kz amplitude against Rayleigh's gamma(kR), and the fastest-growing wavelength (the
+    vertex of a parabola through the five measured rates) against his 9.01 R (CSF only: the pairwise
+    model refuses (r, z)).
 """
 from __future__ import annotations
 
@@ -260,3 +265,150 @@ def case_t2(quick=False):
                                       "equal and opposite pair forces: round-off"))
             out.append(r)
     return out
+
+
+# --------------------------------------------------------------------------------------------------
+# T4: the Rayleigh-Plateau instability of a melt column, in (r, z)
+
+def rayleigh_plateau_rate(x, sigma, rho, R=R_DROP):
+    """Rayleigh's (1878) inviscid growth rate of an axisymmetric varicose disturbance of wavenumber k
+    on a column of radius R, x = kR < 1 (REFERENCES.md 10d, 9.02 R; Eggers & Villermaux 2008, Rep. Prog. Phys. 71, 036601):
+    gamma^2 = sigma / (rho R^3) x I1(x) / I0(x) (1 - x^2)."""
+    from scipy.special import iv
+    x = np.asarray(x, float)
+    return np.sqrt(np.maximum(sigma / (rho * R ** 3) * x * iv(1, x) / iv(0, x) * (1 - x * x), 0.0))
+
+
+def fastest_wavelength(sigma, rho, R=R_DROP):
+    """(x*, lambda* / R) of the fastest-growing disturbance: x* = 0.6970, lambda* = 9.014 R."""
+    from scipy.optimize import minimize_scalar
+    xs = minimize_scalar(lambda x: -rayleigh_plateau_rate(x, sigma, rho, R), bounds=(0.1, 0.99),
+                         method="bounded", options={"xatol": 1e-10}).x
+    return float(xs), float(2 * np.pi / xs)
+
+
+def melt_column(x, nR, eps=0.02, dissipation="riemann", inviscid=True):
+    """(solver, mechanics, melt, k) for one wavelength 2 pi R / x of a periodic (r, z) melt column of
+    radius R = 4 um with nR particles across its radius, surface r = R (1 + eps cos kz), started in
+    Rayleigh's growing mode: the pressure sigma / R + sigma (x^2 - 1) eps / R I0(kr) / I0(kR) cos kz
+    (the Laplace pressure of the perturbed surface, continued inside as the potential flow's) and the
+    velocity grad phi, phi ~ I0(kr) cos kz, with the surface moving at gamma eta (a start at rest mixes
+    in the decaying mode and an acoustic ringing of 10 times the capillary pressure perturbation,
+    measured).  The lattice: rings at (i + 1/2) dx s(z), s = 1 + eps cos kz, each particle the area
+    dx s dz (uniform density).  ``inviscid``: the melt's viscosity set to 0, so the reference is
+    Rayleigh's (the melt's Ohnesorge number mu / sqrt(rho sigma R) is 0.023; Weber's (1931) estimate
+    of its shift of the fastest wavelength is below 1 %)."""
+    from scipy.special import iv
+    from sphv.geometry import Axisymmetric
+    from sphv.materials import Material
+    melt, _ = seed_material()
+    if inviscid:
+        melt = Material(melt._model.model_copy(update={"viscosity": 0.0}), melt.source)
+    sig, rho0 = melt.surface_tension, melt.density
+    R = R_DROP
+    k = x / R
+    L = 2 * np.pi / k
+    dx = R / nR
+    nz = int(round(L / dx))
+    dz = L / nz
+    rr, zz = np.meshgrid((np.arange(nR) + 0.5) * dx, (np.arange(nz) + 0.5) * dz, indexing="ij")
+    rr, zz = rr.ravel(), zz.ravel()
+    s = 1 + eps * np.cos(k * zz)
+    pos = np.c_[rr * s, zz]
+    dom = Domain.box((0.0, 0.0), (0.0, L), (False, True))
+    geom = Axisymmetric(dom)
+    p = make_particles(pos, geom.ring_volume(pos, dx * s * dz), [melt], 0, 1380.0, 2)
+    K = rho0 * C_STANDIN ** 2
+    gam = float(rayleigh_plateau_rate(x, sig, rho0))
+    P = sig / R + sig * (x * x - 1) * eps / R * iv(0, k * pos[:, 0]) / iv(0, x) * np.cos(k * pos[:, 1])
+    p["rho"] = p.rho * (1 + P / K)
+    A = gam * eps * R / (k * iv(1, x))             # phi = A I0(kr) cos kz: v_r(R) = gamma eta
+    v = np.zeros((p.n, 3))
+    v[:, 0] = A * k * iv(1, k * pos[:, 0]) * np.cos(k * pos[:, 1])
+    v[:, 1] = -A * k * iv(0, k * pos[:, 0]) * np.sin(k * pos[:, 1])
+    p["v"] = v
+    kern = KERNELS["quintic"]
+    h = kern.h_factor * dx
+    mech = REGISTRY.get("mechanics", "seed")(
+        kern, h, 2, dom, [melt], strength=False,
+        eos_model=REGISTRY.plugin("eos", "linear").obj(bulk_modulus=K),
+        dissipation=REGISTRY.from_spec("dissipation", dissipation),
+        surface_tension=REGISTRY.plugin("surface_tension", "csf").obj())
+    return Solver(p, [mech], kernel=kern, h=h, integrator="heun", geometry=geom, domain=dom), mech, melt, k
+
+
+def column_growth(x, nR, eps=0.02, growth_times=2.0, dissipation="riemann"):
+    """T4 at one wavenumber and level: (growth rate / Rayleigh's, solver, record (t, eta / R), wall s).
+    eta = sum m r^2 cos kz / (M R), the amplitude of the surface's cos kz (exact to first order in eta
+    for an incompressible column: sum m r^2 cos kz = rho pi R^3 eta L); the rate is the least-squares
+    slope of log eta over gamma t in [0.5, growth_times] (the start's first half e-folding left out)."""
+    s, mech, melt, k = melt_column(x, nR, eps, dissipation)
+    gam = float(rayleigh_plateau_rate(x, melt.surface_tension, melt.density))
+    M = float(s.p.real("m").sum())
+    rec = []
+
+    def record(sv):
+        xx, m = sv.p.real("x"), sv.p.real("m")
+        rec.append((sv.stats.t, float(np.sum(m * xx[:, 0] ** 2 * np.cos(k * xx[:, 1]))) / (M * R_DROP * R_DROP)))
+    with Timer() as tm:
+        record(s)
+        try:
+            s.run(growth_times / gam, callback=record)
+        except SimulationError:
+            return float("nan"), s, np.array(rec), tm.s
+    a = np.array(rec)
+    w = (a[:, 0] * gam >= 0.5) & (a[:, 1] > 0)
+    rate = np.polyfit(a[w, 0], np.log(a[w, 1]), 1)[0]
+    return float(rate / gam), s, a, tm.s
+
+
+#: T4's wavenumbers kR (bracketing Rayleigh's fastest, 0.697) and levels (particles across the radius)
+T4_X = (0.5, 0.6, 0.7, 0.8, 0.9)
+T4_LEVELS_QUICK, T4_LEVELS_FULL = (6,), (6, 8, 10)
+
+
+def parabola_peak(x, y) -> float:
+    """The fastest-growing wavenumber: the vertex of the parabola through the largest measured rate
+    and its two neighbours (on Rayleigh's own rates at T4_X it gives 9.10 R for 9.01 R, +0.9 %; a
+    least-squares parabola through all five, 9.32 R).  nan when the maximum is at an end."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    i = int(np.nanargmax(y))
+    if i == 0 or i == len(x) - 1:
+        return float("nan")
+    a, b, _ = np.polyfit(x[i - 1:i + 2], y[i - 1:i + 2], 2)
+    return float(-b / (2 * a)) if a < 0 else float("nan")
+
+
+@register("case", "T4", doc="Surface tension: the Rayleigh-Plateau instability of a melt column in (r, z), its growth "
+                            "rates and fastest-growing wavelength against Rayleigh's dispersion relation")
+def case_t4(quick=False):
+    melt, _ = seed_material()
+    sig, rho = melt.surface_tension, melt.density
+    xs_th, lam_th = fastest_wavelength(sig, rho)
+    r = Result("T4", "csf/rz", "periodic 36NHTU melt column, R = 4 um, one wavelength 2 pi R / x for x = kR in "
+               f"{T4_X}, started in the growing mode at 2 % of R, inviscid, Riemann solver, 1.5 e-foldings",
+               "Rayleigh 1878: gamma^2 = sigma/(rho R^3) x I1(x)/I0(x) (1 - x^2); fastest at x = 0.697, "
+               "lambda = 9.02 R")
+    for nR in (T4_LEVELS_QUICK if quick else T4_LEVELS_FULL):
+        ratios, walls, parts, steps = [], 0.0, 0, 0
+        for x in T4_X:
+            ratio, s, _, wall = column_growth(x, nR, growth_times=1.5)
+            ratios.append(ratio)
+            walls, parts, steps = walls + wall, max(parts, s.p.n_real), steps + s.stats.steps
+        rates = np.array(ratios) * rayleigh_plateau_rate(np.array(T4_X), sig, rho)
+        xs = parabola_peak(np.array(T4_X), rates)
+        lam = 2 * np.pi / xs
+        err = {"lambda": abs(lam / lam_th - 1), "lambda_over_R": lam,
+               **{f"rate_ratio_x{x}": q for x, q in zip(T4_X, ratios)},
+               "rate": abs(ratios[T4_X.index(0.7)] - 1)}
+        r.levels.append(Level(2 * nR, R_DROP / nR, err, walls, parts, steps))
+    fin = r.levels[-1].errors
+    r.metrics.update({"theory_fastest_x": xs_th, "theory_fastest_lambda_over_R": lam_th,
+                      "lambda_over_R": [lv.errors["lambda_over_R"] for lv in r.levels],
+                      "rate_ratio_x0.7": [lv.errors["rate_ratio_x0.7"] for lv in r.levels]})
+    r.checks = [
+        Check("|lambda_fastest / lambda_Rayleigh - 1| (finest)", fin["lambda"], "<=", 0.10, "the issue's bound"),
+        Check("|gamma / gamma_Rayleigh - 1| at x = 0.7 (finest)", fin["rate"], "<=", 0.10,
+              "the growth itself, not only where its maximum lies: 10 %, the wavelength's bound"),
+    ]
+    return [r]
