@@ -25,8 +25,8 @@ T3  Conservation over the oscillation (in T2's results): kinetic + internal + su
 T4  Rayleigh-Plateau: one wavelength of a periodic (r, z) melt column, started in Rayleigh's growing
     mode at 2 % of R for five wavenumbers kR around the fastest (0.697); the growth rate of the
     surface's cos kz amplitude against Rayleigh's gamma(kR), and the fastest-growing wavelength (the
-    vertex of a parabola through the five measured rates) against his 9.01 R (CSF only: the pairwise
-    model refuses (r, z)).
+    vertex of the parabola through the largest measured rate and its neighbours) against his 9.01 R
+    (CSF only: the pairwise model refuses (r, z)).
 """
 from __future__ import annotations
 
@@ -296,8 +296,8 @@ def melt_column(x, nR, eps=0.02, dissipation="riemann", inviscid=True):
     in the decaying mode and an acoustic ringing of 10 times the capillary pressure perturbation,
     measured).  The lattice: rings at (i + 1/2) dx s(z), s = 1 + eps cos kz, each particle the area
     dx s dz (uniform density).  ``inviscid``: the melt's viscosity set to 0, so the reference is
-    Rayleigh's (the melt's Ohnesorge number mu / sqrt(rho sigma R) is 0.023; Weber's (1931) estimate
-    of its shift of the fastest wavelength is below 1 %)."""
+    Rayleigh's (the melt's Ohnesorge number mu / sqrt(rho sigma R) is 0.023, which lengthens the
+    fastest wavelength by 2.4 % in Weber's (1931) long-wave form x* = 1 / sqrt(2 + sqrt(18) Oh))."""
     from scipy.special import iv
     from sphv.geometry import Axisymmetric
     from sphv.materials import Material
