@@ -224,13 +224,14 @@ def _stretched_disc_force_ratio(rings, ppd=20):
     s.evaluate(s.p)
     xr = s.p.real("x")[:, :2]
     r = np.linalg.norm(xr, axis=1)
-    F = -np.sum(s.p.real("m") * np.sum(s.p.real("a_st")[:, :2] * xr / r[:, None], axis=1))
+    outer = r > R / 2          # the surface's force (a stretched disc's centre rings carry a spurious normal)
+    F = -np.sum((s.p.real("m") * np.sum(s.p.real("a_st")[:, :2] * xr / r[:, None], axis=1))[outer])
     return F / (steel.surface_tension * 2 * np.pi)
 
 
 @pytest.mark.xfail(strict=True, reason="open defect (README, T4): the CSF's sampled delta function depends on "
-                   "the surface layer's spacing normal to the surface; measured 0.965 / 1.030 / 1.216 x sigma kappa A "
-                   "at 0.83 / 1.00 / 1.25 x the tangential spacing, 20 per diameter (d ln F / d ln s = 0.57), which "
+                   "the surface layer's spacing normal to the surface; measured 0.965 / 1.030 / 1.060 x sigma kappa A "
+                   "at 0.83 / 1.00 / 1.25 x the tangential spacing, 20 per diameter (d ln F / d ln s = 0.23), which "
                    "weakens T4's Rayleigh-Plateau growth")
 def test_csf_force_does_not_depend_on_the_spacing_normal_to_the_surface():
     """The capillary force is sigma kappa per unit area of surface whatever the particles' spacing
