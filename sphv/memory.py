@@ -33,7 +33,7 @@ _MECH_FIELDS = {        # sphv.mechanics.solid.Mechanics.allocate
 }
 _THERMAL_FIELDS = {"pairwise": {"M_lap": 8, "dedt": 8}, "seed": {"q": 24, "dedt": 8}}
 _SURFACE_FIELDS = {     # sphv.surface_tension: the model's allocate, and the mechanics' e_st, dedt_st
-    "csf": {"a_st": 24, "st_n": 24, "kappa": 8, "e_st": 8, "dedt_st": 8},
+    "csf": {"a_st": 24, "st_n": 24, "kappa": 8, "st_Z": 8, "e_st": 8, "dedt_st": 8},
     "pairwise": {"a_st": 24, "P_st": 8, "V0": 8, "e_st": 8, "dedt_st": 8},
 }
 

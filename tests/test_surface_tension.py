@@ -97,9 +97,12 @@ def test_csf_delta_calibration_is_a_sum_across_the_layer():
     h / dx (it is dimensionless)."""
     from sphv.surface_tension.csf import delta_calibration
     k = KERNELS["quintic"]
-    s1 = delta_calibration(k, 2, 1e-6, 1e-6, 0.1)
-    s2 = delta_calibration(k, 2, 3e-7, 3e-7, 0.1)
+    s1 = delta_calibration(k, 2, 1e-6, 1e-6)
+    s2 = delta_calibration(k, 2, 3e-7, 3e-7)
     assert 0.3 < s1 < 0.8 and abs(s1 - s2) <= 1e-9 * s1
+    # every layer's sum: near the continuum's 1/2 (the concentration falls from 1 to 0 across the
+    # kernel, half of it inside the body), within the lattice sum's error at h = dx
+    assert abs(s1 - 0.5) <= 0.03, s1
 
 
 def _csf_force_ratio(dim, ppd):
@@ -185,13 +188,12 @@ def test_rayleigh_plateau_reference_matches_the_published_numbers():
 
 def test_csf_melt_column_is_unstable_in_rz():
     """T4 at its coarsest level (6 across the radius, kR = 0.7, one e-folding): the (r, z) CSF column
-    must be Rayleigh-Plateau unstable.  Without the azimuthal curvature -n_r / r the column is stable
-    (gamma^2 ~ -x^2: no growth, a fitted rate <= 0), so the lower bound fails for that defect; the
-    measured rate is 0.75 of Rayleigh's (README, T4: the case fails its 10 % bound), and a rate above
-    Rayleigh's would be a spurious driving force."""
+    grows at Rayleigh's rate within the issue's 10 %.  Without the azimuthal curvature -n_r / r the
+    column is stable (no growth); with the delta function of the outer layer alone (before
+    delta_share_sweep) it grew at 0.75 of Rayleigh's rate."""
     from verification.cases.surface_tension import column_growth
     ratio, s, rec, _ = column_growth(0.7, 6, growth_times=1.0)
-    assert 0.5 < ratio < 1.0, ratio
+    assert abs(ratio - 1) <= 0.10, ratio
     assert np.all(np.isfinite(rec))
 
 
@@ -229,10 +231,6 @@ def _stretched_disc_force_ratio(rings, ppd=20):
     return F / (steel.surface_tension * 2 * np.pi)
 
 
-@pytest.mark.xfail(strict=True, reason="open defect (README, T4): the CSF's sampled delta function depends on "
-                   "the surface layer's spacing normal to the surface; measured 0.965 / 1.030 / 1.060 x sigma kappa A "
-                   "at 0.83 / 1.00 / 1.25 x the tangential spacing, 20 per diameter (d ln F / d ln s = 0.23), which "
-                   "weakens T4's Rayleigh-Plateau growth")
 def test_csf_force_does_not_depend_on_the_spacing_normal_to_the_surface():
     """The capillary force is sigma kappa per unit area of surface whatever the particles' spacing
     across it: a disc's summed force may differ from sigma kappa A by its discretisation error (3.0 %
@@ -240,6 +238,10 @@ def test_csf_force_does_not_depend_on_the_spacing_normal_to_the_surface():
     of the normal spacing by -17 / +25 % moves by about that fraction of itself (under 1 %); the bound,
     3 % between the largest and the smallest, leaves a margin of three over that.  On a deforming
     surface the layers' spacing changes with the flow (by eps on T4's column at amplitude eps R), and
-    a spacing-dependent force adds a spurious restoring pressure of the order of the physics'."""
+    a spacing-dependent force adds a spurious restoring pressure of the order of the physics'.
+    Measured: 1.019 / 1.027 / 1.038 at 0.83 / 1.00 / 1.25 x the tangential spacing (20 per diameter);
+    before the delta function was shared out from every layer (sphv.surface_tension.csf,
+    delta_share_sweep) 0.965 / 1.030 / 1.060, which slowed T4's Rayleigh-Plateau growth to 0.75 of
+    Rayleigh's."""
     ratios = [_stretched_disc_force_ratio(n) for n in (8, 10, 12)]     # radial spacing 1.25 / 1.0 / 0.83 x
     assert max(ratios) / min(ratios) - 1 <= 0.03, ratios

@@ -18,12 +18,18 @@ Three passes (ordered stages, each a gather-only sweep):
 
    (n^ inward, so kappa = -div n^ is positive on a convex drop; in (r, z) the azimuthal curvature
    -n^_r / r is added, blended within h of the axis into the in-plane curvature, which it equals there).
-3. **Force.**  a_a = N_a sigma kappa_a n_a / (S rho_a) on the melt particles.
+3. **Force.**  a_a = N_a sigma kappa_a n^_a H_a / (S rho_a) on the reliable melt particles, with
+   H_a = sum_b V_b |n_b| W_ab / Z_b and Z_b = sum_c N_c V_c W_bc: every layer's delta function
+   V_b |n_b| is shared out among the reliable particles in proportion to N V W.  Summed over every
+   layer the delta function does not depend on the layers' spacing; the outer layer's alone does,
+   and with it the force did (a disc's 0.965 / 1.030 / 1.060 x sigma kappa A at 0.83 / 1 / 1.25 x
+   the spacing across its surface; T4's column grew at 0.75 of Rayleigh's rate), now 1.019 /
+   1.027 / 1.038 and 1.02 (tests/test_surface_tension.py).
 
 **Calibration of the delta function.**  At a free surface the particles sample only the inside of
-the concentration's fall, so sum V |n| across the surface is S < 1 (the fall from C_bulk to the
-outermost layer's C, not to 0).  S is computed, not fitted: the sum over a column of the flat
-surface of the scene's lattice (spacing dx, the kernel at h, the filter applied), so that the force
+the concentration's fall, so sum V |n| across the surface is S < 1 (0.487 over every layer for the
+quintic at h = dx; the continuum's 1/2).  S is computed, not fitted: the sum over a column of the flat
+surface of the scene's lattice (spacing dx, the kernel at h, every layer), so that the force
 integrated across a flat layer is sigma kappa per unit area.
 
 The force is not a pair force: momentum is conserved only as far as the surface is symmetric (T3
@@ -124,6 +130,47 @@ def curvature_sweep(box, x, m, rho, rho_phys, n_real, off, nbr, kid, h, s, w0, n
         a_st[i, 2] = c * normal[i, 2]
 
 
+@njit(parallel=True, cache=True)
+def reliable_weight_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, normal, thr, Z):
+    """Z_b = sum_c N_c V_c W_bc: how much reliable surface particle b has around it (gather only)."""
+    ih = 1.0 / h
+    dim = len(box)
+    for b in prange(n_real):
+        z = 0.0
+        for p in range(off[b], off[b + 1]):
+            c = nbr[p]
+            nc = np.sqrt(normal[c, 0] ** 2 + normal[c, 1] ** 2 + normal[c, 2] ** 2)
+            Nc = reliability(nc, h, thr)
+            if Nc == 0.0:
+                continue
+            d0, d1, d2, r2 = separation(x, b, c, box)
+            z += Nc * m[c] / rho[c] * s * h * h * kernel_w(kid, dim, np.sqrt(r2) * ih)
+        Z[b] = z
+
+
+@njit(parallel=True, cache=True)
+def delta_share_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, normal, thr, Z, H):
+    """H_a = sum_b V_b |n_b| W_ab / Z_b on the reliable particles: the delta function of every layer
+    b near a (sum V |n| over a column is the same whatever the layers' spacing), shared out among the
+    reliable particles in proportion to their kernel weight (the shares of each b sum to one)."""
+    ih = 1.0 / h
+    dim = len(box)
+    for i in prange(n_real):
+        H[i] = 0.0
+        ni = np.sqrt(normal[i, 0] ** 2 + normal[i, 1] ** 2 + normal[i, 2] ** 2)
+        if reliability(ni, h, thr) == 0.0:
+            continue
+        g = 0.0
+        for p in range(off[i], off[i + 1]):
+            b = nbr[p]
+            if Z[b] <= 0.0:
+                continue
+            nb = np.sqrt(normal[b, 0] ** 2 + normal[b, 1] ** 2 + normal[b, 2] ** 2)
+            d0, d1, d2, r2 = separation(x, i, b, box)
+            g += m[b] / rho[b] * nb * s * h * h * kernel_w(kid, dim, np.sqrt(r2) * ih) / Z[b]
+        H[i] = g
+
+
 def flat_surface_normals(kernel, dim: int, h: float, dx: float) -> np.ndarray:
     """|n| of the particle layers under a flat free surface of the square / cubic lattice (spacing dx,
     the body below the plane, the particles at depths (k + 1/2) dx), from the outermost inwards, over
@@ -146,12 +193,15 @@ def flat_surface_normals(kernel, dim: int, h: float, dx: float) -> np.ndarray:
     return np.array(out)
 
 
-def delta_calibration(kernel, dim: int, h: float, dx: float, threshold: float) -> float:
-    """S = sum over a column of a flat free surface of the scene's lattice of N |n| dx (N the
-    reliability): what the sampled delta function integrates to across the surface."""
+def delta_calibration(kernel, dim: int, h: float, dx: float) -> float:
+    """S = sum over a column of a flat free surface of the scene's lattice of |n| dx, every layer:
+    what the sampled delta function integrates to across the surface (0.487 for the quintic at
+    h = dx; the continuum's 1/2).  Summed over every layer it does not depend on the layers' spacing
+    (a disc at 20 per diameter: 0.486 / 0.487 / 0.487 / 0.486 at 1.25 / 1 / 0.83 / 0.625 x the
+    spacing across its surface), where the filtered outer layer alone does (0.481 / 0.452 / 0.404 /
+    0.322)."""
     nz = flat_surface_normals(kernel, dim, h, dx)
-    t = np.clip(nz * h / threshold - 0.5, 0.0, 1.0)
-    return float(np.sum(t * t * (3.0 - 2.0 * t) * nz) * dx)
+    return float(np.sum(nz) * dx)
 
 
 @register("surface_tension", "csf", params=[
@@ -180,10 +230,11 @@ class CSF(SurfaceTension):
 
     def allocate(self, p, mech):
         self.dx = lattice_spacing(p, mech)
-        self.S = delta_calibration(mech.kernel, mech.dim, mech.h, self.dx, self.threshold)
+        self.S = delta_calibration(mech.kernel, mech.dim, mech.h, self.dx)
         p.add("a_st", (3,))
         p.add("st_n", (3,))
         p.add("kappa")
+        p.add("st_Z")
 
     def apply(self, p, nl, mech, liquid):
         nr = p.n_real
@@ -197,6 +248,19 @@ class CSF(SurfaceTension):
         axis_r = np.abs(p.x[:, 0]) if mech.axisymmetric else np.empty(0)
         curvature_sweep(mech.box, p.x, p.m, rho_s, p.rho, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s, w0,
                         p["st_n"], self.threshold, coef, axis_r, p["kappa"], p["a_st"])
+        # the delta function's share: a_st above is N sigma kappa n / (S rho); it becomes
+        # N sigma kappa n^ H / (S rho) (N V H: every layer's sum V |n| shared out among the reliable
+        # particles in proportion to N V W)
+        reliable_weight_sweep(mech.box, p.x, p.m, rho_s, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s,
+                              p["st_n"], self.threshold, p["st_Z"])
+        if p.ghosts is not None and p.ghosts.n:
+            sync_mirrors(p, ("st_Z",))
+        H = np.zeros(nr)
+        delta_share_sweep(mech.box, p.x, p.m, rho_s, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s,
+                          p["st_n"], self.threshold, p["st_Z"], H)
+        nn = np.linalg.norm(p["st_n"][:nr], axis=1)
+        scale = np.divide(H, nn, out=np.zeros(nr), where=nn > 0)     # a reliable particle's share is N V W / Z
+        p["a_st"][:nr] *= scale[:, None]
         p["dvdt"][:nr] += p["a_st"][:nr]
 
     def describe(self) -> dict:
