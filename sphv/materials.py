@@ -102,6 +102,15 @@ class Material:
                              file=self.source, key=key, expected=p.doc, unit=p.unit)
         return v
 
+    def with_values(self, **overrides) -> "Material":
+        """A copy with some properties replaced by SI floats, e.g. an inviscid melt for a verification
+        case: ``melt.with_values(viscosity=0.0)``.  An unknown key is an InputError."""
+        bad = [k for k in overrides if k not in PROPERTIES]
+        if bad:
+            raise InputError("not a material property", file=self.source, key=", ".join(bad),
+                             expected="one of " + ", ".join(PROPERTIES))
+        return Material(self._model.model_copy(update={k: float(v) for k, v in overrides.items()}), self.source)
+
     def resolved(self) -> dict[str, tuple[float | None, str]]:
         """key -> (SI value, SI unit), for `sphv explain`."""
         return {k: (getattr(self._model, k), p.unit) for k, p in PROPERTIES.items()}

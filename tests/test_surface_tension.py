@@ -172,6 +172,61 @@ def test_csf_static_drop_and_rayleigh_period_at_20_per_diameter():
     assert err["period"] <= 0.05 and err["energy"] <= 0.05, err
 
 
+def test_lamb_damping_reference_against_the_dissipation_integral():
+    """T2's damping reference (verification/cases/surface_tension.py): the amplitude decay rate of a
+    potential-flow mode is the mean viscous dissipation 2 mu e:e over four times its kinetic energy.
+    Here both are integrated numerically over the disc / ball (independently of the closed forms):
+    phi = r^n cos(n theta) in 2D (2 n (n - 1) nu / R^2) and r^n P_n(cos theta) in 3D (Lamb's
+    (n - 1)(2n + 1) nu / R^2) for n = 2, 3."""
+    from scipy.special import eval_legendre
+    from verification.cases.surface_tension import lamb_damping
+    mu = rho = R = 1.0
+    for n in (2, 3):
+        for dim in (2, 3):
+            # the strain rate of u = grad phi is the Hessian of phi: finite differences on a polar / meridional grid
+            r = (np.arange(400) + 0.5) / 400 * R
+            th = (np.arange(400) + 0.5) / 400 * (2 * np.pi if dim == 2 else np.pi)
+            rr, tt = np.meshgrid(r, th, indexing="ij")
+            if dim == 2:
+                X, Y = rr * np.cos(tt), rr * np.sin(tt)
+                phi = lambda a, b: np.real((a + 1j * b) ** n)
+                d = 1e-4
+                hxx = (phi(X + d, Y) - 2 * phi(X, Y) + phi(X - d, Y)) / d ** 2
+                hyy = (phi(X, Y + d) - 2 * phi(X, Y) + phi(X, Y - d)) / d ** 2
+                hxy = (phi(X + d, Y + d) - phi(X + d, Y - d) - phi(X - d, Y + d) + phi(X - d, Y - d)) / (4 * d * d)
+                ee = hxx ** 2 + hyy ** 2 + 2 * hxy ** 2
+                dA = rr * (R / 400) * (2 * np.pi / 400)
+                diss = np.sum(2 * mu * ee * dA)
+                ke = 0.5 * rho * np.sum((n * rr ** (n - 1)) ** 2 * dA)       # |grad phi| = n r^(n-1)
+            else:
+                Z, S = rr * np.cos(tt), rr * np.sin(tt)
+                phi = lambda s_, z_: np.hypot(s_, z_) ** n * eval_legendre(n, z_ / np.hypot(s_, z_))
+                d = 1e-4
+                hss = (phi(S + d, Z) - 2 * phi(S, Z) + phi(S - d, Z)) / d ** 2
+                hzz = (phi(S, Z + d) - 2 * phi(S, Z) + phi(S, Z - d)) / d ** 2
+                hsz = (phi(S + d, Z + d) - phi(S + d, Z - d) - phi(S - d, Z + d) + phi(S - d, Z - d)) / (4 * d * d)
+                hpp = (phi(S + d, Z) - phi(S - d, Z)) / (2 * d) / S               # the azimuthal strain u_s / s
+                ee = hss ** 2 + hzz ** 2 + 2 * hsz ** 2 + hpp ** 2
+                dV = 2 * np.pi * S * rr * (R / 400) * (np.pi / 400)
+                diss = np.sum(2 * mu * ee * dV)
+                us = (phi(S + d, Z) - phi(S - d, Z)) / (2 * d)
+                uz = (phi(S, Z + d) - phi(S, Z - d)) / (2 * d)
+                ke = 0.5 * rho * np.sum((us ** 2 + uz ** 2) * dV)
+            # amplitude decay = (mean dissipation) / (2 E) = (diss / 2) / (2 * ke); 1e-3: the midpoint rule on
+            # 400 x 400 cells and second differences at 1e-4 are good to 1e-5
+            assert diss / (4 * ke) == pytest.approx(lamb_damping(n, dim, mu / rho, R), rel=1e-3), (n, dim)
+
+
+def test_decay_rate_of_a_damped_oscillation():
+    """T2's estimator: the decay rate of a sampled damped cosine from its half-cycle extremes."""
+    from verification.cases.surface_tension import decay_rate
+    t = np.linspace(0, 3.2, 4001)
+    q = np.exp(-0.3 * t) * np.sin(2 * np.pi * t)
+    z = np.flatnonzero(np.sign(q[:-1]) != np.sign(q[1:]))
+    assert decay_rate(t, q, z) == pytest.approx(0.3, rel=1e-3)
+    assert np.isnan(decay_rate(t[:700], q[:700], z[:1]))
+
+
 def test_rayleigh_plateau_reference_matches_the_published_numbers():
     """T4's reference (verification/cases/surface_tension.py) against Rayleigh's (1878) published
     figures (Eggers & Villermaux 2008, Rep. Prog. Phys. 71, 036601, sec. III.A): the fastest-growing
@@ -186,7 +241,7 @@ def test_rayleigh_plateau_reference_matches_the_published_numbers():
     assert rayleigh_plateau_rate(1.2, 1.0, 1.0, 1.0) == 0.0          # shorter than the circumference: stable
 
 
-def test_csf_melt_column_is_unstable_in_rz():
+def test_csf_melt_column_grows_at_rayleighs_rate_in_rz():
     """T4 at its coarsest level (6 across the radius, kR = 0.7, one e-folding): the (r, z) CSF column
     grows at Rayleigh's rate within the issue's 10 %.  Without the azimuthal curvature -n_r / r the
     column is stable (no growth); with the delta function of the outer layer alone (before

@@ -19,8 +19,8 @@ Three passes (ordered stages, each a gather-only sweep):
    (n^ inward, so kappa = -div n^ is positive on a convex drop; in (r, z) the azimuthal curvature
    -n^_r / r is added, blended within h of the axis into the in-plane curvature, which it equals there).
 3. **Force.**  a_a = N_a sigma kappa_a n^_a H_a / (S rho_a) on the reliable melt particles, with
-   H_a = sum_b V_b |n_b| W_ab / Z_b and Z_b = sum_c N_c V_c W_bc: every layer's delta function
-   V_b |n_b| is shared out among the reliable particles in proportion to N V W.  Summed over every
+   H_a = sum_{b != a} V_b |n_b| W_ab / Z_b and Z_b = sum_{c != b} N_c V_c W_bc: every layer's delta
+   function V_b |n_b| is shared out among b's reliable neighbours in proportion to N V W.  Summed over every
    layer the delta function does not depend on the layers' spacing; the outer layer's alone does,
    and with it the force did (a disc's 0.965 / 1.030 / 1.060 x sigma kappa A at 0.83 / 1 / 1.25 x
    the spacing across its surface; T4's column grew at 0.75 of Rayleigh's rate), now 1.019 /
@@ -81,11 +81,13 @@ def reliability(a, h, thr):
 
 
 @njit(parallel=True, cache=True)
-def curvature_sweep(box, x, m, rho, rho_phys, n_real, off, nbr, kid, h, s, w0, normal, thr, coef, axis_r,
+def curvature_sweep(box, x, m, rho, rho_phys, n_real, off, nbr, kid, h, s, w0, normal, thr, coef, axis_r, Z,
                     kappa, a_st):
     """kappa_a from the reliable unit normals and the acceleration N_a coef_a kappa_a n_a / rho_a on the
     particles with coef_a > 0 (``coef`` = sigma / S on the melt, else 0), N the reliability;
-    ``axis_r``: the ring radii in (r, z) (adds the azimuthal curvature), or an empty array."""
+    ``axis_r``: the ring radii in (r, z) (adds the azimuthal curvature), or an empty array; ``Z``: the
+    reliable neighbours' kernel sum (:func:`reliable_weight_sweep`), which with a's own N V W(0) is
+    Morris's renormalisation."""
     ih = 1.0 / h
     dim = len(box)
     for i in prange(n_real):
@@ -99,7 +101,6 @@ def curvature_sweep(box, x, m, rho, rho_phys, n_real, off, nbr, kid, h, s, w0, n
             continue
         u0, u1, u2 = normal[i, 0] / ni, normal[i, 1] / ni, normal[i, 2] / ni
         div = 0.0
-        shep = Ni * w0 * m[i] / rho[i]
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
             nj = np.sqrt(normal[j, 0] ** 2 + normal[j, 1] ** 2 + normal[j, 2] ** 2)
@@ -109,12 +110,9 @@ def curvature_sweep(box, x, m, rho, rho_phys, n_real, off, nbr, kid, h, s, w0, n
             d0, d1, d2, r2 = separation(x, i, j, box)
             if r2 == 0.0:
                 continue
-            q = np.sqrt(r2) * ih
-            vj = Nj * m[j] / rho[j]
-            f = s * kernel_fac(kid, dim, q) * vj
+            f = s * kernel_fac(kid, dim, np.sqrt(r2) * ih) * Nj * m[j] / rho[j]
             div += f * ((normal[j, 0] / nj - u0) * d0 + (normal[j, 1] / nj - u1) * d1 + (normal[j, 2] / nj - u2) * d2)
-            shep += vj * s * h * h * kernel_w(kid, dim, q)
-        k = -div / shep
+        k = -div / (Z[i] + Ni * w0 * m[i] / rho[i])
         if axis_r.size > 0:
             # the azimuthal curvature -n_r / r; within h of the axis blended into the in-plane one, which it
             # equals on the axis by symmetry (-n_r / r -> the meridional curvature as r -> 0), since there a
@@ -132,7 +130,8 @@ def curvature_sweep(box, x, m, rho, rho_phys, n_real, off, nbr, kid, h, s, w0, n
 
 @njit(parallel=True, cache=True)
 def reliable_weight_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, normal, thr, Z):
-    """Z_b = sum_c N_c V_c W_bc: how much reliable surface particle b has around it (gather only)."""
+    """Z_b = sum_{c != b} N_c V_c W_bc: how much reliable surface b has around it, itself excluded
+    (gather only; the neighbour lists hold no self-pair)."""
     ih = 1.0 / h
     dim = len(box)
     for b in prange(n_real):
@@ -150,9 +149,10 @@ def reliable_weight_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, normal, t
 
 @njit(parallel=True, cache=True)
 def delta_share_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, normal, thr, Z, H):
-    """H_a = sum_b V_b |n_b| W_ab / Z_b on the reliable particles: the delta function of every layer
-    b near a (sum V |n| over a column is the same whatever the layers' spacing), shared out among the
-    reliable particles in proportion to their kernel weight (the shares of each b sum to one)."""
+    """H_a = sum_{b != a} V_b |n_b| W_ab / Z_b on the reliable particles: the delta function of every
+    layer b near a (sum V |n| over a column is the same whatever the layers' spacing), shared out among
+    b's reliable neighbours in proportion to their kernel weight N V W (b itself excluded, as in Z; the
+    shares of each b sum to one)."""
     ih = 1.0 / h
     dim = len(box)
     for i in prange(n_real):
@@ -243,18 +243,20 @@ class CSF(SurfaceTension):
         normal_sweep(mech.box, p.x, p.m, rho_s, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s, p["st_n"])
         if p.ghosts is not None and p.ghosts.n:
             sync_mirrors(p, ("st_n",))
-        coef = np.where(liquid != 0, self.sigma[p.mat], 0.0) / self.S
-        w0 = kern.norm(mech.dim, mech.h) * kern.shape(mech.dim, 0.0)
-        axis_r = np.abs(p.x[:, 0]) if mech.axisymmetric else np.empty(0)
-        curvature_sweep(mech.box, p.x, p.m, rho_s, p.rho, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s, w0,
-                        p["st_n"], self.threshold, coef, axis_r, p["kappa"], p["a_st"])
-        # the delta function's share: a_st above is N sigma kappa n / (S rho); it becomes
-        # N sigma kappa n^ H / (S rho) (N V H: every layer's sum V |n| shared out among the reliable
-        # particles in proportion to N V W)
+        # Z_b = sum N V W over b's reliable neighbours: Morris's renormalisation of the curvature, and the
+        # denominator of the delta function's share
         reliable_weight_sweep(mech.box, p.x, p.m, rho_s, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s,
                               p["st_n"], self.threshold, p["st_Z"])
         if p.ghosts is not None and p.ghosts.n:
             sync_mirrors(p, ("st_Z",))
+        coef = np.where(liquid != 0, self.sigma[p.mat], 0.0) / self.S
+        w0 = kern.norm(mech.dim, mech.h) * kern.shape(mech.dim, 0.0)
+        axis_r = np.abs(p.x[:, 0]) if mech.axisymmetric else np.empty(0)
+        curvature_sweep(mech.box, p.x, p.m, rho_s, p.rho, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s, w0,
+                        p["st_n"], self.threshold, coef, axis_r, p["st_Z"], p["kappa"], p["a_st"])
+        # the delta function's share: a_st above is N sigma kappa n / (S rho); it becomes
+        # N sigma kappa n^ H / (S rho) (N V H: every layer's sum V |n| shared out among the reliable
+        # particles in proportion to N V W)
         H = np.zeros(nr)
         delta_share_sweep(mech.box, p.x, p.m, rho_s, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s,
                           p["st_n"], self.threshold, p["st_Z"], H)

@@ -90,6 +90,26 @@ def rayleigh_omega(n, dim, sigma, rho, R=R_DROP):
     return float(np.sqrt(k * sigma / (rho * R ** 3)))
 
 
+def lamb_damping(n, dim, nu, R=R_DROP):
+    """The amplitude decay rate of mode n of a drop of small kinematic viscosity nu: Lamb's (1932, sec.
+    355) (n - 1)(2n + 1) nu / R^2 for a sphere (REFERENCES.md 10d); for a 2D column 2n(n - 1) nu / R^2,
+    from the same dissipation argument (the potential flow phi = A r^n cos n theta dissipates
+    mu * closed integral of d|u|^2/dr = 4 pi mu n^2 (n - 1) A^2 R^(2n-2) per unit length against its kinetic
+    energy rho pi n A^2 R^(2n) / 2, and the amplitude decays at half the energy's rate)."""
+    return float(((n - 1) * (2 * n + 1) if dim == 3 else 2 * n * (n - 1)) * nu / R ** 2)
+
+
+def decay_rate(t, q, crossings):
+    """The decay rate of an oscillation's amplitude: the least-squares slope of -log|q| at its extreme
+    between each pair of consecutive zero crossings (full half-cycles only; nan with fewer than three)."""
+    peaks = [(t[i0 + 1 + np.argmax(np.abs(q[i0 + 1:i1 + 1]))], np.max(np.abs(q[i0 + 1:i1 + 1])))
+             for i0, i1 in zip(crossings[:-1], crossings[1:]) if i1 > i0]
+    if len(peaks) < 3:
+        return float("nan")
+    tp, qp = np.array(peaks).T
+    return float(-np.polyfit(tp, np.log(qp), 1)[0])
+
+
 def capillary_drop(model, ppd, dim, *, laplace_start=False, mode_amplitude=0.0, dissipation="riemann",
                    options=None, geometry="cartesian"):
     """(solver, mechanics, melt) for the drop at ``ppd`` per diameter, at rest with p = 0, or with the
@@ -227,11 +247,15 @@ def oscillation(model, ppd, dim, periods=3.0, dissipation="riemann", options=Non
     z = np.flatnonzero(np.sign(q[:-1]) != np.sign(q[1:]))
     tz = np.array([a[i, 0] - q[i] * (a[i + 1, 0] - a[i, 0]) / (q[i + 1] - q[i]) for i in z])
     period = 2 * float(np.mean(np.diff(tz))) if tz.size >= 3 else np.nan
+    beta = decay_rate(a[:, 0], q, z)
+    nu = melt.viscosity / melt.density
+    beta_lamb = lamb_damping(2, 3 if (axi or dim == 3) else 2, nu)
     KE0 = a[0, 2]
     force_scale = np.sum(s.p.real("m") * np.linalg.norm(s.p.real("a_st"), axis=1))
     err = {"period": abs(period / T - 1), "period_ratio": period / T,
            "energy": float(np.max(np.abs(a[:, 3] - a[0, 3])) / KE0),
-           "net_force": float(a[:, 4].max() / max(force_scale, 1e-300))}
+           "net_force": float(a[:, 4].max() / max(force_scale, 1e-300)),
+           "damping_ratio": beta / beta_lamb, "damping": abs(beta / beta_lamb - 1)}
     if blew_up is not None:
         err = {k: float("nan") for k in err} | {"blew_up_at_periods": float(a[-1, 0] / T)}
     return err, s, mech, a, tm.s
@@ -251,7 +275,8 @@ def case_t2(quick=False):
             fin = r.levels[-1].errors
             r.metrics.update({"period_ratio": [lv.errors["period_ratio"] for lv in r.levels],
                               "energy_error": [lv.errors["energy"] for lv in r.levels],
-                              "net_force": [lv.errors["net_force"] for lv in r.levels]})
+                              "net_force": [lv.errors["net_force"] for lv in r.levels],
+                              "damping_ratio": [lv.errors["damping_ratio"] for lv in r.levels]})
             r.checks = [
                 Check("|period / T_Rayleigh - 1| (finest)", fin["period"], "<=", 0.05, "the issue's bound"),
                 Check("max |E - E0| / KE0 over 3 periods (finest)", fin["energy"], "<=", 0.05,
@@ -259,6 +284,10 @@ def case_t2(quick=False):
                       "stays in the internal energy, so what is left is the CSF's non-conservation and the integrator's "
                       "error; 5 % of the oscillation's energy"),
             ]
+            if dim == 3 or geometry == "axisymmetric":
+                r.checks.append(Check("|damping rate / Lamb's - 1| (finest)", fin["damping"], "<=", 0.15,
+                                      "the issue's bound: the melt's viscosity (Lamb's 5 nu / R^2, 0.25 per period) "
+                                      "against it plus the scheme's own dissipation"))
             if model == "pairwise":
                 r.checks.append(Check("max |sum m a_st| / sum m |a_st| (every level)",
                                       max(lv.errors["net_force"] for lv in r.levels), "<=", 1e-10,
@@ -300,10 +329,9 @@ def melt_column(x, nR, eps=0.02, dissipation="riemann", inviscid=True):
     fastest wavelength by 2.4 % in Weber's (1931) long-wave form x* = 1 / sqrt(2 + sqrt(18) Oh))."""
     from scipy.special import iv
     from sphv.geometry import Axisymmetric
-    from sphv.materials import Material
     melt, _ = seed_material()
     if inviscid:
-        melt = Material(melt._model.model_copy(update={"viscosity": 0.0}), melt.source)
+        melt = melt.with_values(viscosity=0.0)
     sig, rho0 = melt.surface_tension, melt.density
     R = R_DROP
     k = x / R
