@@ -35,6 +35,9 @@ _THERMAL_FIELDS = {"pairwise": {"M_lap": 8, "dedt": 8}, "seed": {"q": 24, "dedt"
 _SURFACE_FIELDS = {     # sphv.surface_tension: the model's allocate, and the mechanics' e_st, dedt_st
     "csf": {"a_st": 24, "st_n": 24, "kappa": 8, "st_Z": 8, "e_st": 8, "dedt_st": 8},
     "pairwise": {"a_st": 24, "P_st": 8, "V0": 8, "e_st": 8, "dedt_st": 8},
+    # csf's and the spread curvature (pressure_defect's temporaries, 168 B a particle, live only within
+    # an evaluation, beside the neighbour list's far larger share)
+    "balanced_csf": {"a_st": 24, "st_n": 24, "kappa": 8, "st_Z": 8, "st_kbar": 8, "e_st": 8, "dedt_st": 8},
 }
 
 

@@ -18,6 +18,7 @@ MAT = str(ROOT / "materials" / "36NHTU.yaml")
     {"drop.particles_per_diameter": 8, "geometry": "2d", "substrate.bottom": "free", "physics.thermal": "seed",
      "physics.mechanics": {"eos": "mie-gruneisen", "xsph": 0.5}},
     {"drop.particles_per_diameter": 8, "geometry": "axisymmetric", "physics.surface_tension": "csf"},
+    {"drop.particles_per_diameter": 8, "geometry": "axisymmetric", "physics.surface_tension": "balanced_csf"},
     {"drop.particles_per_diameter": 8, "geometry": "2d", "physics.surface_tension": {"model": "pairwise"}},
 ])
 def test_estimate_matches_what_the_solver_allocates(over):

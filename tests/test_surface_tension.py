@@ -300,3 +300,53 @@ def test_csf_force_does_not_depend_on_the_spacing_normal_to_the_surface():
     Rayleigh's."""
     ratios = [_stretched_disc_force_ratio(n) for n in (8, 10, 12)]     # radial spacing 1.25 / 1.0 / 0.83 x
     assert max(ratios) / min(ratios) - 1 <= 0.03, ratios
+
+
+def _jittered_drop(geometry, dim, ppd, seed, jitter=0.2):
+    """A settled-free drop of the seed's melt with a uniform pressure (its Laplace pressure), every
+    particle moved by up to ``jitter`` dx at random, evaluated once without dissipation or tension."""
+    from verification.cases.surface_tension import R_DROP, capillary_drop
+    s, mech, melt = capillary_drop("none", ppd, dim, laplace_start=True, dissipation="none", geometry=geometry)
+    rng = np.random.default_rng(seed)
+    dx = 2 * R_DROP / ppd
+    nr = s.p.n_real
+    s.p.x[:nr, :dim] += rng.uniform(-jitter, jitter, (nr, dim)) * dx
+    if geometry == "axisymmetric":
+        s.p.x[:nr, 0] = np.abs(s.p.x[:nr, 0])
+    s.run(1e-30)
+    return s, mech
+
+
+@settings(max_examples=6, deadline=None)
+@given(seed=st.integers(0, 2 ** 31), case=st.sampled_from([("cartesian", 2, 16), ("axisymmetric", 2, 16),
+                                                           ("cartesian", 3, 8)]))
+def test_pressure_defect_is_the_momentum_operator_on_a_uniform_pressure(seed, case):
+    """Mechanics.pressure_defect (the balanced CSF's delta function) is what a uniform pressure does to
+    each particle under the mechanics' own operator, on a jittered drop in 2D, (r, z) and 3D, to
+    round-off; in Cartesian scenes its mass-weighted sum vanishes to round-off (the pair antisymmetry:
+    a constant curvature's balanced capillary force has no net force)."""
+    geometry, dim, ppd = case
+    s, mech = _jittered_drop(geometry, dim, ppd, seed)
+    p = s.p
+    D = mech.pressure_defect(p, s.nl)
+    a, P = p.real("dvdt"), p.real("P")
+    assert np.ptp(P) <= 1e-9 * P.max()
+    assert np.abs(a - P[:, None] * D).max() <= 1e-12 * np.abs(a).max()
+    if geometry == "cartesian":
+        m = p.real("m")
+        assert np.abs((m[:, None] * D).sum(0)).max() <= 1e-12 * np.sum(m * np.linalg.norm(D, axis=1))
+
+
+def test_balanced_csf_keeps_an_rz_drop_quiet_under_the_riemann_solver():
+    """The (r, z) drop of T1 released at rest with its Laplace pressure, under the low-dissipation
+    Riemann solver, for 0.3 of its mode-2 period (20 per diameter): with the balanced CSF the
+    fastest particle stays below 0.05 of the capillary speed sqrt(sigma / (rho R)) (measured 0.017).
+    The reliable-layer CSF (csf) runs away there (15 m/s, twice the capillary speed, by 0.3 periods;
+    README, T2)."""
+    from verification.cases.surface_tension import R_DROP, capillary_drop, rayleigh_omega
+    s, mech, melt = capillary_drop("balanced_csf", 20, 2, laplace_start=True, dissipation="riemann",
+                                   geometry="axisymmetric")
+    T = 2 * np.pi / rayleigh_omega(2, 3, melt.surface_tension, melt.density)
+    s.run(0.3 * T)
+    u_cap = np.sqrt(melt.surface_tension / (melt.density * R_DROP))
+    assert np.linalg.norm(s.p.real("v"), axis=1).max() / u_cap <= 0.05

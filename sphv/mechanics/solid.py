@@ -339,6 +339,30 @@ class Mechanics(Module):
             if self.xsph > 0:
                 p["xdot"][:nr][fx] = 0.0
 
+    def pressure_defect(self, p, nl) -> np.ndarray:
+        """D (n_real, 3): the acceleration that a uniform unit pressure exerts on each real particle under
+        this mechanics' own stress operator (its kernel, corrected gradient and geometry: in (r, z) the
+        ring weights, the signed r-row behind the axis and the hoop stress).  Zero in the bulk of a
+        regular lattice; at a free surface the missing neighbours leave ~ -2 grad C / rho (Cartesian),
+        the discrete delta function of the surface (sphv.surface_tension.balanced).  Needs the mirrors
+        synced (it runs after the evaluation's own sweep)."""
+        nr, n = p.n_real, p.n
+        axi = self.axisymmetric
+        ring = self.geometry.ring_radius(p) if axi else None
+        rho_s = self.geometry.pair_density(p) if axi else p.rho
+        sig = np.zeros((n, 6))
+        sig[:, :3] = -1.0
+        if axi:
+            sig *= (2.0 * np.pi * ring)[:, None]
+        out = np.zeros((n, 3))
+        B = p["B_corr"] if self.corrected else None
+        momentum_sweep(self.box, p.x, p["v"], p.m, rho_s, sig, B, nr, nl.off, nl.nbr, self.kernel.kid, self.h, self.s,
+                       None, None, None, None, out, np.zeros((n, 9)), np.zeros(n), None, None, None, None,
+                       np.zeros((n, 2)) if axi else None)
+        if axi:                        # the hoop stress -sigma_tt / (rho r) with sigma_tt = -1
+            out[:nr, 0] += 1.0 / (p.rho[:nr] * np.maximum(p.x[:nr, 0], 1e-3 * self.h))
+        return out[:nr]
+
     def liquid(self, p):
         """int8 over all particles: 1 where a particle is melt (the rule of ``assemble_stress``: every
         particle without strength, else the phase model's melt label)."""

@@ -93,4 +93,4 @@ def lattice_spacing(p, mech) -> float:
     return float(np.median((p.m[:nr] / rho) ** (1.0 / mech.dim)))
 
 
-from . import csf, pairwise  # noqa: E402,F401  (registers sphv's own models)
+from . import balanced, csf, pairwise  # noqa: E402,F401  (registers sphv's own models)

@@ -44,7 +44,7 @@ from .common import seed_material
 
 R_DROP = 4e-6             # m
 C_STANDIN = 400.0         # m/s
-MODELS = ("csf", "pairwise")
+MODELS = ("csf", "balanced_csf", "pairwise")
 DEFAULT_MODEL = "csf"
 
 
@@ -178,6 +178,16 @@ CONFIGS_FULL = (("2d", 2, "cartesian", (20, 30, 40)), ("rz", 2, "axisymmetric", 
                 ("3d", 3, "cartesian", (12, 16, 20)))
 
 
+#: T2's dissipation by geometry.  The Riemann solver (Zhang et al.'s limiter: no dissipation in
+#: expansion, and in compression only in proportion to the jump) lets the capillary forces' noise grow
+#: in (r, z) and 3D: the oscillating drop's kinetic energy ran to 10^3-10^4 of the mode's within three
+#: periods (csf and balanced_csf at 20 / 40 per diameter in (r, z), 12 / 16 in 3D; the static (r, z)
+#: drop under csf too), where the 2D drop stays clean.  A tenth of the study's Monaghan viscosity keeps
+#: both geometries stable; its own damping is part of what T2's damping check measures.
+T2_DISSIPATION = {"2d": "riemann", "rz": {"model": "monaghan", "alpha": 0.1, "beta": 0.2},
+                  "3d": {"model": "monaghan", "alpha": 0.1, "beta": 0.2}}
+
+
 def _configs(model, quick):
     out = CONFIGS_QUICK if quick else CONFIGS_FULL
     geoms = REGISTRY.plugin("surface_tension", model).obj.geometries
@@ -267,10 +277,12 @@ def case_t2(quick=False):
     out = []
     for model in MODELS:
         for label, dim, geometry, levels in _configs(model, quick):
-            r = Result("T2", f"{model}/{label}", f"36NHTU melt drop, R = 4 um, mode 2 at 5 % of R, {label}, 3 periods",
+            r = Result("T2", f"{model}/{label}", f"36NHTU melt drop, R = 4 um, mode 2 at 5 % of R, {label}, 3 periods, "
+                       f"dissipation {T2_DISSIPATION[label]}",
                        "Rayleigh: omega^2 = n(n^2-1) sigma/(rho R^3) (2D), n(n-1)(n+2) sigma/(rho R^3) (sphere)")
             for n in levels:
-                err, s, mech, rec, wall = oscillation(model, n, dim, geometry=geometry)
+                err, s, mech, rec, wall = oscillation(model, n, dim, geometry=geometry,
+                                                      dissipation=T2_DISSIPATION[label])
                 r.levels.append(Level(n, 2 * R_DROP / n, err, wall, s.p.n_real, s.stats.steps))
             fin = r.levels[-1].errors
             r.metrics.update({"period_ratio": [lv.errors["period_ratio"] for lv in r.levels],
@@ -316,7 +328,7 @@ def fastest_wavelength(sigma, rho, R=R_DROP):
     return float(xs), float(2 * np.pi / xs)
 
 
-def melt_column(x, nR, eps=0.02, dissipation="riemann", inviscid=True):
+def melt_column(x, nR, eps=0.02, dissipation="riemann", inviscid=True, model="csf"):
     """(solver, mechanics, melt, k) for one wavelength 2 pi R / x of a periodic (r, z) melt column of
     radius R = 4 um with nR particles across its radius, surface r = R (1 + eps cos kz), started in
     Rayleigh's growing mode: the pressure sigma / R + sigma (x^2 - 1) eps / R I0(kr) / I0(kR) cos kz
@@ -361,16 +373,16 @@ def melt_column(x, nR, eps=0.02, dissipation="riemann", inviscid=True):
         kern, h, 2, dom, [melt], strength=False,
         eos_model=REGISTRY.plugin("eos", "linear").obj(bulk_modulus=K),
         dissipation=REGISTRY.from_spec("dissipation", dissipation),
-        surface_tension=REGISTRY.plugin("surface_tension", "csf").obj())
+        surface_tension=REGISTRY.plugin("surface_tension", model).obj())
     return Solver(p, [mech], kernel=kern, h=h, integrator="heun", geometry=geom, domain=dom), mech, melt, k
 
 
-def column_growth(x, nR, eps=0.02, growth_times=2.0, dissipation="riemann"):
+def column_growth(x, nR, eps=0.02, growth_times=2.0, dissipation="riemann", model="csf"):
     """T4 at one wavenumber and level: (growth rate / Rayleigh's, solver, record (t, eta / R), wall s).
     eta = sum m r^2 cos kz / (M R), the amplitude of the surface's cos kz (exact to first order in eta
     for an incompressible column: sum m r^2 cos kz = rho pi R^3 eta L); the rate is the least-squares
     slope of log eta over gamma t in [0.5, growth_times] (the start's first half e-folding left out)."""
-    s, mech, melt, k = melt_column(x, nR, eps, dissipation)
+    s, mech, melt, k = melt_column(x, nR, eps, dissipation, model=model)
     gam = float(rayleigh_plateau_rate(x, melt.surface_tension, melt.density))
     M = float(s.p.real("m").sum())
     rec = []
@@ -411,16 +423,24 @@ def parabola_peak(x, y) -> float:
                             "rates and fastest-growing wavelength against Rayleigh's dispersion relation")
 def case_t4(quick=False):
     melt, _ = seed_material()
-    sig, rho = melt.surface_tension, melt.density
+    sig, rho0 = melt.surface_tension, melt.density
+    return [_t4_model(model, quick, sig, rho0) for model in T4_MODELS]
+
+
+#: the models T4 runs (the pairwise model refuses (r, z))
+T4_MODELS = ("csf", "balanced_csf")
+
+
+def _t4_model(model, quick, sig, rho):
     xs_th, lam_th = fastest_wavelength(sig, rho)
-    r = Result("T4", "csf/rz", "periodic 36NHTU melt column, R = 4 um, one wavelength 2 pi R / x for x = kR in "
+    r = Result("T4", f"{model}/rz", "periodic 36NHTU melt column, R = 4 um, one wavelength 2 pi R / x for x = kR in "
                f"{T4_X}, started in the growing mode at 2 % of R, inviscid, Riemann solver, 1.5 e-foldings",
                "Rayleigh 1878: gamma^2 = sigma/(rho R^3) x I1(x)/I0(x) (1 - x^2); fastest at x = 0.697, "
                "lambda = 9.02 R")
     for nR in (T4_LEVELS_QUICK if quick else T4_LEVELS_FULL):
         ratios, walls, parts, steps = [], 0.0, 0, 0
         for x in T4_X:
-            ratio, s, _, wall = column_growth(x, nR, growth_times=1.5)
+            ratio, s, _, wall = column_growth(x, nR, growth_times=1.5, model=model)
             ratios.append(ratio)
             walls, parts, steps = walls + wall, max(parts, s.p.n_real), steps + s.stats.steps
         rates = np.array(ratios) * rayleigh_plateau_rate(np.array(T4_X), sig, rho)
@@ -439,4 +459,4 @@ def case_t4(quick=False):
         Check("|gamma / gamma_Rayleigh - 1| at x = 0.7 (finest)", fin["rate"], "<=", 0.10,
               "the growth itself, not only where its maximum lies: 10 %, the wavelength's bound"),
     ]
-    return [r]
+    return r
