@@ -2,7 +2,9 @@
 to round-off and derives from its potential (hypothesis, random clouds in 1D/2D/3D, both shapes);
 its calibration's lattice sum tends to the continuum integral; the CSF delta calibration integrates
 to one across a flat surface; the CSF curvature of a disc and a sphere of concentric shells; the
-models refuse what they cannot do (exit-2 errors)."""
+balanced CSF's pressure defect is the mechanics' own operator on a uniform pressure (hypothesis, 2D,
+(r, z), 3D) and holds an (r, z) drop still under the Riemann solver; T2's Lamb damping reference
+against the dissipation integral; the models refuse what they cannot do (exit-2 errors)."""
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
