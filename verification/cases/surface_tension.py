@@ -265,7 +265,8 @@ def oscillation(model, ppd, dim, periods=3.0, dissipation="riemann", options=Non
     err = {"period": abs(period / T - 1), "period_ratio": period / T,
            "energy": float(np.max(np.abs(a[:, 3] - a[0, 3])) / KE0),
            "net_force": float(a[:, 4].max() / max(force_scale, 1e-300)),
-           "damping_ratio": beta / beta_lamb, "damping": abs(beta / beta_lamb - 1)}
+           "damping_ratio": beta / beta_lamb if beta_lamb > 0 else float("nan"),
+           "damping": abs(beta / beta_lamb - 1) if beta_lamb > 0 else float("nan"), "decay_rate": beta}
     if blew_up is not None:
         err = {k: float("nan") for k in err} | {"blew_up_at_periods": float(a[-1, 0] / T)}
     return err, s, mech, a, tm.s
