@@ -29,7 +29,7 @@ from ..boundaries import sync_mirrors
 from ..kernels import kernel_w
 from ..pairs import separation
 from ..registry import Param, register
-from .csf import CSF, curvature_sweep, normal_sweep, reliability, reliable_weight_sweep
+from .csf import CSF, reliable_normal
 
 
 def surface_weight(kernel, dim: int, h: float, dx: float) -> float:
@@ -64,8 +64,7 @@ def spread_curvature_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, w0, norm
     ih = 1.0 / h
     dim = len(box)
     for b in prange(n_real):
-        nb = np.sqrt(normal[b, 0] ** 2 + normal[b, 1] ** 2 + normal[b, 2] ** 2)
-        Nb = reliability(nb, h, thr)
+        Nb = reliable_normal(normal, b, h, thr)[1]
         vb = m[b] / rho[b]
         num = Nb * vb * w0 * kappa[b]
         den = Z[b] + Nb * vb * w0
@@ -74,8 +73,7 @@ def spread_curvature_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, w0, norm
             continue
         for p in range(off[b], off[b + 1]):
             a = nbr[p]
-            na = np.sqrt(normal[a, 0] ** 2 + normal[a, 1] ** 2 + normal[a, 2] ** 2)
-            Na = reliability(na, h, thr)
+            Na = reliable_normal(normal, a, h, thr)[1]
             if Na == 0.0:
                 continue
             d0, d1, d2, r2 = separation(x, b, a, box)
@@ -103,22 +101,11 @@ class BalancedCSF(CSF):
 
     def apply(self, p, nl, mech, liquid):
         nr = p.n_real
-        kern = mech.kernel
-        rho_s = mech.geometry.pair_density(p) if mech.axisymmetric else p.rho
-        normal_sweep(mech.box, p.x, p.m, rho_s, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s, p["st_n"])
+        rho_s = self.curvature(p, nl, mech, np.ones(p.n))    # kappa wherever reliable; the melt is selected below
         if p.ghosts is not None and p.ghosts.n:
-            sync_mirrors(p, ("st_n",))
-        reliable_weight_sweep(mech.box, p.x, p.m, rho_s, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s,
-                              p["st_n"], self.threshold, p["st_Z"])
-        w0 = kern.norm(mech.dim, mech.h) * kern.shape(mech.dim, 0.0)
-        axis_r = np.abs(p.x[:, 0]) if mech.axisymmetric else np.empty(0)
-        ones = np.ones(p.n)                # curvature everywhere reliable; the melt is selected below
-        curvature_sweep(mech.box, p.x, p.m, rho_s, p.rho, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s, w0,
-                        p["st_n"], self.threshold, ones, axis_r, p["st_Z"], p["kappa"], p["a_st"])
-        if p.ghosts is not None and p.ghosts.n:
-            sync_mirrors(p, ("kappa", "st_Z"))
-        spread_curvature_sweep(mech.box, p.x, p.m, rho_s, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s, w0,
-                               p["st_n"], self.threshold, p["st_Z"], self.Zs, p["kappa"], p["st_kbar"])
+            sync_mirrors(p, ("kappa",))
+        spread_curvature_sweep(mech.box, p.x, p.m, rho_s, nr, nl.off, nl.nbr, mech.kernel.kid, mech.h, mech.s,
+                               self.w0, p["st_n"], self.threshold, p["st_Z"], self.Zs, p["kappa"], p["st_kbar"])
         D = mech.pressure_defect(p, nl)
         c = -np.where(liquid[:nr] != 0, self.sigma[p.mat[:nr]], 0.0) * p["st_kbar"][:nr]
         p["a_st"][:nr] = c[:, None] * D

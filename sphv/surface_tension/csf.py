@@ -80,6 +80,13 @@ def reliability(a, h, thr):
     return t * t * (3.0 - 2.0 * t)
 
 
+@njit(cache=True, inline="always")
+def reliable_normal(normal, j, h, thr):
+    """(|n_j|, N_j): particle j's normal length and its reliability."""
+    nj = np.sqrt(normal[j, 0] ** 2 + normal[j, 1] ** 2 + normal[j, 2] ** 2)
+    return nj, reliability(nj, h, thr)
+
+
 @njit(parallel=True, cache=True)
 def curvature_sweep(box, x, m, rho, rho_phys, n_real, off, nbr, kid, h, s, w0, normal, thr, coef, axis_r, Z,
                     kappa, a_st):
@@ -95,16 +102,14 @@ def curvature_sweep(box, x, m, rho, rho_phys, n_real, off, nbr, kid, h, s, w0, n
         a_st[i, 1] = 0.0
         a_st[i, 2] = 0.0
         kappa[i] = 0.0
-        ni = np.sqrt(normal[i, 0] ** 2 + normal[i, 1] ** 2 + normal[i, 2] ** 2)
-        Ni = reliability(ni, h, thr)
+        ni, Ni = reliable_normal(normal, i, h, thr)
         if coef[i] <= 0.0 or Ni == 0.0:
             continue
         u0, u1, u2 = normal[i, 0] / ni, normal[i, 1] / ni, normal[i, 2] / ni
         div = 0.0
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
-            nj = np.sqrt(normal[j, 0] ** 2 + normal[j, 1] ** 2 + normal[j, 2] ** 2)
-            Nj = reliability(nj, h, thr)
+            nj, Nj = reliable_normal(normal, j, h, thr)
             if Nj == 0.0:
                 continue
             d0, d1, d2, r2 = separation(x, i, j, box)
@@ -138,8 +143,7 @@ def reliable_weight_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, normal, t
         z = 0.0
         for p in range(off[b], off[b + 1]):
             c = nbr[p]
-            nc = np.sqrt(normal[c, 0] ** 2 + normal[c, 1] ** 2 + normal[c, 2] ** 2)
-            Nc = reliability(nc, h, thr)
+            Nc = reliable_normal(normal, c, h, thr)[1]
             if Nc == 0.0:
                 continue
             d0, d1, d2, r2 = separation(x, b, c, box)
@@ -157,8 +161,7 @@ def delta_share_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, normal, thr, 
     dim = len(box)
     for i in prange(n_real):
         H[i] = 0.0
-        ni = np.sqrt(normal[i, 0] ** 2 + normal[i, 1] ** 2 + normal[i, 2] ** 2)
-        if reliability(ni, h, thr) == 0.0:
+        if reliable_normal(normal, i, h, thr)[1] == 0.0:
             continue
         g = 0.0
         for p in range(off[i], off[i + 1]):
@@ -231,29 +234,38 @@ class CSF(SurfaceTension):
     def allocate(self, p, mech):
         self.dx = lattice_spacing(p, mech)
         self.S = delta_calibration(mech.kernel, mech.dim, mech.h, self.dx)
+        self.w0 = mech.kernel.norm(mech.dim, mech.h) * mech.kernel.shape(mech.dim, 0.0)     # W(0)
         p.add("a_st", (3,))
         p.add("st_n", (3,))
         p.add("kappa")
         p.add("st_Z")
 
-    def apply(self, p, nl, mech, liquid):
+    def curvature(self, p, nl, mech, coef):
+        """The passes both CSF models share: the concentration's normal (st_n), the reliable weight Z
+        (st_Z; both synced to the mirror ghosts) and Morris's curvature (kappa) on the reliable
+        particles, with a_st = N coef kappa n / rho where coef > 0.  Returns the pair density."""
         nr = p.n_real
         kern = mech.kernel
         rho_s = mech.geometry.pair_density(p) if mech.axisymmetric else p.rho
+        ghosts = p.ghosts is not None and p.ghosts.n
         normal_sweep(mech.box, p.x, p.m, rho_s, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s, p["st_n"])
-        if p.ghosts is not None and p.ghosts.n:
+        if ghosts:
             sync_mirrors(p, ("st_n",))
         # Z_b = sum N V W over b's reliable neighbours: Morris's renormalisation of the curvature, and the
         # denominator of the delta function's share
         reliable_weight_sweep(mech.box, p.x, p.m, rho_s, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s,
                               p["st_n"], self.threshold, p["st_Z"])
-        if p.ghosts is not None and p.ghosts.n:
+        if ghosts:
             sync_mirrors(p, ("st_Z",))
-        coef = np.where(liquid != 0, self.sigma[p.mat], 0.0) / self.S
-        w0 = kern.norm(mech.dim, mech.h) * kern.shape(mech.dim, 0.0)
         axis_r = np.abs(p.x[:, 0]) if mech.axisymmetric else np.empty(0)
-        curvature_sweep(mech.box, p.x, p.m, rho_s, p.rho, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s, w0,
+        curvature_sweep(mech.box, p.x, p.m, rho_s, p.rho, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s, self.w0,
                         p["st_n"], self.threshold, coef, axis_r, p["st_Z"], p["kappa"], p["a_st"])
+        return rho_s
+
+    def apply(self, p, nl, mech, liquid):
+        nr = p.n_real
+        kern = mech.kernel
+        rho_s = self.curvature(p, nl, mech, np.where(liquid != 0, self.sigma[p.mat], 0.0) / self.S)
         # the delta function's share: a_st above is N sigma kappa n / (S rho); it becomes
         # N sigma kappa n^ H / (S rho) (N V H: every layer's sum V |n| shared out among the reliable
         # particles in proportion to N V W)
