@@ -51,8 +51,17 @@ def solver():
                   symmetry=[Symmetry(1, 0.0, "lo")])
 
 
-def run(steps=2000, thread_counts=(1, 2)):
-    out = {"particles": 21 * 67, "steps": steps, "dt_s": 1e-9, "runs": []}
+#: PySPH 1.0b2's wall time for this bar on this machine (the issue that asked for it: 24.5-25.4 s with 1
+#: thread, 14.1 s with 2), used when no PySPH is at hand to time in the same run
+PEER_S = {1: 24.95, 2: 14.1}
+
+
+def run(steps=2000, thread_counts=(1, 2), repeats=5):
+    from sphv.particles import lattice
+    from .conduction import _ceiling, ceiling_rate
+    ceil, path = _ceiling()
+    xc = lattice([0.0] * 3, [30.0] * 3, 1.0)
+    out = {"particles": 21 * 67, "steps": steps, "dt_s": 1e-9, "ceiling": path, "runs": []}
     for t in thread_counts:
         with threads(t) as used:
             s = solver()
@@ -60,10 +69,16 @@ def run(steps=2000, thread_counts=(1, 2)):
             t0 = time.perf_counter()
             s.run((steps + 1) * 1e-9, dt=1e-9)
             wall = time.perf_counter() - t0
-        out["runs"].append({"threads": used, "wall_s": wall, "step_s": wall / steps,
-                            "pair_visits_per_s": 2 * steps * s.nl.n_pairs / wall,
-                            "final_height_mm": float(s.p.real("x")[:, 1].max() + 0.5 * DX) * 1e3,
-                            "energy_error": s.energy_error()})
+            row = {"threads": used, "wall_s": wall, "step_s": wall / steps,
+                   "pair_visits_per_s": 2 * steps * s.nl.n_pairs / wall,
+                   "evaluations_per_s": 2 * steps * s.p.n_real / wall,
+                   "final_height_mm": float(s.p.real("x")[:, 1].max() + 0.5 * DX) * 1e3,
+                   "energy_error": s.energy_error(), "peer_s": PEER_S.get(used),
+                   "speedup_vs_peer": PEER_S[used] / wall if used in PEER_S else None}
+            if ceil is not None:
+                row["ceiling_loops_per_s"] = ceiling_rate(ceil, xc, repeats)
+                row["ratio_to_ceiling"] = row["evaluations_per_s"] / row["ceiling_loops_per_s"]
+        out["runs"].append(row)
     return out
 
 

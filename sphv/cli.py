@@ -6,6 +6,7 @@
     sphv run MATERIAL.yaml [--velocity V,..] [--resolution N,..] [--scene FILE] [--out DIR] [--restart CKPT]
                                                                 the drop-impact study (sphv.impact)
     sphv bench conduction|stefan|mechanics|impact|bar|tgv|axisymmetric [--quick] [--out DIR]   benchmarks
+    sphv bench report [--out DIR] [--readme README.md]   collect them into one Markdown / JSON report
 
 Bad input gives one message (file, key, expected value and unit) and exit code 2, no traceback.
 """
@@ -144,8 +145,11 @@ def cmd_bench(args) -> int:
     try:
         mod = importlib.import_module(f"benchmarks.{args.name}")
     except ModuleNotFoundError:
-        raise InputError(f"unknown benchmark '{args.name}'; available: conduction, stefan, mechanics, impact, bar, tgv, axisymmetric", key="bench") from None
-    mod.main(quick=args.quick, out=Path(args.out))
+        raise InputError(f"unknown benchmark '{args.name}'; available: conduction, stefan, mechanics, impact, bar, tgv, axisymmetric, report", key="bench") from None
+    if args.name == "report":
+        mod.main(out=Path(args.out), readme=args.readme)
+    else:
+        mod.main(quick=args.quick, out=Path(args.out))
     return 0
 
 
@@ -262,9 +266,11 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--quiet", action="store_true", help="no progress bar or messages (the table still prints)")
     r.set_defaults(fn=cmd_run)
     b = sub.add_parser("bench", help="run a benchmark")
-    b.add_argument("name", help="conduction, stefan, mechanics or impact")
+    b.add_argument("name", help="conduction, stefan, mechanics, impact, bar, tgv, axisymmetric; report: collect "
+                                "their last results into OUT/report.md and .json")
     b.add_argument("--quick", action="store_true")
-    b.add_argument("--out", default="reports/bench")
+    b.add_argument("--out", default="reports/bench", help="results folder (report: where it reads them)")
+    b.add_argument("--readme", help="report: regenerate this README's Benchmarks section from the report")
     b.set_defaults(fn=cmd_bench)
     return ap
 

@@ -17,6 +17,11 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
       width: 32 um                     # full width of the square (2D: of the strip) block
       thickness: 6 um
       bottom: fixed                    # fixed: the lowest layers (one kernel support) are clamped; free
+      mechanical_depth: null           # e.g. 3 um: the substrate moves only above this depth and within
+      mechanical_radius: null          # this distance of the impact axis; beyond, it is clamped (at rest,
+                                       # its stress still evolving where a moving particle is within reach)
+                                       # and conducts heat; clamped particles with only clamped neighbours
+                                       # skip the momentum sweep (null: all of it mechanical)
     geometry: quarter                  # quarter: 3D with symmetry planes x = 0, y = 0; full: 3D; 2d: plane strain;
                                        # axisymmetric: (r, z) rings about the impact axis (2D cost)
     physics:
@@ -111,8 +116,19 @@ class SubstrateSpec(_Strict):
     width: float = "32 um"
     thickness: float = "6 um"
     bottom: Literal["fixed", "free"] = "fixed"
+    mechanical_depth: float | None = None
+    mechanical_radius: float | None = None
     _t = field_validator("temperature", mode="before")(_q("K"))
     _w = field_validator("width", "thickness", mode="before")(_q("m"))
+    _z = field_validator("mechanical_depth", "mechanical_radius", mode="before")(
+        classmethod(lambda cls, v: None if v is None else to_si(v, "m")))
+
+    @field_validator("mechanical_depth", "mechanical_radius")
+    @classmethod
+    def _zone(cls, v):
+        if v is not None and not v > 0:
+            raise ValueError(f"got {v!r} m; must be positive (leave it out for an all-mechanical substrate)")
+        return v
 
 
 class PhysicsSpec(_Strict):
@@ -364,8 +380,16 @@ def build(sc: Scene):
     p["v"][is_drop, dim - 1] = -sc.drop.velocity
     kern = REGISTRY.get("kernel", sc.physics.kernel)
     h = kern.h_factor * dx
-    if sc.substrate.bottom == "fixed":
-        p["fixed"] = (~is_drop) & (x[:, dim - 1] < -thick + kern.support * h)
+    sub_spec = sc.substrate
+    clamp = np.zeros(len(x), bool)
+    if sub_spec.bottom == "fixed":
+        clamp |= x[:, dim - 1] < -thick + kern.support * h
+    if sub_spec.mechanical_depth is not None:        # the substrate moves only near the impact
+        clamp |= x[:, dim - 1] < -sub_spec.mechanical_depth
+    if sub_spec.mechanical_radius is not None:
+        clamp |= np.linalg.norm(x[:, :dim - 1], axis=1) > sub_spec.mechanical_radius
+    if clamp.any():
+        p["fixed"] = (~is_drop) & clamp
     mech = REGISTRY.plugin("mechanics", "seed")
     kinds = {kind: REGISTRY.from_spec(kind, getattr(sc.physics, kind), source=sc.source, key=f"physics.{kind}")
              for kind in PRESET_OPTIONS if getattr(sc.physics, kind) is not None}

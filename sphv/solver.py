@@ -208,10 +208,20 @@ class Solver:
             update_scalar(p, "k", False)
         if p.ghosts is not None and p.ghosts.n and "kirchhoff" in self.phase.writes and not self.symmetry:
             self.phase.potential(p, p.n_real)     # wall ghosts: u of their (wall-rule) temperature
+        nl = self.nl_now(p)
         for mod in self.modules:
-            mod.compute(p, self.nl)
+            mod.compute(p, nl)
         self.geometry.source_terms(p)
         self.stats.evaluations += 1
+
+    def nl_now(self, p=None):
+        """The neighbour lists for the positions now: the rebuild's lists (support plus skin) cut to
+        the kernel's support (sphv.neighbours.within; the same pair sums, bit for bit, over 1 / 1.73 of
+        the candidates in 3D), or the rebuild's lists themselves when nothing moves."""
+        if self._x_built is None or self.skin <= 0.0:
+            return self.nl
+        p = self.p if p is None else p
+        return neighbours.within(self.nl, p.x, self.radius, self.geometry.box)
 
     def stable_dt_parts(self) -> dict:
         """Every time-step limit of every module, s: {"Module: limit": dt} (each module names its own,

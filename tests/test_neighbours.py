@@ -81,3 +81,30 @@ def test_short_periodic_axis_is_refused():
     import pytest
     with pytest.raises(ValueError, match="twice the neighbour radius"):
         build(np.zeros((3, 1)), 0.6, Domain.box([0.0], [1.0], [True]))
+
+
+@settings(max_examples=40, deadline=None)
+@given(dim=dims, n=st.integers(1, 300), seed=st.integers(0, 2 ** 31), radius=st.floats(0.02, 0.3),
+       skin=st.floats(0.0, 0.5), periodic=st.booleans())
+def test_within_is_the_list_at_the_smaller_radius(dim, n, seed, radius, skin, periodic):
+    """A skin list cut to the support (sphv.neighbours.within, what each evaluation sweeps) holds exactly
+    the pairs of a list built at the support (ties within 1e-9 excepted), in the skin list's order."""
+    from sphv.neighbours import within
+    from sphv.pairs import box_of
+    rng = np.random.default_rng(seed)
+    dom = Domain.box([0.0] * dim, [1.0] * dim, [periodic] * dim) if periodic else Domain.open()
+    x = rng.random((n, dim))
+    big = build(x, radius * (1.0 + skin), dom)
+    x3 = np.zeros((n, 3))
+    x3[:, :dim] = x
+    cut = within(big, x3, radius, box_of(dom.length, dim))
+    ref = build(x, radius, dom)
+    for i in range(n):
+        mine = cut.nbr[cut.off[i]:cut.off[i + 1]].tolist()
+        order = [j for j in big.nbr[big.off[i]:big.off[i + 1]].tolist() if j in set(mine)]
+        assert mine == order, "order changed"
+        for j in set(mine) ^ set(ref.nbr[ref.off[i]:ref.off[i + 1]].tolist()):
+            d = x[i] - x[j]
+            if periodic:
+                d -= np.rint(d)
+            assert abs(np.linalg.norm(d) - radius) <= 1e-9 * radius, (i, j)

@@ -241,7 +241,7 @@ def _stress_row0_j(sig, B, j, c, w0, w1, w2, box):
 
 @njit(parallel=True, cache=True)
 def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat, xsph, dvdt, L, de_av,
-                   dedt_th, xdot, cont=None, drho_d=None, axis_q=None):
+                   dedt_th, xdot, cont=None, drho_d=None, axis_q=None, rows=None):
     """One pass over the pairs for the whole thermo-mechanical right-hand side (sphv.pairs):
 
     * always: the stress term (``B``: None for the kernel gradient, else the corrected-gradient
@@ -270,10 +270,19 @@ def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss,
     A term's outputs are arguments of their own, not fields of its named tuple: numba 0.68 loses
     writes made through a named tuple's array attribute inside ``prange`` (reads are fine).
 
+    ``rows``: the real particles to compute (int64 indices; None: all ``n_real``), the others' outputs
+    left as they are (the dormant clamped substrate: sphv.mechanics.solid, :func:`dormant_rows`).
+
     ``box``: the periods, one per dimension (sphv.pairs.box_of).  Each combination of terms and
     dimension compiles (and caches) its own sweep; a term that is None costs nothing."""
     ih = 1.0 / h
-    for i in prange(n_real):
+    nq = n_real
+    if rows is not None:
+        nq = rows.shape[0]
+    for ii in prange(nq):
+        i = np.int64(ii)
+        if rows is not None:
+            i = np.int64(rows[ii])
         a0 = 0.0
         a1 = 0.0
         a2 = 0.0
@@ -372,6 +381,41 @@ def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss,
             else:
                 axis_q[i, 0] = qa0
                 axis_q[i, 1] = qa1
+
+
+@njit(parallel=True, cache=True)
+def dormant_rows(fixed, n_real, off, nbr):
+    """(active, dormant): the real particles to sweep, and the clamped ones with only clamped neighbours
+    (``fixed`` over every particle, ghosts included).  A dormant particle is at rest among particles at
+    rest: its velocity gradient, dissipation, XSPH and Riemann continuity terms are exact zeros and its
+    acceleration is held at zero, so skipping it changes nothing but its conduction, which
+    :func:`heat_rows` supplies."""
+    dorm = np.zeros(n_real, np.bool_)
+    for i in prange(n_real):
+        if fixed[i]:
+            ok = True
+            for p in range(off[i], off[i + 1]):
+                if not fixed[nbr[p]]:
+                    ok = False
+                    break
+            dorm[i] = ok
+    return np.flatnonzero(~dorm), np.flatnonzero(dorm)
+
+
+@njit(parallel=True, cache=True)
+def heat_rows(box, x, m, rho, rows, off, nbr, kid, h, s, heat, dedt_th):
+    """The fused conduction term of :func:`momentum_sweep` alone, for ``rows`` (the same arithmetic,
+    so the same bits as the sweep would give them)."""
+    ih = 1.0 / h
+    for ii in prange(rows.shape[0]):
+        i = np.int64(rows[ii])
+        q = 0.0
+        for p in range(off[i], off[i + 1]):
+            j = nbr[p]
+            d0, d1, d2, r2 = separation(x, i, j, box)
+            f = s * kernel_fac(kid, len(box), np.sqrt(r2) * ih)
+            q += heat_pair(heat, i, j, m, rho, f, r2)
+        dedt_th[i] = q / rho[i]
 
 
 @njit(parallel=True, cache=True)

@@ -29,7 +29,8 @@ from ..eos import sound_speed as _c
 from ..boundaries import sync_mirrors
 from ..pairs import box_of
 from ..thermal.pairwise import PairHeat
-from .momentum import XSPH, ArtificialStress, artificial_stress_tensor, corrected_gradient_matrix, momentum_sweep
+from .momentum import (XSPH, ArtificialStress, artificial_stress_tensor, corrected_gradient_matrix, dormant_rows,
+                       heat_rows, momentum_sweep)
 
 
 @njit(parallel=True, cache=True)
@@ -268,6 +269,20 @@ class Mechanics(Module):
 
     def prepare(self, p, nl):
         self._nl = nl          # the lists of this build (a restart rebuilds them before any evaluation)
+        self._rows = self._dormant = None
+        # the clamped particles with only clamped neighbours in this build's lists (which cover every
+        # pair that can come within reach before the next build) skip the momentum sweep; with the
+        # Riemann continuity term (a pressure-difference flux at rest) every particle is swept
+        if self.has("fixed") and getattr(self.dissipation, "continuity", False) is not True:
+            fixed = p["fixed"][:p.n].astype(np.bool_)
+            active, dormant = dormant_rows(fixed, p.n_real, nl.off, nl.nbr)
+            if dormant.size:
+                self._rows, self._dormant = active, dormant
+
+    @property
+    def dormant(self) -> int:
+        """How many real particles the momentum sweep skips (clamped among clamped neighbours)."""
+        return 0 if getattr(self, "_dormant", None) is None else int(self._dormant.size)
 
     def fuse(self, modules):
         """Take over a pairwise conduction module's pair loop (same kernel and h): its rate is then
@@ -319,7 +334,15 @@ class Mechanics(Module):
         momentum_sweep(self.box, p.x, p["v"], p.m, rho_s, sig_s, B, nr, nl.off, nl.nbr, kid, self.h, self.s,
                        self.dissipation.term(p, self.h, ring), art, heat, xsph, p["dvdt"], p["L"], p["de_av"],
                        None if heat is None else p.add("dedt"), p["xdot"] if xsph is not None else None,
-                       cont, None if cont is None else p["drho_d"], p["axis_q"] if axi else None)
+                       cont, None if cont is None else p["drho_d"], p["axis_q"] if axi else None, self._rows)
+        if self._dormant is not None:       # the skipped rows: exact zeros, and their conduction
+            d = self._dormant
+            for name in ("dvdt", "L", "de_av", *(("xdot",) if xsph is not None else ()), *(("axis_q",) if axi else ())):
+                p[name][d] = 0.0
+            if cont is not None:
+                p["drho_d"][d] = 0.0
+            if heat is not None:
+                heat_rows(self.box, p.x, p.m, rho_s, d, nl.off, nl.nbr, kid, self.h, self.s, heat, p["dedt"])
         if st.active:
             st.apply(p, nl, self, self.liquid(p))
         if axi:

@@ -1,0 +1,59 @@
+"""The clamped substrate far from the impact (scene keys substrate.mechanical_depth / _radius):
+the clamped particles with only clamped neighbours skip the momentum sweep (sphv.mechanics.solid,
+dormant_rows), which must change nothing: the run is bit for bit the one that sweeps them."""
+import numpy as np
+import pytest
+
+import sphv.mechanics.solid as solid
+from sphv.errors import InputError
+from sphv.mechanics.momentum import dormant_rows
+from sphv.scene import build, load_scene
+from sphv.solver import Solver
+
+
+def _run(geometry, physics, skip, monkeypatch, steps=25):
+    if not skip:       # every real particle swept, as before the dormant rows existed
+        monkeypatch.setattr(solid, "dormant_rows", lambda fixed, nr, off, nbr: (np.arange(nr), np.zeros(0, np.int64)))
+    else:
+        monkeypatch.setattr(solid, "dormant_rows", dormant_rows)
+    ov = {"geometry": geometry, "drop.particles_per_diameter": 8 if geometry == "quarter" else 12,
+          "substrate.width": "20 um", "substrate.thickness": "4 um",
+          "substrate.mechanical_depth": "1.5 um", "substrate.mechanical_radius": "6 um", **physics}
+    p, mods, kw, _ = build(load_scene(None, overrides=ov))
+    sub = p.mat == 1           # a temperature gradient across the substrate: the dormant rows conduct
+    p["T"][sub] = 300.0 + 2e7 * np.abs(p.x[sub, 0])
+    s = Solver(p, mods, **kw)
+    dt = 0.5 * s.stable_dt()
+    for _ in range(steps):
+        s.step(dt)
+    return s
+
+
+@pytest.mark.parametrize("geometry,physics", [("quarter", {}), ("axisymmetric", {"physics.dissipation": "riemann"}),
+                                              ("2d", {"physics.mechanics": {"xsph": 0.3}})])
+def test_dormant_rows_change_nothing(geometry, physics, monkeypatch):
+    ref = _run(geometry, physics, False, monkeypatch)
+    got = _run(geometry, physics, True, monkeypatch)
+    assert got.modules[0].dormant > 0.2 * got.p.n_real, "the zone should leave many particles dormant"
+    assert ref.modules[0].dormant == 0
+    for f in ("x", "v", "e", "rho", "S", "T"):
+        assert np.array_equal(ref.p.real(f), got.p.real(f)), f
+    assert ref.energy_error() == got.energy_error()
+
+
+def test_the_clamped_zone_is_at_rest_and_conducts(monkeypatch):
+    s = _run("2d", {}, True, monkeypatch)
+    mech = s.modules[0]
+    d = mech._dormant
+    assert d is not None and d.size
+    assert np.all(s.p.real("v")[s.p.real("fixed").astype(bool)] == 0.0)
+    assert np.count_nonzero(s.p["dedt"][d]) > 0.5 * d.size
+    assert np.all(s.p["dvdt"][d] == 0.0) and np.all(s.p["L"][d] == 0.0)
+
+
+@pytest.mark.parametrize("key,value", [("substrate.mechanical_depth", "-1 um"), ("substrate.mechanical_radius", "0 um"),
+                                       ("substrate.mechanical_depth", "3 K")])
+def test_bad_zone_is_refused(key, value):
+    with pytest.raises(InputError) as e:
+        load_scene(None, overrides={key: value})
+    assert key in str(e.value)
