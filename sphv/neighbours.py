@@ -193,12 +193,14 @@ def _build(x, n_query, radius, lo, length, periodic):
 @njit(parallel=True, cache=True)
 def _within(x, off, nbr, r2max, box):
     """The pairs of a CSR list whose squared separation (minimum image along the periods of ``box``,
-    one per dimension; 0: open) is at most ``r2max``, in the list's order."""
+    one per dimension; 0: open) is at most ``r2max``, in the list's order (one pass over the pairs into
+    the list's own layout, then a copy)."""
     n = len(off) - 1
     dim = len(box)
     counts = np.empty(n, np.int64)
+    tmp = np.empty(len(nbr), np.int64)
     for i in prange(n):
-        c = 0
+        c = off[i]
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
             r2 = 0.0
@@ -206,32 +208,28 @@ def _within(x, off, nbr, r2max, box):
                 d = _min_image(x[i, a] - x[j, a], box[a])
                 r2 += d * d
             if r2 <= r2max:
+                tmp[c] = j
                 c += 1
-        counts[i] = c
+        counts[i] = c - off[i]
     out_off = np.zeros(n + 1, np.int64)
     for i in range(n):
         out_off[i + 1] = out_off[i] + counts[i]
     out = np.empty(out_off[n], np.int64)
     for i in prange(n):
-        k = out_off[i]
-        for p in range(off[i], off[i + 1]):
-            j = nbr[p]
-            r2 = 0.0
-            for a in range(dim):
-                d = _min_image(x[i, a] - x[j, a], box[a])
-                r2 += d * d
-            if r2 <= r2max:
-                out[k] = j
-                k += 1
+        o = out_off[i]
+        b = off[i]
+        for k in range(counts[i]):
+            out[o + k] = tmp[b + k]
     return out_off, out
 
 
 def within(nl: NeighbourList, x, radius: float, box) -> NeighbourList:
     """The sublist of ``nl`` (built with a skin) whose pairs are within ``radius`` now, in the same
-    order.  A pair beyond the kernel's support adds an exact zero to every pair sum, so the sweeps
-    over this list give the same sums bit for bit at a fraction of the candidates (a 20 % skin
-    has 1.73 times the pairs in 3D, 1.44 in 2D).  ``radius`` gets a 1e-9 relative margin: a pair
-    whose q rounds to just below the support is kept.  ``box``: sphv.pairs.box_of."""
+    order.  A pair beyond the kernel's support adds an exact zero to every pair sum, so sweeps over
+    any sublist that holds every pair within the support give the same sums bit for bit, at a
+    fraction of the candidates (a 20 % skin has 1.73 times the pairs in 3D, 1.44 in 2D).
+    ``radius`` gets a 1e-9 relative margin: a pair whose q rounds to just below the support is
+    kept.  ``box``: sphv.pairs.box_of."""
     r = float(radius) * (1.0 + 1e-9)
     off, nbr = _within(x, nl.off, nl.nbr, r * r, tuple(box))
     return NeighbourList(off, nbr, float(radius))

@@ -191,6 +191,7 @@ class Solver:
         dim = self.geometry.dim
         self.nl = neighbours.build(self.p.x if dim == 3 else self.p.x[:, :dim], reach, self.domain, self.p.n_real)
         self._x_built = self.p.real("x").copy() if self.moves else None
+        self._nl_cut = self._x_cut = None
         for mod in self.modules:
             mod.prepare(self.p, self.nl)
         if x_now is not None:
@@ -214,14 +215,28 @@ class Solver:
         self.geometry.source_terms(p)
         self.stats.evaluations += 1
 
+    #: the inner skin of the evaluations' lists, of the kernel support (see nl_now)
+    INNER_SKIN = 0.04
+
     def nl_now(self, p=None):
-        """The neighbour lists for the positions now: the rebuild's lists (support plus skin) cut to
-        the kernel's support (sphv.neighbours.within; the same pair sums, bit for bit, over 1 / 1.73 of
-        the candidates in 3D), or the rebuild's lists themselves when nothing moves."""
+        """The neighbour lists the evaluations sweep: the rebuild's lists (support plus skin) cut to
+        (1 + INNER_SKIN) times the kernel's support (sphv.neighbours.within), and cut again once a
+        particle has moved half the inner skin since the last cut; or the rebuild's lists themselves
+        when nothing moves.  Every pair within the support is in it, and a pair beyond adds an exact
+        zero, so the sums are the rebuild lists' sums bit for bit, over 1.04^3 / 1.2^3 = 0.65 of the
+        candidates in 3D (0.75 in 2D), at one cheap pass over the pairs every few steps."""
         if self._x_built is None or self.skin <= 0.0:
             return self.nl
         p = self.p if p is None else p
-        return neighbours.within(self.nl, p.x, self.radius, self.geometry.box)
+        x = p.fields["x"][:p.n_real]
+        if self._nl_cut is not None and self._x_cut.shape == x.shape:
+            moved = np.max(np.abs(x - self._x_cut)) if len(x) else 0.0
+            if moved <= 0.5 * self.INNER_SKIN * self.radius / np.sqrt(3.0):
+                return self._nl_cut
+        self._nl_cut = neighbours.within(self.nl, p.x, self.radius * (1.0 + min(self.INNER_SKIN, self.skin)),
+                                         self.geometry.box)
+        self._x_cut = x.copy()
+        return self._nl_cut
 
     def stable_dt_parts(self) -> dict:
         """Every time-step limit of every module, s: {"Module: limit": dt} (each module names its own,
