@@ -31,6 +31,23 @@ CUBIC, QUINTIC, WENDLAND2, WENDLAND4 = 0, 1, 2, 3
 
 
 @njit(cache=True, inline="always")
+def _p4(a):
+    """a^4 as (a^2)^2: the same bits as numba's integer power, without its loop."""
+    a2 = a * a
+    return a2 * a2
+
+
+@njit(cache=True, inline="always")
+def _p5(a):
+    return a * _p4(a)
+
+
+@njit(cache=True, inline="always")
+def _p6(a):
+    return (a * a) * _p4(a)
+
+
+@njit(cache=True, inline="always")
 def _builtin_w(kid, dim, q):
     """Dimensionless kernel shape w(q); zero outside the support."""
     if kid == CUBIC:
@@ -47,9 +64,9 @@ def _builtin_w(kid, dim, q):
         if q < 2.0:
             a = 3.0 - q
             b = 2.0 - q
-            return a ** 5 - 6.0 * b ** 5
+            return _p5(a) - 6.0 * _p5(b)
         if q < 3.0:
-            return (3.0 - q) ** 5
+            return _p5(3.0 - q)
         return 0.0
     if q >= 2.0:
         return 0.0
@@ -57,11 +74,11 @@ def _builtin_w(kid, dim, q):
     if kid == WENDLAND2:
         if dim == 1:
             return t * t * t * (1.0 + 1.5 * q)
-        return t ** 4 * (1.0 + 2.0 * q)
+        return _p4(t) * (1.0 + 2.0 * q)
     # WENDLAND4
     if dim == 1:
-        return t ** 5 * (1.0 + 2.5 * q + 2.0 * q * q)
-    return t ** 6 * (1.0 + 3.0 * q + 35.0 / 12.0 * q * q)
+        return _p5(t) * (1.0 + 2.5 * q + 2.0 * q * q)
+    return _p6(t) * (1.0 + 3.0 * q + 35.0 / 12.0 * q * q)
 
 
 @njit(cache=True, inline="always")
@@ -81,9 +98,9 @@ def _builtin_fac(kid, dim, q):
         if q < 2.0:
             a = 3.0 - q
             b = 2.0 - q
-            return -5.0 * (a ** 4 - 6.0 * b ** 4) / q
+            return -5.0 * (_p4(a) - 6.0 * _p4(b)) / q
         if q < 3.0:
-            return -5.0 * (3.0 - q) ** 4 / q
+            return -5.0 * _p4(3.0 - q) / q
         return 0.0
     if q >= 2.0:
         return 0.0
@@ -93,8 +110,8 @@ def _builtin_fac(kid, dim, q):
             return -3.0 * t * t
         return -5.0 * t * t * t
     if dim == 1:
-        return -3.5 * t ** 4 * (1.0 + 2.0 * q)
-    return -14.0 / 3.0 * t ** 5 * (1.0 + 2.5 * q)
+        return -3.5 * _p4(t) * (1.0 + 2.0 * q)
+    return -14.0 / 3.0 * _p5(t) * (1.0 + 2.5 * q)
 
 
 def kernel_w(kid, dim, q):

@@ -239,6 +239,14 @@ def _stress_row0_j(sig, B, j, c, w0, w1, w2, box):
     return c * (sig[j, 0] * b0 + sig[j, 3] * b1 + sig[j, 4] * b2)
 
 
+@njit(cache=True, inline="always")
+def _row_times_b(L, B, i, k, r0, r1, r2):
+    """Row (r0, r1, r2) of the velocity gradient times the symmetric B_a, into L[i, k:k + 3]."""
+    L[i, k] = r0 * B[i, 0] + r1 * B[i, 3] + r2 * B[i, 4]
+    L[i, k + 1] = r0 * B[i, 3] + r1 * B[i, 1] + r2 * B[i, 5]
+    L[i, k + 2] = r0 * B[i, 4] + r1 * B[i, 5] + r2 * B[i, 2]
+
+
 @njit(parallel=True, cache=True)
 def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat, xsph, dvdt, L, de_av,
                    dedt_th, xdot, cont=None, drho_d=None, axis_q=None, rows=None):
@@ -286,7 +294,7 @@ def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss,
         a0 = 0.0
         a1 = 0.0
         a2 = 0.0
-        g = np.zeros(9)
+        g0 = g1 = g2 = g3 = g4 = g5 = g6 = g7 = g8 = 0.0     # the velocity gradient (scalars: registers)
         eav = 0.0
         q = 0.0
         x0 = 0.0
@@ -317,17 +325,17 @@ def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss,
             u0 = v[j, 0] - v[i, 0]
             u1 = v[j, 1] - v[i, 1]
             u2 = v[j, 2] - v[i, 2]
-            g[0] += vj * u0 * w0
-            g[3] += vj * u1 * w0
-            g[6] += vj * u2 * w0
+            g0 += vj * u0 * w0
+            g3 += vj * u1 * w0
+            g6 += vj * u2 * w0
             if len(box) >= 2:
-                g[1] += vj * u0 * w1
-                g[4] += vj * u1 * w1
-                g[7] += vj * u2 * w1
+                g1 += vj * u0 * w1
+                g4 += vj * u1 * w1
+                g7 += vj * u2 * w1
             if len(box) == 3:
-                g[2] += vj * u0 * w2
-                g[5] += vj * u1 * w2
-                g[8] += vj * u2 * w2
+                g2 += vj * u0 * w2
+                g5 += vj * u1 * w2
+                g8 += vj * u2 * w2
             if heat is not None:
                 q += heat_pair(heat, i, j, m, rho, f, r2)
             if art is not None or xsph is not None:
@@ -355,16 +363,19 @@ def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss,
         dvdt[i, 1] = a1
         dvdt[i, 2] = a2
         if B is not None:   # L = g B_a (row r of g times B)
-            for r in range(3):
-                g0 = g[3 * r]
-                g1 = g[3 * r + 1]
-                g2 = g[3 * r + 2]
-                L[i, 3 * r] = g0 * B[i, 0] + g1 * B[i, 3] + g2 * B[i, 4]
-                L[i, 3 * r + 1] = g0 * B[i, 3] + g1 * B[i, 1] + g2 * B[i, 5]
-                L[i, 3 * r + 2] = g0 * B[i, 4] + g1 * B[i, 5] + g2 * B[i, 2]
+            _row_times_b(L, B, i, 0, g0, g1, g2)
+            _row_times_b(L, B, i, 3, g3, g4, g5)
+            _row_times_b(L, B, i, 6, g6, g7, g8)
         else:
-            for k in range(9):
-                L[i, k] = g[k]
+            L[i, 0] = g0
+            L[i, 1] = g1
+            L[i, 2] = g2
+            L[i, 3] = g3
+            L[i, 4] = g4
+            L[i, 5] = g5
+            L[i, 6] = g6
+            L[i, 7] = g7
+            L[i, 8] = g8
         de_av[i] = eav
         if heat is not None:
             dedt_th[i] = q / rho[i]

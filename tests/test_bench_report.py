@@ -1,0 +1,44 @@
+"""sphv bench report: the benchmarks' records collected into one Markdown / JSON report, and the
+README's Benchmarks section regenerated between its markers (nothing else in the file touched)."""
+import json
+from pathlib import Path
+
+import pytest
+
+from benchmarks import report
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _bar_record():
+    return {"date": "2026-12-15T11:00:00", "particles": 1407, "steps": 2000, "dt_s": 1e-9, "ceiling": "x",
+            "runs": [{"threads": 1, "wall_s": 11.5, "step_s": 0.00575, "pair_visits_per_s": 3e7,
+                      "evaluations_per_s": 4.9e5, "final_height_mm": 25.3846, "energy_error": 0.0, "peer_s": 24.95,
+                      "speedup_vs_peer": 24.95 / 11.5, "ceiling_loops_per_s": 1.0e6, "ratio_to_ceiling": 0.49}]}
+
+
+def test_report_collects_records_and_regenerates_the_readme_section(tmp_path):
+    (tmp_path / "bar.json").write_text(json.dumps(_bar_record()))
+    readme = tmp_path / "README.md"
+    readme.write_text(f"# x\n\nbefore\n\n{report.START}\nold figures\n{report.END}\n\nafter\n")
+    rep = report.main(out=tmp_path, readme=readme)
+    text = readme.read_text()
+    assert "old figures" not in text and text.startswith("# x\n\nbefore\n") and text.endswith("after\n")
+    assert "2.17x its 24.9 s" in text and "0.49" in text and "25.3846 mm" in text
+    assert "`sphv bench mechanics`: not run." in text
+    assert rep["benchmarks"]["bar"]["date"].startswith("2026-12-15") and rep["benchmarks"]["impact"] is None
+    assert json.loads((tmp_path / "report.json").read_text())["machine"]["cores"] >= 1
+    report.main(out=tmp_path, readme=readme)              # idempotent: the markers survive a second pass
+    assert readme.read_text().count(report.START) == 1
+
+
+def test_a_readme_without_markers_is_refused(tmp_path):
+    readme = tmp_path / "README.md"
+    readme.write_text("# no markers\n")
+    with pytest.raises(ValueError, match="markers"):
+        report.splice(readme, "x")
+
+
+def test_the_project_readme_has_the_generated_section():
+    text = (ROOT / "README.md").read_text()
+    assert text.count(report.START) == 1 and text.count(report.END) == 1
