@@ -28,7 +28,7 @@ STEEL = {"name": "PySPH Taylor-bar steel", "density": "7850 kg/m^3", "heat_capac
          "yield_stress": "0.6 GPa", "sound_speed": "3630 m/s", "hugoniot_slope": 1.8, "gruneisen": 1.81}
 
 
-def solver():
+def solver(pair_loop="gather"):
     from sphv.boundaries import Symmetry
     from sphv.kernels import KERNELS
     from sphv.materials import material_from_dict
@@ -46,7 +46,7 @@ def solver():
     h = 2.0 * DX
     dom = Domain.open()
     mech = REGISTRY.get("mechanics", "seed")(kern, h, 2, dom, [steel], eos="mie-gruneisen", alpha=0.5, beta=0.5,
-                                              xsph=0.5)
+                                              xsph=0.5, pair_loop=pair_loop)
     return Solver(p, [mech], kernel=kern, h=h, domain=dom, phase="none", integrator="heun",
                   symmetry=[Symmetry(1, 0.0, "lo")])
 
@@ -62,14 +62,14 @@ def run(steps=2000, thread_counts=(1, 2), repeats=5):
     ceil, path = _ceiling()
     xc = lattice([0.0] * 3, [30.0] * 3, 1.0)
     out = {"particles": 21 * 67, "steps": steps, "dt_s": 1e-9, "ceiling": path, "runs": []}
-    for t in thread_counts:
+    for t, loop in ((t, loop) for t in thread_counts for loop in ("gather", "half")):
         with threads(t) as used:
-            s = solver()
+            s = solver(loop)
             s.run(1e-9, dt=1e-9)                        # warm-up: compiled (or loaded from the cache)
             t0 = time.perf_counter()
             s.run((steps + 1) * 1e-9, dt=1e-9)
             wall = time.perf_counter() - t0
-            row = {"threads": used, "wall_s": wall, "step_s": wall / steps,
+            row = {"threads": used, "pair_loop": loop, "wall_s": wall, "step_s": wall / steps,
                    "pair_visits_per_s": 2 * steps * s.nl.n_pairs / wall,
                    "evaluations_per_s": 2 * steps * s.p.n_real / wall,
                    "final_height_mm": float(s.p.real("x")[:, 1].max() + 0.5 * DX) * 1e3,

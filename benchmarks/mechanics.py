@@ -9,6 +9,7 @@ Step time, particle-steps per second, with 1 and 2 threads, for scenes that swit
     solid             mechanics with the elastic-plastic solid (radial return), no conduction
     thermo-mechanics  solid mechanics + pairwise conduction + the enthalpy phase model
     solid-riemann     the solid with the riemann pair dissipation instead of Monaghan's (cost ratio)
+    solid-half, thermo-mechanics-half   the same with each pair evaluated once (pair_loop: half)
 
 as a ratio to ../shared/bench/pairloop_ceiling.py's sweep timed in the same process (target for the
 full thermo-mechanical step: >= 0.25), and the memory per particle (particle arrays plus the
@@ -27,6 +28,10 @@ from .common import echo, save, threads
 from .conduction import _ceiling, _median_time, ceiling_rate
 
 
+#: the scenes timed; "-half": the same with each pair evaluated once (pair_loop: half)
+KINDS = ("conduction", "fluid", "solid", "thermo-mechanics", "solid-riemann", "solid-half", "thermo-mechanics-half")
+
+
 def _scene(kind, p, kern, h, mats):
     from sphv.neighbours import Domain
     from sphv.registry import REGISTRY
@@ -34,10 +39,13 @@ def _scene(kind, p, kern, h, mats):
     dom = Domain.open()
     mods = []
     phase = "none"
+    half = kind.endswith("-half")
+    kind = kind.removesuffix("-half")
     if kind in ("fluid", "solid", "thermo-mechanics", "solid-riemann"):
         diss = REGISTRY.get("dissipation", "riemann")() if kind == "solid-riemann" else None
         mods.append(REGISTRY.get("mechanics", "seed")(kern, h, 3, dom, mats, eos="mie-gruneisen",
-                                                        strength=kind != "fluid", dissipation=diss))
+                                                        strength=kind != "fluid", dissipation=diss,
+                                                        pair_loop="half" if half else "gather"))
     if kind in ("conduction", "thermo-mechanics"):
         mods.append(REGISTRY.get("thermal", "pairwise")(kern, h, 3, dom))
     if kind == "thermo-mechanics":
@@ -62,7 +70,7 @@ def run(nside=47, repeats=5):
     ceil, path = _ceiling()
     out = {"particles": n, "ceiling": path, "runs": [], "memory_bytes_per_particle": {}}
     solvers = {}
-    for kind in ("conduction", "fluid", "solid", "thermo-mechanics", "solid-riemann"):
+    for kind in KINDS:
         p = make_particles(x, dx ** 3, [steel], 0, 1380.0, 3)
         p["v"] = rng.normal(0.0, 1.0, (n, 3))
         s = _scene(kind, p, kern, h, [steel])

@@ -40,11 +40,12 @@ def _f(v, fmt=".3g"):
 
 
 def _bar(rec):
-    rows = ["| threads | wall, 2 000 steps | against PySPH 1.0b2 | particle-evaluations/s | of the ceiling | final height |",
-            "|---|---|---|---|---|---|"]
+    rows = ["| threads | pair loop | wall, 2 000 steps | against PySPH 1.0b2 | particle-evaluations/s | of the ceiling | "
+            "final height |", "|---|---|---|---|---|---|---|"]
     for r in rec["runs"]:
         vs = f"{r['speedup_vs_peer']:.2f}x its {r['peer_s']:.1f} s" if r.get("speedup_vs_peer") else "-"
-        rows.append(f"| {r['threads']} | {r['wall_s']:.2f} s | {vs} | {_f(r.get('evaluations_per_s'))} | "
+        rows.append(f"| {r['threads']} | {r.get('pair_loop', 'gather')} | {r['wall_s']:.2f} s | {vs} | "
+                    f"{_f(r.get('evaluations_per_s'))} | "
                     f"{_f(r.get('ratio_to_ceiling'))} | {r['final_height_mm']:.4f} mm |")
     peer = rec.get("peer_measured")
     head = (f"**2D Taylor bar** (`sphv bench bar`): PySPH's own elastic-plastic example rebuilt, {rec['particles']} "
@@ -55,13 +56,14 @@ def _bar(rec):
 
 
 def _mechanics(rec):
-    kinds = ("conduction", "fluid", "solid", "thermo-mechanics", "solid-riemann")
+    kinds = [k for k in ("conduction", "fluid", "solid", "thermo-mechanics", "solid-riemann", "solid-half",
+                         "thermo-mechanics-half") if k + "_step_s" in rec["runs"][0]]
     rows = ["| threads | ceiling, loops/s | " + " | ".join(kinds) + " |", "|---" * (len(kinds) + 2) + "|"]
     for r in rec["runs"]:
         rows.append(f"| {r['threads']} | {_f(r.get('ceiling_loops_per_s'))} | "
                     + " | ".join(f"{r[k + '_step_s']:.3f} s ({_f(r.get(k + '_ratio'), '.2f')})" for k in kinds) + " |")
     return [f"**3D step** (`sphv bench mechanics`): {rec['particles']} particles of 36NHTU at 1380 K, cubic spline "
-            f"h = 1.3 dx, lists with the 20 % skin; step time (particle-steps/s over the ceiling's loops/s). "
+            f"h = 1.3 dx, lists with the 20 % skin, swept cut to 1.04 x the support; step time (particle-steps/s over the ceiling's loops/s). "
             f"Neighbour rebuild {rec['neighbour_rebuild_s']:.2f} s.", "", *rows]
 
 

@@ -12,7 +12,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def _bar_record():
     return {"date": "2026-12-15T11:00:00", "particles": 1407, "steps": 2000, "dt_s": 1e-9, "ceiling": "x",
-            "runs": [{"threads": 1, "wall_s": 11.5, "step_s": 0.00575, "pair_visits_per_s": 3e7,
+            "runs": [{"threads": 1, "pair_loop": "gather", "wall_s": 11.5, "step_s": 0.00575, "pair_visits_per_s": 3e7,
                       "evaluations_per_s": 4.9e5, "final_height_mm": 25.3846, "energy_error": 0.0, "peer_s": 24.95,
                       "speedup_vs_peer": 24.95 / 11.5, "ceiling_loops_per_s": 1.0e6, "ratio_to_ceiling": 0.49}]}
 

@@ -150,6 +150,11 @@ def plastic_return(S, mat, phase, G, Y, n, has_phase, eps_p):
     Param("gradient", "standard", "1", "standard (the seed's kernel gradient) or corrected (Randles & Libersky 1996, "
           "Bonet & Lok 1999: the inverse moment matrix, exact for linear velocity fields; in the stress term too, so "
           "momentum, angular momentum and energy stay exact)", choices=("standard", "corrected")),
+    Param("pair_loop", "gather", "1", "gather (each particle visits its neighbours and writes to itself: every pair "
+          "twice) or half (each real pair once, written to both by the pair terms' symmetry, in slabs run two-coloured "
+          "so the result does not depend on the thread count; equal to gather to round-off; sphv.mechanics.halfpair; "
+          "not with the Riemann continuity term, (r, z) or a dormant zone, where gather runs)",
+          choices=("gather", "half")),
 ])
 class Mechanics(Module):
     """The seed's symmetrised SPH mechanics: EOS, elastic-plastic solid, viscous melt, eq. (11)."""
@@ -164,7 +169,7 @@ class Mechanics(Module):
                  cfl=0.3, artificial_stress=0.0, artificial_stress_exponent=4.0, melt_min_pressure=None, xsph=0.0,
                  accel_factor=0.25, balsara=False, fuse_conduction=True, density="continuity", gradient="standard",
                  dissipation=None, density_model=None, constitutive=None, viscosity=None, eos_model=None,
-                 regularisation=None, surface_tension=None):
+                 regularisation=None, surface_tension=None, pair_loop="gather"):
         """The seed preset: its options build one plug-in of each kind (sphv.mechanics.kinds),
         unless the plug-in object is given: ``dissipation`` (default Monaghan with ``alpha``,
         ``beta``, ``balsara``), ``density_model`` (from ``density``), ``constitutive`` (elastic-plastic
@@ -181,6 +186,10 @@ class Mechanics(Module):
         if gradient not in ("standard", "corrected"):
             raise InputError(f"unknown gradient '{gradient}'", key="gradient", expected="standard or corrected")
         self.corrected = gradient == "corrected"
+        if pair_loop not in ("gather", "half"):
+            raise InputError(f"unknown pair_loop '{pair_loop}'", key="pair_loop", expected="gather or half")
+        self.pair_loop = pair_loop
+        self.half_fallbacks = 0             # half-pair evaluations that found a pair longer than a slab (gather ran)
         self.density_model = density_model or (Summation() if density == "summation" else Continuity())
         self.summation = not self.density_model.evolved
         self.constitutive = constitutive or (ElasticPlastic() if strength else NoStrength())
@@ -331,10 +340,14 @@ class Mechanics(Module):
         heat = self._heat(p, ring)
         cont = None if self.summation else self.dissipation.continuity_term(p, self.h)
         sig_s = p["sig"] * (2.0 * np.pi * ring)[:, None] if axi else p["sig"]
-        momentum_sweep(self.box, p.x, p["v"], p.m, rho_s, sig_s, B, nr, nl.off, nl.nbr, kid, self.h, self.s,
-                       self.dissipation.term(p, self.h, ring), art, heat, xsph, p["dvdt"], p["L"], p["de_av"],
-                       None if heat is None else p.add("dedt"), p["xdot"] if xsph is not None else None,
-                       cont, None if cont is None else p["drho_d"], p["axis_q"] if axi else None, self._rows)
+        if (self.pair_loop == "half" and not axi and cont is None and self._dormant is None
+                and self._half(p, nl, rho_s, sig_s, B, heat, art, xsph)):
+            pass
+        else:
+            momentum_sweep(self.box, p.x, p["v"], p.m, rho_s, sig_s, B, nr, nl.off, nl.nbr, kid, self.h, self.s,
+                           self.dissipation.term(p, self.h, ring), art, heat, xsph, p["dvdt"], p["L"], p["de_av"],
+                           None if heat is None else p.add("dedt"), p["xdot"] if xsph is not None else None,
+                           cont, None if cont is None else p["drho_d"], p["axis_q"] if axi else None, self._rows)
         if self._dormant is not None:       # the skipped rows: exact zeros, and their conduction
             d = self._dormant
             for name in ("dvdt", "L", "de_av", *(("xdot",) if xsph is not None else ()), *(("axis_q",) if axi else ())):
@@ -361,6 +374,21 @@ class Mechanics(Module):
             p["dvdt"][:nr][fx] = 0.0
             if self.xsph > 0:
                 p["xdot"][:nr][fx] = 0.0
+
+    def _half(self, p, nl, rho_s, sig_s, B, heat, art, xsph) -> bool:
+        """The half-pair sweep (sphv.mechanics.halfpair) into the gather sweep's outputs; False when a listed
+        pair is longer than the slabs are wide (the caller then runs the gather sweep)."""
+        from .halfpair import momentum_sweep_half, slabs
+        nr = p.n_real
+        width = 1.1 * nl.radius * (1.0 + 2.0 * 0.04) if nl.radius > 0 else 1.0
+        slab, order, start = slabs(p.x, nr, width, self.dim)
+        ok = momentum_sweep_half(self.box, p.x, p["v"], p.m, rho_s, sig_s, B, nr, nl.off, nl.nbr, self.kernel.kid,
+                                 self.h, self.s, self.dissipation.term(p, self.h, None), art, heat, xsph, p["dvdt"],
+                                 p["L"], p["de_av"], None if heat is None else p.add("dedt"),
+                                 p["xdot"] if xsph is not None else None, slab, order, start)
+        if not ok:
+            self.half_fallbacks += 1
+        return bool(ok)
 
     def pressure_defect(self, p, nl) -> np.ndarray:
         """D (n_real, 3): the acceleration that a uniform unit pressure exerts on each real particle under

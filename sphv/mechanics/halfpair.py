@@ -1,0 +1,239 @@
+"""The momentum sweep with each pair evaluated once (``pair_loop: half``; issue 14).
+
+:func:`sphv.mechanics.momentum.momentum_sweep` gathers: particle i visits every neighbour j and
+writes only to itself, so every pair is evaluated twice.  Here a real-real pair is evaluated once
+and its contribution written to both particles, using the pair terms' symmetry:
+
+* stress, dissipation (``pair_dissipation``: its Pi_ab must be symmetric in a and b, which a test
+  checks for each model), artificial stress and XSPH: the force on b is -(m_a / m_b) times the
+  force on a, the heating (m_a / m_b) times a's;
+* the velocity gradient: a gets V_b (v_b - v_a) (x) grad_a W, b gets V_a times the same product;
+* the fused conduction: m_a de_a = -m_b de_b, so b's rho de/dt is -(m_a rho_b) / (m_b rho_a) a's.
+
+A pair with a ghost (a mirror image) is a's alone, as in the gather sweep.
+
+**Thread-count independence.**  Writes to another particle would race, so the real particles are
+grouped in slabs along the longest axis, each at least as wide as any listed pair is long.  A pair
+belongs to the particle in the lower slab (in one slab: the lower index), so processing slab k
+writes only to slabs k and k + 1.  The even slabs run in parallel, then the odd ones; inside a slab
+the particles go in index order.  Every particle's sums therefore arrive in an order fixed by the
+positions alone, whatever the thread count.  The result equals the gather sweep's to round-off (a
+different summation order), not bit for bit.
+
+Not covered (the gather sweep runs instead): the Riemann continuity term, the (r, z) axis terms,
+dormant rows.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from ..dissipation import pair_dissipation
+from ..kernels import kernel_fac, kernel_w
+from ..pairs import separation
+from ..thermal.pairwise import heat_pair
+from .momentum import _artificial_stress_pair, _row_times_b, _stress_pair
+
+
+@njit(cache=True)
+def slabs(x, n_real, width, dim):
+    """(axis, slab of each real particle, the real particles sorted by slab then index, slab offsets)."""
+    axis = 0
+    ext = -1.0
+    for a in range(dim):
+        lo = np.inf
+        hi = -np.inf
+        for i in range(n_real):
+            lo = min(lo, x[i, a])
+            hi = max(hi, x[i, a])
+        if hi - lo > ext:
+            ext = hi - lo
+            axis = a
+    lo = np.inf
+    for i in range(n_real):
+        lo = min(lo, x[i, axis])
+    slab = np.empty(n_real, np.int64)
+    ns = 1
+    for i in range(n_real):
+        slab[i] = int((x[i, axis] - lo) / width)
+        ns = max(ns, slab[i] + 1)
+    start = np.zeros(ns + 1, np.int64)
+    for i in range(n_real):
+        start[slab[i] + 1] += 1
+    for k in range(ns):
+        start[k + 1] += start[k]
+    fill = start[:-1].copy()
+    order = np.empty(n_real, np.int64)
+    for i in range(n_real):
+        order[fill[slab[i]]] = i
+        fill[slab[i]] += 1
+    return slab, order, start
+
+
+@njit(cache=True, inline="always")
+def _slab_pass(k, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat, xsph, slab, order,
+               start, acc, g, eav, q, xs, bad):
+    ih = 1.0 / h
+    for t in range(start[k], start[k + 1]):
+        i = order[t]
+        a0 = 0.0
+        a1 = 0.0
+        a2 = 0.0
+        g0 = g1 = g2 = g3 = g4 = g5 = g6 = g7 = g8 = 0.0
+        ea = 0.0
+        qa = 0.0
+        x0 = 0.0
+        x1 = 0.0
+        x2 = 0.0
+        for p in range(off[i], off[i + 1]):
+            j = nbr[p]
+            real = j < n_real
+            if real:
+                sj = slab[j]
+                if sj < k or (sj == k and j < i):
+                    continue
+                if sj > k + 1:
+                    bad[0] = 1
+            d0, d1, d2, r2 = separation(x, i, j, box)
+            qr = np.sqrt(r2) * ih
+            f = s * kernel_fac(kid, len(box), qr)
+            w0 = f * d0
+            w1 = f * d1
+            w2 = f * d2
+            c = m[j] / (rho[i] * rho[j])
+            t0, t1, t2 = _stress_pair(sig, B, i, j, c, w0, w1, w2, box)
+            e = 0.0
+            u0 = v[j, 0] - v[i, 0]
+            u1 = v[j, 1] - v[i, 1]
+            u2 = v[j, 2] - v[i, 2]
+            p0 = u0 * w0
+            p3 = u1 * w0
+            p6 = u2 * w0
+            p1 = p4 = p7 = p2 = p5 = p8 = 0.0
+            if len(box) >= 2:
+                p1 = u0 * w1
+                p4 = u1 * w1
+                p7 = u2 * w1
+            if len(box) == 3:
+                p2 = u0 * w2
+                p5 = u1 * w2
+                p8 = u2 * w2
+            hq = 0.0
+            if heat is not None:
+                hq = heat_pair(heat, i, j, m, rho, f, r2)
+            y0 = 0.0
+            y1 = 0.0
+            y2 = 0.0
+            if art is not None or xsph is not None:
+                wq = kernel_w(kid, len(box), qr)
+                if art is not None:
+                    b0, b1, b2 = _artificial_stress_pair(art, i, j, wq, m[j], w0, w1, w2, box)
+                    t0 += b0
+                    t1 += b1
+                    t2 += b2
+                    e += 0.5 * (u0 * b0 + u1 * b1 + u2 * b2)
+                if xsph is not None:
+                    cx = 2.0 * m[j] * (xsph.norm * wq) / (rho[i] + rho[j])
+                    y0 = cx * u0
+                    y1 = cx * u1
+                    y2 = cx * u2
+            if diss is not None:
+                e0, e1, e2, ee = pair_dissipation(diss, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho)
+                t0 += e0
+                t1 += e1
+                t2 += e2
+                e += ee
+            vj = m[j] / rho[j]
+            a0 += t0
+            a1 += t1
+            a2 += t2
+            ea += e
+            qa += hq
+            x0 += y0
+            x1 += y1
+            x2 += y2
+            g0 += vj * p0
+            g1 += vj * p1
+            g2 += vj * p2
+            g3 += vj * p3
+            g4 += vj * p4
+            g5 += vj * p5
+            g6 += vj * p6
+            g7 += vj * p7
+            g8 += vj * p8
+            if real:            # b's share, by the pair terms' symmetry
+                r = m[i] / m[j]
+                vi = m[i] / rho[i]
+                acc[j, 0] -= r * t0
+                acc[j, 1] -= r * t1
+                acc[j, 2] -= r * t2
+                eav[j] += r * e
+                if heat is not None:
+                    q[j] -= hq * (m[i] * rho[j]) / (m[j] * rho[i])
+                if xsph is not None:
+                    xs[j, 0] -= r * y0
+                    xs[j, 1] -= r * y1
+                    xs[j, 2] -= r * y2
+                g[j, 0] += vi * p0
+                g[j, 1] += vi * p1
+                g[j, 2] += vi * p2
+                g[j, 3] += vi * p3
+                g[j, 4] += vi * p4
+                g[j, 5] += vi * p5
+                g[j, 6] += vi * p6
+                g[j, 7] += vi * p7
+                g[j, 8] += vi * p8
+        acc[i, 0] += a0
+        acc[i, 1] += a1
+        acc[i, 2] += a2
+        eav[i] += ea
+        q[i] += qa
+        xs[i, 0] += x0
+        xs[i, 1] += x1
+        xs[i, 2] += x2
+        g[i, 0] += g0
+        g[i, 1] += g1
+        g[i, 2] += g2
+        g[i, 3] += g3
+        g[i, 4] += g4
+        g[i, 5] += g5
+        g[i, 6] += g6
+        g[i, 7] += g7
+        g[i, 8] += g8
+
+
+@njit(parallel=True, cache=True)
+def momentum_sweep_half(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat, xsph, dvdt, L,
+                        de_av, dedt_th, xdot, slab, order, start):
+    """The outputs of :func:`sphv.mechanics.momentum.momentum_sweep` (without its continuity, axis and rows
+    arguments), each pair evaluated once; ``slab``, ``order``, ``start`` from :func:`slabs`.  Returns False
+    (and the outputs are not to be used) when a listed pair spans more than adjacent slabs."""
+    g = np.zeros((n_real, 9))
+    q = np.zeros(n_real)
+    xs = np.zeros((n_real, 3))
+    bad = np.zeros(1, np.int64)
+    for i in prange(n_real):
+        dvdt[i, 0] = 0.0
+        dvdt[i, 1] = 0.0
+        dvdt[i, 2] = 0.0
+        de_av[i] = 0.0
+    ns = len(start) - 1
+    for parity in range(2):
+        for kk in prange((ns - parity + 1) // 2):
+            _slab_pass(2 * kk + parity, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat,
+                       xsph, slab, order, start, dvdt, g, de_av, q, xs, bad)
+    for i in prange(n_real):
+        if B is not None:
+            _row_times_b(L, B, i, 0, g[i, 0], g[i, 1], g[i, 2])
+            _row_times_b(L, B, i, 3, g[i, 3], g[i, 4], g[i, 5])
+            _row_times_b(L, B, i, 6, g[i, 6], g[i, 7], g[i, 8])
+        else:
+            for k in range(9):
+                L[i, k] = g[i, k]
+        if heat is not None:
+            dedt_th[i] = q[i] / rho[i]
+        if xsph is not None:
+            xdot[i, 0] = v[i, 0] + xsph.eps * xs[i, 0]
+            xdot[i, 1] = v[i, 1] + xsph.eps * xs[i, 1]
+            xdot[i, 2] = v[i, 2] + xsph.eps * xs[i, 2]
+    return bad[0] == 0
