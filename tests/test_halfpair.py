@@ -118,3 +118,25 @@ def test_a_pair_longer_than_a_slab_is_refused():
     assert not momentum_sweep_half(box_of(Domain.open().length, 2), x, v, m, rho, sig, None, n, nl.off, nl.nbr, k.kid,
                                    h, k.norm(2, h) / h ** 2, None, None, None, None, z3, z9, z1, None, None, slab, order,
                                    start)
+
+
+def test_half_pair_sweep_in_rz_equals_the_gather_sweep():
+    """An (r, z) drop a few steps into its impact (ring-weighted fields, ghosts behind the axis, the axis
+    term): every output of the mechanics' evaluation equal to round-off."""
+    from sphv.scene import build, load_scene
+    from sphv.solver import Solver
+    p, mods, kw, _ = build(load_scene(None, overrides={"geometry": "axisymmetric", "drop.particles_per_diameter": 16,
+                                                       "physics.dissipation": "riemann"}))
+    s = Solver(p, mods, **kw)
+    dt = 0.5 * s.stable_dt()
+    for _ in range(30):
+        s.step(dt)
+    mech, nl = s.modules[0], s.nl_now()
+    out = {}
+    for loop in ("gather", "half"):
+        mech.pair_loop = loop
+        mech.compute(s.p, nl)
+        out[loop] = {f: s.p[f][:s.p.n_real].copy() for f in ("dvdt", "L", "de_av", "dedt", "axis_q", "dedt_mech")}
+    assert mech.half_fallbacks == 0
+    for f, g in out["gather"].items():
+        assert np.abs(out["half"][f] - g).max() <= TOL * max(np.abs(g).max(), 1e-300), f

@@ -20,8 +20,10 @@ the particles go in index order.  Every particle's sums therefore arrive in an o
 positions alone, whatever the thread count.  The result equals the gather sweep's to round-off (a
 different summation order), not bit for bit.
 
-Not covered (the gather sweep runs instead): the Riemann continuity term, the (r, z) axis terms,
-dormant rows.
+In (r, z) the caller passes the ring-weighted fields as to the gather sweep; every pair factor is
+symmetric, and the axis terms belong to ghosts, so they are a's alone as there.
+
+Not covered (the gather sweep runs instead): the Riemann continuity term, dormant rows.
 """
 from __future__ import annotations
 
@@ -32,12 +34,15 @@ from ..dissipation import pair_dissipation
 from ..kernels import kernel_fac, kernel_w
 from ..pairs import separation
 from ..thermal.pairwise import heat_pair
-from .momentum import _artificial_stress_pair, _row_times_b, _stress_pair
+from .momentum import _artificial_stress_pair, _row_times_b, _stress_pair, _stress_row0_j
 
 
 @njit(cache=True)
 def slabs(x, n_real, width, dim):
-    """(axis, slab of each real particle, the real particles sorted by slab then index, slab offsets)."""
+    """(slab of each real particle, the real particles sorted by slab then index, slab offsets): slabs along
+    the longest axis holding equal numbers of particles (quantiles), as many as keep every inner slab at
+    least ``width`` wide, a multiple of four where possible (two colours of equal load on two or four
+    threads).  The decomposition depends on the positions alone."""
     axis = 0
     ext = -1.0
     for a in range(dim):
@@ -49,18 +54,26 @@ def slabs(x, n_real, width, dim):
         if hi - lo > ext:
             ext = hi - lo
             axis = a
-    lo = np.inf
-    for i in range(n_real):
-        lo = min(lo, x[i, axis])
-    slab = np.empty(n_real, np.int64)
-    ns = 1
-    for i in range(n_real):
-        slab[i] = int((x[i, axis] - lo) / width)
-        ns = max(ns, slab[i] + 1)
-    start = np.zeros(ns + 1, np.int64)
+    xs = np.sort(x[:n_real, axis])
+    kmax = max(1, int(ext / width)) if n_real else 1
+    K = kmax - kmax % 4 if kmax >= 4 else kmax
+    while K > 1:
+        ok = True
+        for k in range(1, K - 1):
+            if xs[((k + 1) * n_real) // K] - xs[(k * n_real) // K] < width:
+                ok = False
+                break
+        if ok:
+            break
+        K -= 1
+    bounds = np.empty(max(K - 1, 0))
+    for k in range(1, K):
+        bounds[k - 1] = xs[(k * n_real) // K]
+    slab = np.searchsorted(bounds, x[:n_real, axis], side="right").astype(np.int64)
+    start = np.zeros(K + 1, np.int64)
     for i in range(n_real):
         start[slab[i] + 1] += 1
-    for k in range(ns):
+    for k in range(K):
         start[k + 1] += start[k]
     fill = start[:-1].copy()
     order = np.empty(n_real, np.int64)
@@ -72,7 +85,7 @@ def slabs(x, n_real, width, dim):
 
 @njit(cache=True, inline="always")
 def _slab_pass(k, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat, xsph, slab, order,
-               start, acc, g, eav, q, xs, bad):
+               start, acc, g, eav, q, xs, bad, aq, axis_q):
     ih = 1.0 / h
     for t in range(start[k], start[k + 1]):
         i = order[t]
@@ -85,6 +98,8 @@ def _slab_pass(k, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, 
         x0 = 0.0
         x1 = 0.0
         x2 = 0.0
+        qa0 = 0.0
+        qa1 = 0.0
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
             real = j < n_real
@@ -102,6 +117,11 @@ def _slab_pass(k, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, 
             w2 = f * d2
             c = m[j] / (rho[i] * rho[j])
             t0, t1, t2 = _stress_pair(sig, B, i, j, c, w0, w1, w2, box)
+            if axis_q is not None and not real:
+                if x[j, 0] < 0.0:           # (r, z): a ghost behind the axis, as in the gather sweep
+                    t0 -= 2.0 * _stress_row0_j(sig, B, j, c, w0, w1, w2, box)
+                    qa0 += m[j] / rho[j] * v[j, 0] * w0
+                    qa1 += m[j] / rho[j] * v[j, 0] * w1
             e = 0.0
             u0 = v[j, 0] - v[i, 0]
             u1 = v[j, 1] - v[i, 1]
@@ -200,18 +220,22 @@ def _slab_pass(k, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, 
         g[i, 6] += g6
         g[i, 7] += g7
         g[i, 8] += g8
+        if axis_q is not None:
+            aq[i, 0] = qa0
+            aq[i, 1] = qa1
 
 
 @njit(parallel=True, cache=True)
 def momentum_sweep_half(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat, xsph, dvdt, L,
-                        de_av, dedt_th, xdot, slab, order, start):
-    """The outputs of :func:`sphv.mechanics.momentum.momentum_sweep` (without its continuity, axis and rows
-    arguments), each pair evaluated once; ``slab``, ``order``, ``start`` from :func:`slabs`.  Returns False
+                        de_av, dedt_th, xdot, slab, order, start, axis_q=None):
+    """The outputs of :func:`sphv.mechanics.momentum.momentum_sweep` (without its continuity and rows
+    arguments; ``axis_q``: the (r, z) axis term, as there), each pair evaluated once; ``slab``, ``order``, ``start`` from :func:`slabs`.  Returns False
     (and the outputs are not to be used) when a listed pair spans more than adjacent slabs."""
     g = np.zeros((n_real, 9))
     q = np.zeros(n_real)
     xs = np.zeros((n_real, 3))
     bad = np.zeros(1, np.int64)
+    aq = np.zeros((n_real if axis_q is not None else 0, 2))
     for i in prange(n_real):
         dvdt[i, 0] = 0.0
         dvdt[i, 1] = 0.0
@@ -221,7 +245,7 @@ def momentum_sweep_half(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, 
     for parity in range(2):
         for kk in prange((ns - parity + 1) // 2):
             _slab_pass(2 * kk + parity, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat,
-                       xsph, slab, order, start, dvdt, g, de_av, q, xs, bad)
+                       xsph, slab, order, start, dvdt, g, de_av, q, xs, bad, aq, axis_q)
     for i in prange(n_real):
         if B is not None:
             _row_times_b(L, B, i, 0, g[i, 0], g[i, 1], g[i, 2])
@@ -230,6 +254,13 @@ def momentum_sweep_half(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, 
         else:
             for k in range(9):
                 L[i, k] = g[i, k]
+        if axis_q is not None:
+            if B is not None:
+                axis_q[i, 0] = aq[i, 0] * B[i, 0] + aq[i, 1] * B[i, 3]
+                axis_q[i, 1] = aq[i, 0] * B[i, 3] + aq[i, 1] * B[i, 1]
+            else:
+                axis_q[i, 0] = aq[i, 0]
+                axis_q[i, 1] = aq[i, 1]
         if heat is not None:
             dedt_th[i] = q[i] / rho[i]
         if xsph is not None:

@@ -153,7 +153,7 @@ def plastic_return(S, mat, phase, G, Y, n, has_phase, eps_p):
     Param("pair_loop", "gather", "1", "gather (each particle visits its neighbours and writes to itself: every pair "
           "twice) or half (each real pair once, written to both by the pair terms' symmetry, in slabs run two-coloured "
           "so the result does not depend on the thread count; equal to gather to round-off; sphv.mechanics.halfpair; "
-          "not with the Riemann continuity term, (r, z) or a dormant zone, where gather runs)",
+          "not with the Riemann continuity term or a dormant zone, where gather runs)",
           choices=("gather", "half")),
 ])
 class Mechanics(Module):
@@ -340,8 +340,8 @@ class Mechanics(Module):
         heat = self._heat(p, ring)
         cont = None if self.summation else self.dissipation.continuity_term(p, self.h)
         sig_s = p["sig"] * (2.0 * np.pi * ring)[:, None] if axi else p["sig"]
-        if (self.pair_loop == "half" and not axi and cont is None and self._dormant is None
-                and self._half(p, nl, rho_s, sig_s, B, heat, art, xsph)):
+        if (self.pair_loop == "half" and cont is None and self._dormant is None
+                and self._half(p, nl, rho_s, sig_s, B, heat, art, xsph, ring)):
             pass
         else:
             momentum_sweep(self.box, p.x, p["v"], p.m, rho_s, sig_s, B, nr, nl.off, nl.nbr, kid, self.h, self.s,
@@ -375,7 +375,7 @@ class Mechanics(Module):
             if self.xsph > 0:
                 p["xdot"][:nr][fx] = 0.0
 
-    def _half(self, p, nl, rho_s, sig_s, B, heat, art, xsph) -> bool:
+    def _half(self, p, nl, rho_s, sig_s, B, heat, art, xsph, ring=None) -> bool:
         """The half-pair sweep (sphv.mechanics.halfpair) into the gather sweep's outputs; False when a listed
         pair is longer than the slabs are wide (the caller then runs the gather sweep)."""
         from .halfpair import momentum_sweep_half, slabs
@@ -383,9 +383,10 @@ class Mechanics(Module):
         width = 1.1 * nl.radius * (1.0 + 2.0 * 0.04) if nl.radius > 0 else 1.0
         slab, order, start = slabs(p.x, nr, width, self.dim)
         ok = momentum_sweep_half(self.box, p.x, p["v"], p.m, rho_s, sig_s, B, nr, nl.off, nl.nbr, self.kernel.kid,
-                                 self.h, self.s, self.dissipation.term(p, self.h, None), art, heat, xsph, p["dvdt"],
+                                 self.h, self.s, self.dissipation.term(p, self.h, ring), art, heat, xsph, p["dvdt"],
                                  p["L"], p["de_av"], None if heat is None else p.add("dedt"),
-                                 p["xdot"] if xsph is not None else None, slab, order, start)
+                                 p["xdot"] if xsph is not None else None, slab, order, start,
+                                 p["axis_q"] if ring is not None else None)
         if not ok:
             self.half_fallbacks += 1
         return bool(ok)
