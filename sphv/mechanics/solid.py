@@ -198,6 +198,7 @@ class Mechanics(Module):
         self.regularisation = regularisation or NoRegularisation()
         self.surface_tension = surface_tension or NoSurfaceTension()
         self._nl = None                     # the neighbour lists of the last build (the regularisation's)
+        self._rows = self._dormant = None    # the real particles swept and the dormant ones (prepare)
         self.fuse_conduction = bool(fuse_conduction)
         self.conduction = None
         self.xsph = float(xsph)
@@ -291,7 +292,7 @@ class Mechanics(Module):
     @property
     def dormant(self) -> int:
         """How many real particles the momentum sweep skips (clamped among clamped neighbours)."""
-        return 0 if getattr(self, "_dormant", None) is None else int(self._dormant.size)
+        return 0 if self._dormant is None else int(self._dormant.size)
 
     def fuse(self, modules):
         """Take over a pairwise conduction module's pair loop (same kernel and h): its rate is then
