@@ -105,24 +105,31 @@ def _cell_of(x, i, origin, ncell, csize, periodic, length):
 
 
 @njit(cache=True)
+def counting_sort(key, nkeys):
+    """(start, order): the indices 0..n-1 grouped by ``key`` (ints in [0, nkeys)), by index inside a
+    group (a stable counting sort); group k is ``order[start[k]:start[k + 1]]``."""
+    n = key.shape[0]
+    start = np.zeros(nkeys + 1, np.int64)
+    for i in range(n):
+        start[key[i] + 1] += 1
+    for c in range(nkeys):
+        start[c + 1] += start[c]
+    fill = start[:-1].copy()
+    order = np.empty(n, np.int64)
+    for i in range(n):
+        order[fill[key[i]]] = i
+        fill[key[i]] += 1
+    return start, order
+
+
+@njit(cache=True)
 def _sort_cells(x, origin, ncell, csize, periodic, length):
     n = x.shape[0]
-    nc = ncell[0] * ncell[1] * ncell[2]
     cid = np.empty(n, np.int64)
     for i in range(n):
         c = _cell_of(x, i, origin, ncell, csize, periodic, length)
         cid[i] = (c[0] * ncell[1] + c[1]) * ncell[2] + c[2]
-    start = np.zeros(nc + 1, np.int64)
-    for i in range(n):
-        start[cid[i] + 1] += 1
-    for c in range(nc):
-        start[c + 1] += start[c]
-    fill = start[:-1].copy()
-    order = np.empty(n, np.int64)
-    for i in range(n):                 # stable counting sort: particles by index inside a cell
-        order[fill[cid[i]]] = i
-        fill[cid[i]] += 1
-    return start, order
+    return counting_sort(cid, ncell[0] * ncell[1] * ncell[2])
 
 
 @njit(cache=True)
@@ -221,6 +228,12 @@ def _within(x, off, nbr, r2max, box):
         for k in range(counts[i]):
             out[o + k] = tmp[b + k]
     return out_off, out
+
+
+#: the inner skin of the lists the evaluations sweep, of the kernel support (sphv.solver.Solver.nl_now):
+#: they are cut to (1 + CUT_SKIN) times the support and cut again once a particle has moved half of it,
+#: so no listed pair is ever longer than (1 + 2 CUT_SKIN) times the support (sphv.mechanics.halfpair)
+CUT_SKIN = 0.04
 
 
 def within(nl: NeighbourList, x, radius: float, box) -> NeighbourList:

@@ -215,12 +215,9 @@ class Solver:
         self.geometry.source_terms(p)
         self.stats.evaluations += 1
 
-    #: the inner skin of the evaluations' lists, of the kernel support (see nl_now)
-    INNER_SKIN = 0.04
-
     def nl_now(self, p=None):
         """The neighbour lists the evaluations sweep: the rebuild's lists (support plus skin) cut to
-        (1 + INNER_SKIN) times the kernel's support (sphv.neighbours.within), and cut again once a
+        (1 + CUT_SKIN) times the kernel's support (sphv.neighbours.within), and cut again once a
         particle has moved half the inner skin since the last cut; or the rebuild's lists themselves
         when nothing moves.  Every pair within the support is in it, and a pair beyond adds an exact
         zero, so the sums are the rebuild lists' sums bit for bit, over 1.04^3 / 1.2^3 = 0.65 of the
@@ -231,9 +228,9 @@ class Solver:
         x = p.fields["x"][:p.n_real]
         if self._nl_cut is not None and self._x_cut.shape == x.shape:
             moved = np.max(np.abs(x - self._x_cut)) if len(x) else 0.0
-            if moved <= 0.5 * self.INNER_SKIN * self.radius / np.sqrt(3.0):
+            if moved <= 0.5 * neighbours.CUT_SKIN * self.radius / np.sqrt(3.0):
                 return self._nl_cut
-        self._nl_cut = neighbours.within(self.nl, p.x, self.radius * (1.0 + min(self.INNER_SKIN, self.skin)),
+        self._nl_cut = neighbours.within(self.nl, p.x, self.radius * (1.0 + min(neighbours.CUT_SKIN, self.skin)),
                                          self.geometry.box)
         self._x_cut = x.copy()
         return self._nl_cut

@@ -32,9 +32,10 @@ from numba import njit, prange
 
 from ..dissipation import pair_dissipation
 from ..kernels import kernel_fac, kernel_w
+from ..neighbours import counting_sort
 from ..pairs import separation
 from ..thermal.pairwise import heat_pair
-from .momentum import _artificial_stress_pair, _row_times_b, _stress_pair, _stress_row0_j
+from .momentum import _artificial_stress_pair, _axis_times_b, _row_times_b, _stress_pair, _stress_row0_j
 
 
 @njit(cache=True)
@@ -70,16 +71,7 @@ def slabs(x, n_real, width, dim):
     for k in range(1, K):
         bounds[k - 1] = xs[(k * n_real) // K]
     slab = np.searchsorted(bounds, x[:n_real, axis], side="right").astype(np.int64)
-    start = np.zeros(K + 1, np.int64)
-    for i in range(n_real):
-        start[slab[i] + 1] += 1
-    for k in range(K):
-        start[k + 1] += start[k]
-    fill = start[:-1].copy()
-    order = np.empty(n_real, np.int64)
-    for i in range(n_real):
-        order[fill[slab[i]]] = i
-        fill[slab[i]] += 1
+    start, order = counting_sort(slab, K)
     return slab, order, start
 
 
@@ -255,12 +247,7 @@ def momentum_sweep_half(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, 
             for k in range(9):
                 L[i, k] = g[i, k]
         if axis_q is not None:
-            if B is not None:
-                axis_q[i, 0] = aq[i, 0] * B[i, 0] + aq[i, 1] * B[i, 3]
-                axis_q[i, 1] = aq[i, 0] * B[i, 3] + aq[i, 1] * B[i, 1]
-            else:
-                axis_q[i, 0] = aq[i, 0]
-                axis_q[i, 1] = aq[i, 1]
+            _axis_times_b(axis_q, B, i, aq[i, 0], aq[i, 1])
         if heat is not None:
             dedt_th[i] = q[i] / rho[i]
         if xsph is not None:

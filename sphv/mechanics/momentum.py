@@ -247,6 +247,17 @@ def _row_times_b(L, B, i, k, r0, r1, r2):
     L[i, k + 2] = r0 * B[i, 4] + r1 * B[i, 5] + r2 * B[i, 2]
 
 
+@njit(cache=True, inline="always")
+def _axis_times_b(axis_q, B, i, q0, q1):
+    """The (r, z) axis term's (Q_0, Q_1) into axis_q[i]: as L, the gradient columns times B_a when corrected."""
+    if B is not None:
+        axis_q[i, 0] = q0 * B[i, 0] + q1 * B[i, 3]
+        axis_q[i, 1] = q0 * B[i, 3] + q1 * B[i, 1]
+    else:
+        axis_q[i, 0] = q0
+        axis_q[i, 1] = q1
+
+
 @njit(parallel=True, cache=True)
 def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat, xsph, dvdt, L, de_av,
                    dedt_th, xdot, cont=None, drho_d=None, axis_q=None, rows=None):
@@ -386,12 +397,7 @@ def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss,
         if cont is not None:
             drho_d[i] = rd
         if axis_q is not None:
-            if B is not None:        # as L: the gradient columns times B_a
-                axis_q[i, 0] = qa0 * B[i, 0] + qa1 * B[i, 3]
-                axis_q[i, 1] = qa0 * B[i, 3] + qa1 * B[i, 1]
-            else:
-                axis_q[i, 0] = qa0
-                axis_q[i, 1] = qa1
+            _axis_times_b(axis_q, B, i, qa0, qa1)
 
 
 @njit(parallel=True, cache=True)

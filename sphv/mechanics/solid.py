@@ -281,9 +281,9 @@ class Mechanics(Module):
         self._nl = nl          # the lists of this build (a restart rebuilds them before any evaluation)
         self._rows = self._dormant = None
         # the clamped particles with only clamped neighbours in this build's lists (which cover every
-        # pair that can come within reach before the next build) skip the momentum sweep; with the
-        # Riemann continuity term (a pressure-difference flux at rest) every particle is swept
-        if self.has("fixed") and getattr(self.dissipation, "continuity", False) is not True:
+        # pair that can come within reach before the next build) skip the momentum sweep (not with a
+        # continuity term: compute)
+        if self.has("fixed"):
             fixed = p["fixed"][:p.n].astype(np.bool_)
             active, dormant = dormant_rows(fixed, p.n_real, nl.off, nl.nbr)
             if dormant.size:
@@ -341,20 +341,20 @@ class Mechanics(Module):
         heat = self._heat(p, ring)
         cont = None if self.summation else self.dissipation.continuity_term(p, self.h)
         sig_s = p["sig"] * (2.0 * np.pi * ring)[:, None] if axi else p["sig"]
-        if (self.pair_loop == "half" and cont is None and self._dormant is None
+        # a continuity term (the Riemann solver's U*) is a pressure-difference flux even at rest: no dormant rows
+        rows, dormant = (self._rows, self._dormant) if cont is None else (None, None)
+        if (self.pair_loop == "half" and cont is None and dormant is None
                 and self._half(p, nl, rho_s, sig_s, B, heat, art, xsph, ring)):
             pass
         else:
             momentum_sweep(self.box, p.x, p["v"], p.m, rho_s, sig_s, B, nr, nl.off, nl.nbr, kid, self.h, self.s,
                            self.dissipation.term(p, self.h, ring), art, heat, xsph, p["dvdt"], p["L"], p["de_av"],
                            None if heat is None else p.add("dedt"), p["xdot"] if xsph is not None else None,
-                           cont, None if cont is None else p["drho_d"], p["axis_q"] if axi else None, self._rows)
-        if self._dormant is not None:       # the skipped rows: exact zeros, and their conduction
-            d = self._dormant
+                           cont, None if cont is None else p["drho_d"], p["axis_q"] if axi else None, rows)
+        if dormant is not None:             # the skipped rows: exact zeros, and their conduction
+            d = dormant
             for name in ("dvdt", "L", "de_av", *(("xdot",) if xsph is not None else ()), *(("axis_q",) if axi else ())):
                 p[name][d] = 0.0
-            if cont is not None:
-                p["drho_d"][d] = 0.0
             if heat is not None:
                 heat_rows(self.box, p.x, p.m, rho_s, d, nl.off, nl.nbr, kid, self.h, self.s, heat, p["dedt"])
         if st.active:
@@ -379,9 +379,11 @@ class Mechanics(Module):
     def _half(self, p, nl, rho_s, sig_s, B, heat, art, xsph, ring=None) -> bool:
         """The half-pair sweep (sphv.mechanics.halfpair) into the gather sweep's outputs; False when a listed
         pair is longer than the slabs are wide (the caller then runs the gather sweep)."""
+        from ..neighbours import CUT_SKIN
         from .halfpair import momentum_sweep_half, slabs
         nr = p.n_real
-        width = 1.1 * nl.radius * (1.0 + 2.0 * 0.04) if nl.radius > 0 else 1.0
+        # no listed pair is longer than the cut radius plus the inner skin (sphv.neighbours.CUT_SKIN); 10 % margin
+        width = 1.1 * nl.radius * (1.0 + CUT_SKIN)
         slab, order, start = slabs(p.x, nr, width, self.dim)
         ok = momentum_sweep_half(self.box, p.x, p["v"], p.m, rho_s, sig_s, B, nr, nl.off, nl.nbr, self.kernel.kid,
                                  self.h, self.s, self.dissipation.term(p, self.h, ring), art, heat, xsph, p["dvdt"],
