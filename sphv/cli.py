@@ -5,6 +5,8 @@
     sphv explain FILE.yaml                                      validate a material or scene file, print it in SI
     sphv run MATERIAL.yaml [--velocity V,..] [--resolution N,..] [--scene FILE] [--out DIR] [--restart CKPT]
                                                                 the drop-impact study (sphv.impact)
+    sphv sweep SWEEP.yaml [--scheduler ADDR] [--workers N] [--threads N] [--retry-failed] [--dry-run]
+                                                                a resumable parameter sweep on Dask (sphv.sweep)
     sphv bench conduction|stefan|mechanics|impact|bar|tgv|axisymmetric [--quick] [--out DIR]   benchmarks
     sphv bench report [--out DIR] [--readme README.md]   collect them into one Markdown / JSON report
 
@@ -201,25 +203,61 @@ def cmd_run(args) -> int:
             _print_scene(con, sc)
         return 0
     out = Path(args.out)
-    rows, finals = [], []
-    for i, sc in enumerate(scenes):
-        folder = out if len(scenes) == 1 else out / f"v{sc.drop.velocity:g}_n{sc.drop.particles_per_diameter}"
+    if len(scenes) == 1:
+        sc = scenes[0]
         ex = explain(sc)
-        echo(f"[{i + 1}/{len(scenes)}] {sc.name}: {ex['particles']} particles, dx = {sc.dx * 1e6:.3g} um, "
-             f"{sc.geometry} -> {folder}/")
-        summ = run_scene(sc, folder, quiet=args.quiet, echo=echo)
-        summ["reynolds_per_velocity"] = ex["reynolds"] / sc.drop.velocity
-        summ["folder"] = str(folder)
+        echo(f"{sc.name}: {ex['particles']} particles, dx = {sc.dx * 1e6:.3g} um, {sc.geometry} -> {out}/")
+        summ = run_scene(sc, out, quiet=args.quiet, echo=echo)
+        _summary_table(con, [summ], args.quiet)
+        return 0
+    # a study: the sweep machinery (sphv.sweep) on a local Dask cluster, one folder per point
+    from .plots import study_figure
+    from .sweep import run_points
+    points_over = [dict(over, **{"drop.velocity": f"{V!r} m/s", "drop.particles_per_diameter": n})
+                   for V in vels for n in ppds]
+    points, counts, _ = run_points(points_over, scene=scene_file, material=material, out=out, name=base.name,
+                                   scheduler=args.scheduler, workers=args.workers, threads=args.threads or 1,
+                                   retry_failed=args.retry_failed, echo=echo, quiet=args.quiet)
+    rows, finals = [], []
+    for pt in points:
+        if pt.status != "done":
+            continue
+        summ = dict(pt.summary, folder=str(pt.folder),
+                    reynolds_per_velocity=explain(pt.scene)["reynolds"] / pt.scene.drop.velocity)
         rows.append(summ)
-        finals.append((folder, sc))
-    if len(scenes) > 1:
-        from .plots import study_figure
-        (out / "study.json").write_text(json.dumps(rows, indent=1, default=float))
+        finals.append((pt.folder, pt.scene))
+    (out / "study.json").write_text(json.dumps(rows, indent=1, default=float))
+    if rows:
         study_figure(rows, out, finals)
-    _summary_table(con, rows, args.quiet)
-    if len(scenes) > 1 and not args.quiet:
-        con.print(f"study: {out / 'study.json'}, {out / 'study.png'}")
-    return 0
+        _summary_table(con, rows, args.quiet)
+    failed = [pt for pt in points if pt.status == "failed"]
+    for pt in failed:
+        con.print(f"failed: {pt.label} ({pt.folder}): {pt.error}", highlight=False)
+    if not args.quiet:
+        con.print(f"study: {out / 'study.json'}, {out / 'study.png'}, {out / 'sweep.csv'}")
+    return 1 if failed else 0
+
+
+def cmd_sweep(args) -> int:
+    from .sweep import print_table, rows, run_sweep
+    con = _console()
+    echo = (lambda text: None) if args.quiet else (lambda text: con.print(text, highlight=False))
+    points, counts, out = run_sweep(args.file, scheduler=args.scheduler, workers=args.workers, threads=args.threads,
+                                    retry_failed=args.retry_failed, out=args.out, echo=echo, quiet=args.quiet,
+                                    dry_run=args.dry_run)
+    table = rows(points)
+    if args.dry_run:
+        for p in points:
+            con.print(f"{p.hash}  {p.status:8s} {p.label}  -> {p.folder}", highlight=False)
+        con.print(f"{len(points)} point(s); {sum(p.status == 'done' for p in points)} done, "
+                  f"{sum(p.status == 'failed' for p in points)} failed; nothing run (--dry-run)")
+        return 0
+    print_table(_console(150), table)
+    con.print(f"{counts['run']} run, {counts.get('done', 0)} done, {counts.get('failed', 0)} failed, "
+              f"{counts['total'] - counts['run']} skipped (already there) in {counts['wall_s']:.1f} s; "
+              f"table {out / 'sweep.csv'}, study {out / 'study.json'}"
+              + (", figures " + ", ".join(counts["figures"]) if counts.get("figures") else ""), highlight=False)
+    return 1 if any(p.status == "failed" for p in points) else 0
 
 
 def _summary_table(con, rows, quiet):
@@ -238,6 +276,14 @@ def _summary_table(con, rows, quiet):
                     f"{r['impact_time_s'] * 1e9:.1f}", f"{(r['thermal_time_s'] or 0) * 1e9:.0f}",
                     f"{sum(r['wall_s'].values()):.1f}", f"{r['impact_particle_steps_per_s']:.3g}")
     con.print(tab)
+
+
+def _dask_args(p):
+    p.add_argument("--scheduler", help="an existing Dask cluster: tcp://HOST:PORT or a scheduler file "
+                                       "(default: a local cluster on this machine)")
+    p.add_argument("--workers", type=int, help="local cluster: worker processes (default: cores / threads)")
+    p.add_argument("--threads", type=int, help="numba threads of each point (default 1)")
+    p.add_argument("--retry-failed", action="store_true", help="rerun the points that failed before")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -264,7 +310,15 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--restart", help="resume from a checkpoint.npz")
     r.add_argument("--explain", action="store_true", help="print the resolved scene(s) and estimates; run nothing")
     r.add_argument("--quiet", action="store_true", help="no progress bar or messages (the table still prints)")
+    _dask_args(r)
     r.set_defaults(fn=cmd_run)
+    sw = sub.add_parser("sweep", help="run a parameter sweep of the drop scene on Dask (resumable)")
+    sw.add_argument("file", help="sweep YAML (see sphv/sweep.py): a base scene and the keys to vary")
+    sw.add_argument("--out", help="output folder (default: the file's out, else runs/NAME)")
+    sw.add_argument("--dry-run", action="store_true", help="list the points, their hashes and status; run nothing")
+    sw.add_argument("--quiet", action="store_true")
+    _dask_args(sw)
+    sw.set_defaults(fn=cmd_sweep)
     b = sub.add_parser("bench", help="run a benchmark")
     b.add_argument("name", help="conduction, stefan, mechanics, impact, bar, tgv, axisymmetric; report: collect "
                                 "their last results into OUT/report.md and .json")

@@ -313,13 +313,39 @@ def load_scene(path=None, *, material=None, overrides: dict | None = None) -> Sc
     data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in data.items()}
     if material is not None:
         data.setdefault("drop", {})["material"] = str(Path(material).resolve())
-    for key, val in (overrides or {}).items():
-        sec, _, name = key.partition(".")
-        if name:
-            data.setdefault(sec, {})[name] = val
-        else:
-            data[key] = val
+    apply_overrides(data, overrides or {})
     return scene_from_dict(data, source, base)
+
+
+def apply_overrides(data: dict, overrides: dict) -> dict:
+    """Set dotted keys in a scene mapping, in place: ``drop.velocity``, ``geometry``, and deeper ones
+    such as ``physics.mechanics.cfl`` or ``physics.dissipation.alpha``.  An option set under a preset's
+    mapping that the scene does not give (``physics.mechanics``) keeps the preset's other defaults
+    (eos, balsara), less those of a kind the scene names by itself; a kind given by its bare name
+    (``dissipation: riemann``) becomes ``{model: riemann}`` before an option of it is set."""
+    filled = False
+    for key, val in overrides.items():
+        parts = key.split(".")
+        node = data
+        for depth, name in enumerate(parts[:-1]):
+            nxt = node.get(name)
+            if isinstance(nxt, str) and depth == 1 and parts[0] == "physics":
+                nxt = {"model": nxt}
+            elif not isinstance(nxt, dict):
+                filled |= parts[:2] == ["physics", "mechanics"] and depth == 1
+                nxt = {}
+            else:
+                nxt = dict(nxt)
+            node[name] = nxt
+            node = nxt
+        node[parts[-1]] = val
+    if filled:                       # physics.mechanics.X on a scene without its own mechanics mapping
+        ph = data["physics"]
+        named = {k for kind, keys in PRESET_OPTIONS.items() if ph.get(kind) is not None for k in keys}
+        for k, v in PhysicsSpec().mechanics.items():
+            if k not in named:
+                ph["mechanics"].setdefault(k, v)
+    return data
 
 
 def resolve_material(sc: Scene, which: str):
