@@ -87,6 +87,26 @@ class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
 
+class SolidCoreSpec(_Strict):
+    """A solid core at the drop's centre (a partially molten spray particle)."""
+    model_config = ConfigDict(extra="forbid", validate_default=True)
+    radius: float
+    temperature: float = "1180 K"
+    _r = field_validator("radius", mode="before")(_q("m"))
+    _t = field_validator("temperature", mode="before")(_q("K"))
+
+
+class InclusionsSpec(_Strict):
+    """Solid spherical inclusions at random places in the drop (non-overlapping, wholly inside it)."""
+    model_config = ConfigDict(extra="forbid", validate_default=True)
+    volume_fraction: float = Field(gt=0.0, lt=0.5)
+    diameter: float = "1 um"
+    temperature: float = "1180 K"
+    seed: int = 0
+    _d = field_validator("diameter", mode="before")(_q("m"))
+    _t = field_validator("temperature", mode="before")(_q("K"))
+
+
 class DropSpec(_Strict):
     material: str = "36NHTU.yaml"
     diameter: float = "8 um"
@@ -94,6 +114,8 @@ class DropSpec(_Strict):
     velocity: float = "150 m/s"
     particles_per_diameter: int = 12
     gap: float = "0 um"
+    solid_core: SolidCoreSpec | None = None
+    inclusions: InclusionsSpec | None = None
     _d = field_validator("diameter", mode="before")(_q("m"))
     _t = field_validator("temperature", mode="before")(_q("K"))
     _v = field_validator("velocity", mode="before")(_q("m/s"))
@@ -207,8 +229,12 @@ def scene_to_dict(sc: Scene) -> dict:
     """The scene as a scene file would write it: every dimensional value with its SI unit."""
     d = sc.model_dump()
     for key, unit in _UNITS.items():
-        sec, name = key.split(".")
-        d[sec][name] = f"{d[sec][name]!r} {unit}"
+        *path, name = key.split(".")
+        node = d
+        for part in path:
+            node = node.get(part) if isinstance(node, dict) else None
+        if isinstance(node, dict) and node.get(name) is not None:
+            node[name] = f"{node[name]!r} {unit}"
     return d
 
 
@@ -241,6 +267,9 @@ def scene_from_dict(data: dict | None, source: str = "<built-in default scene>",
 #: The SI unit of each dimensional scene key (for messages and ``sphv explain``).
 _UNITS = {"drop.diameter": "m", "drop.temperature": "K", "drop.velocity": "m/s", "drop.gap": "m",
           "substrate.temperature": "K", "substrate.width": "m", "substrate.thickness": "m",
+          "substrate.mechanical_depth": "m", "substrate.mechanical_radius": "m",
+          "drop.solid_core.radius": "m", "drop.solid_core.temperature": "K", "drop.inclusions.diameter": "m",
+          "drop.inclusions.temperature": "K",
           "stop.max_speed": "m/s", "stop.max_time": "s", "thermal_stage.max_time": "s", "output.frame_every": "s"}
 
 
@@ -382,6 +411,60 @@ def positions(sc: Scene):
     return x, np.r_[np.zeros(len(blk), bool), np.ones(len(drop), bool)], thick
 
 
+def solid_parts(sc: Scene, x, is_drop, vol, melt, T0):
+    """The initial temperatures with the drop's solid core and inclusions (``drop.solid_core``,
+    ``drop.inclusions``) set below the melting point; ``vol`` the particles' volumes (rings in
+    (r, z)), which the inclusions' volume fraction is counted in.  Inclusions are spheres (in 2D
+    cylinders, in (r, z) rings) of the given diameter at uniformly random non-overlapping places
+    wholly inside the drop, drawn from ``seed`` until the marked drop volume reaches the fraction."""
+    d = sc.drop
+    if d.solid_core is None and d.inclusions is None:
+        return T0
+    T0 = np.array(T0, float)
+    dim, R = sc.dim, 0.5 * d.diameter
+    centre = np.r_[np.zeros(dim - 1), d.gap + R]
+    rel = x[:, :dim] - centre
+    Tm = melt.melting_temperature
+    for key, spec in (("drop.solid_core", d.solid_core), ("drop.inclusions", d.inclusions)):
+        if spec is not None and Tm is not None and not spec.temperature < Tm:
+            raise InputError(f"{spec.temperature:g} K is not below the drop's melting temperature {Tm:g} K, so "
+                             "the part would be molten", file=sc.source, key=f"{key}.temperature",
+                             expected=f"< {Tm:g} K", unit="K")
+    if d.solid_core is not None:
+        if not d.solid_core.radius < R:
+            raise InputError("the core must lie inside the drop", file=sc.source, key="drop.solid_core.radius",
+                             expected=f"< {R:.4g} m (the drop's radius)", unit="m")
+        T0[is_drop & (np.linalg.norm(rel, axis=1) < d.solid_core.radius)] = d.solid_core.temperature
+    inc = d.inclusions
+    if inc is not None:
+        a = 0.5 * inc.diameter
+        if inc.diameter < 2 * sc.dx or a > 0.5 * R:
+            raise InputError("an inclusion must span at least two particle spacings and fit the drop",
+                             file=sc.source, key="drop.inclusions.diameter",
+                             expected=f"{2 * sc.dx:.3g} m to {R:.3g} m at this resolution", unit="m")
+        rng = np.random.default_rng(inc.seed)
+        # candidate centres in the drop's simulated part (a quarter, a half-plane in (r, z), or whole)
+        lo = np.where(np.arange(dim) < dim - 1, 0.0 if sc.geometry in ("quarter", "axisymmetric") else -1.0, -1.0)
+        target = inc.volume_fraction * vol[is_drop].sum()
+        mark = np.zeros(len(x), bool)
+        centres, placed, tries = [], 0.0, 0
+        while placed < target:
+            tries += 1
+            if tries > 20000:
+                raise InputError(f"could not place non-overlapping inclusions to {inc.volume_fraction:g} of the "
+                                 "drop's volume", file=sc.source, key="drop.inclusions.volume_fraction",
+                                 expected="a smaller fraction or smaller inclusions")
+            c = rng.uniform(lo, 1.0) * (R - a)
+            if np.linalg.norm(c) > R - a or any(np.linalg.norm(c - q) < 2 * a for q in centres):
+                continue
+            centres.append(c)
+            new = is_drop & ~mark & (np.linalg.norm(rel - c, axis=1) < a)
+            mark |= new
+            placed += vol[new].sum()
+        T0[mark] = np.minimum(T0[mark], inc.temperature)
+    return T0
+
+
 def build(sc: Scene):
     """Particles, modules and solver keyword arguments for a scene (nothing is run)."""
     from .boundaries import Symmetry
@@ -396,6 +479,9 @@ def build(sc: Scene):
     x, is_drop, thick = positions(sc)
     mat = np.where(is_drop, 0, 1).astype(np.int32)
     T0 = np.where(is_drop, sc.drop.temperature, sc.substrate.temperature)
+    vol0 = REGISTRY.get("geometry", "axisymmetric")(Domain.open()).particle_volume(x, dx) \
+        if sc.geometry == "axisymmetric" else np.full(len(x), dx ** dim)
+    T0 = solid_parts(sc, x, is_drop, vol0, steel, T0)
     dom = Domain.open()
     sym = [Symmetry(0, 0.0, "lo"), Symmetry(1, 0.0, "lo")] if sc.geometry == "quarter" else []
     geometry = (REGISTRY.get("geometry", "axisymmetric")(dom) if sc.geometry == "axisymmetric"
@@ -451,7 +537,16 @@ def explain(sc: Scene) -> dict:
     nbr = {2: np.pi, 3: 4.0 / 3.0 * np.pi}[sc.dim] * (kern.support * kern.h_factor * 1.2) ** sc.dim
     rate = 6.0e5 * 113.0 / nbr if sc.dim == 3 else 6.0e5 * 113.0 / nbr / 2
     mem = scene_memory(sc)
+    solid = 0.0
+    if sc.drop.solid_core is not None or sc.drop.inclusions is not None:
+        from .geometry import Axisymmetric
+        from .neighbours import Domain
+        vol = Axisymmetric(Domain.open()).particle_volume(x, sc.dx) if sc.geometry == "axisymmetric" else \
+            np.ones(n)
+        T = solid_parts(sc, x, is_drop, vol, steel, np.full(n, sc.drop.temperature))
+        solid = float(vol[is_drop & (T < sc.drop.temperature)].sum() / vol[is_drop].sum())
     return {"scene": sc.model_dump(exclude={"base_dir"}), "dx_m": sc.dx, "h_m": h, "particles": n,
+            "initial_solid_fraction": solid,
             "memory_estimate_bytes": mem["peak_bytes"], "memory_bytes_per_particle": mem["bytes_per_particle"],
             "drop_particles": int(is_drop.sum()), "substrate_particles": int((~is_drop).sum()),
             "time_step_s": dt, "impact_time_estimate_s": t_imp, "steps_estimate": int(t_imp / dt),
