@@ -13,8 +13,9 @@ from its own options; a scene can name any of them instead (``physics: {density:
 from __future__ import annotations
 
 import numpy as np
+from numba import njit, prange
 
-from ..registry import register
+from ..registry import Param, register
 from .momentum import summation_density
 
 
@@ -47,12 +48,20 @@ class Summation(DensityModel):
 
 
 class Constitutive:
-    """``strength``: the solid carries a deviatoric stress (evolved, returned to the yield surface)."""
+    """``strength``: the solid carries a deviatoric stress (evolved, returned to the yield surface);
+    ``yield_stress(p, mech, n)``: the flow stress of each of the first n particles, Pa (read at the
+    start of the return: explicit in the plastic strain, the strain rate and the temperature)."""
 
     strength = True
 
     def check(self, G, materials) -> None:
         pass
+
+    def setup(self, materials) -> None:
+        pass
+
+    def yield_stress(self, p, mech, n) -> np.ndarray:
+        return mech.Y[p.mat[:n]]
 
 
 @register("constitutive", "elastic-plastic")
@@ -65,6 +74,81 @@ class ElasticPlastic(Constitutive):
             bad = next(m for m, g in zip(materials, G) if g <= 0)
             raise InputError("an elastic-plastic solid needs a shear_modulus", file=getattr(bad, "source", None),
                              key="shear_modulus", unit="Pa")
+
+
+@njit(parallel=True, cache=True)
+def johnson_cook_flow_stress(mat, eps_p, L, T, A, B, nexp, C, rate0, m, T0, Tm, n, out):
+    """sigma_y = (A + B eps_p^n)(1 + C ln(rate / rate0))(1 - T*^m), T* = (T - T0) / (Tm - T0) in [0, 1]
+    (Johnson & Cook 1983), the rate the equivalent strain rate sqrt(2/3 D':D') of L, its factor never
+    below 1 (no softening under the reference rate)."""
+    for i in prange(n):
+        k = mat[i]
+        Dxx, Dyy, Dzz = L[i, 0], L[i, 4], L[i, 8]
+        t3 = (Dxx + Dyy + Dzz) / 3.0
+        dxy = 0.5 * (L[i, 1] + L[i, 3])
+        dxz = 0.5 * (L[i, 2] + L[i, 6])
+        dyz = 0.5 * (L[i, 5] + L[i, 7])
+        dd = (Dxx - t3) ** 2 + (Dyy - t3) ** 2 + (Dzz - t3) ** 2 + 2.0 * (dxy * dxy + dxz * dxz + dyz * dyz)
+        rate = np.sqrt(2.0 / 3.0 * dd)
+        fr = 1.0
+        if C[k] > 0.0 and rate > rate0[k]:
+            fr = 1.0 + C[k] * np.log(rate / rate0[k])
+        ts = (T[i] - T0[k]) / (Tm[k] - T0[k])
+        ft = 1.0
+        if ts >= 1.0:
+            ft = 0.0
+        elif ts > 0.0:
+            ft = 1.0 - ts ** m[k]
+        fh = A[k]
+        if B[k] > 0.0 and eps_p[i] > 0.0:
+            fh = A[k] + B[k] * eps_p[i] ** nexp[k]
+        out[i] = fh * fr * ft
+
+
+@register("constitutive", "johnson-cook", params=[
+    Param("hardening", True, "1", "strain hardening B eps_p^n (from the material's jc_hardening, jc_hardening_exponent)"),
+    Param("rate", True, "1", "strain-rate factor 1 + C ln(rate / rate0) (jc_rate, jc_reference_strain_rate)"),
+    Param("softening", True, "1", "thermal softening 1 - T*^m (jc_softening, jc_reference_temperature, "
+                                  "melting_temperature)"),
+    Param("default_softening", None, "1", "m for a material whose file gives no jc_softening (null: such a "
+                                          "material does not soften)", kind="float", optional=True, low=0.0,
+          low_open=True, why="1 - T*^m falls from 1 at T0 to 0 at the melting point only for m > 0"),
+])
+class JohnsonCook(Constitutive):
+    """Johnson & Cook (1983) flow stress with J2 radial return: (A + B eps^n)(1 + C ln rate*)(1 - T*^m); A is yield_stress."""
+
+    def __init__(self, hardening=True, rate=True, softening=True, default_softening=None):
+        self.hardening, self.rate, self.softening = bool(hardening), bool(rate), bool(softening)
+        self.default_softening = None if default_softening is None else float(default_softening)
+
+    def check(self, G, materials) -> None:
+        ElasticPlastic().check(G, materials)
+
+    def setup(self, materials) -> None:
+        def get(m, key, default):
+            v = getattr(m, key, None)
+            return default if v is None else float(v)
+        self.A = np.array([get(m, "yield_stress", np.inf) for m in materials])
+        self.B = np.array([get(m, "jc_hardening", 0.0) if self.hardening else 0.0 for m in materials])
+        self.nexp = np.array([get(m, "jc_hardening_exponent", 1.0) for m in materials])
+        self.C = np.array([get(m, "jc_rate", 0.0) if self.rate else 0.0 for m in materials])
+        self.rate0 = np.array([get(m, "jc_reference_strain_rate", 1.0) for m in materials])
+        self.T0 = np.array([get(m, "jc_reference_temperature", 300.0) for m in materials])
+        Tm, ms = [], []
+        for m in materials:
+            mm = get(m, "jc_softening", self.default_softening if self.default_softening is not None else np.nan)
+            tm = getattr(m, "melting_temperature", None)
+            soft = self.softening and np.isfinite(mm) and tm is not None
+            Tm.append(float(tm) if soft else np.inf)
+            ms.append(mm if soft else 1.0)
+        self.Tm, self.m = np.array(Tm), np.array(ms)
+
+    def yield_stress(self, p, mech, n) -> np.ndarray:
+        out = np.empty(n)
+        T = p["T"] if "T" in p else np.full(n, 300.0)
+        johnson_cook_flow_stress(p.mat, p["eps_p"], p["L"], T, self.A, self.B, self.nexp, self.C, self.rate0,
+                                 self.m, self.T0, self.Tm, n, out)
+        return out
 
 
 @register("constitutive", "none")

@@ -95,6 +95,8 @@ def mechanics_rates(rho, sig, S, L, mat, phase, G, n, has_phase, strength, drhod
 
 @njit(parallel=True, cache=True)
 def plastic_return(S, mat, phase, G, Y, n, has_phase, eps_p):
+    """Radial return of the deviatoric stress to the yield surface sqrt(3 J2) = Y[i] (one yield stress
+    per particle: the constitutive kind's, constant or Johnson-Cook); eps_p gains the plastic strain."""
     for i in prange(n):
         if has_phase and phase[i] == 2:
             for k in range(6):
@@ -106,7 +108,7 @@ def plastic_return(S, mat, phase, G, Y, n, has_phase, eps_p):
         S[i, 2] -= m
         J2 = 0.5 * (S[i, 0] ** 2 + S[i, 1] ** 2 + S[i, 2] ** 2) + S[i, 3] ** 2 + S[i, 4] ** 2 + S[i, 5] ** 2
         q = np.sqrt(3.0 * J2)
-        y = Y[mat[i]]
+        y = Y[i]
         if q > y:
             f = y / q
             for k in range(6):
@@ -232,6 +234,7 @@ class Mechanics(Module):
         self.art_n = float(artificial_stress_exponent) if self.art_eps > 0 else 0.0
         self.w_dp = kernel.shape(self.dim, 1.0 / kernel.h_factor)
         self.constitutive.check(self.G, materials)
+        self.constitutive.setup(materials)
         self.surface_tension.setup(self, materials)
 
     @property
@@ -469,10 +472,11 @@ class Mechanics(Module):
             b["viscous_J"] += dt * float(np.sum(V[liquid] * 2 * mu[liquid] * np.sum(Dd * Dd, axis=(1, 2))))
         if self.strength:
             before = p["eps_p"][:nr].copy()
-            plastic_return(p["S"], p.mat, p["phase"], self.G, self.Y, nr, self.has("f"), p["eps_p"])
+            Y = self.constitutive.yield_stress(p, self, nr)
+            plastic_return(p["S"], p.mat, p["phase"], self.G, Y, nr, self.has("f"), p["eps_p"])
             dep = p["eps_p"][:nr] - before
             yielded = dep > 0
-            b["plastic_J"] += float(np.sum(V[yielded] * self.Y[p.mat[:nr]][yielded] * dep[yielded]))
+            b["plastic_J"] += float(np.sum(V[yielded] * Y[yielded] * dep[yielded]))
         if self.regularisation.active and self._nl is not None:
             b["regularisation_J"] += self.regularisation.apply(p, self._nl, self, dt)
 
