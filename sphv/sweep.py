@@ -15,6 +15,8 @@ with a stable content hash, run in its own folder ``OUT/points/HASH/``:
       - {physics.dissipation: monaghan}
       - {physics.dissipation: riemann, physics.regularisation: shifting}
     out: runs/seed-three-velocities      # default: runs/NAME (relative to the working directory)
+    store: runs/points                   # optional: the points' folders (default OUT/points); sweeps
+                                         # that share a store share the points they have in common
     workers: null                        # default: as many as fit the cores (threads_per_worker each)
     threads_per_worker: 1                # numba threads of one point
 
@@ -67,6 +69,7 @@ class SweepSpec(BaseModel):
     vary: dict[str, list[Any]] = Field(default_factory=dict)
     points: list[dict[str, Any]] = Field(default_factory=list)
     out: str | None = None
+    store: str | None = None
     workers: int | None = Field(None, ge=1)
     threads_per_worker: int = Field(1, ge=1)
 
@@ -128,7 +131,7 @@ def load_sweep(path) -> tuple[SweepSpec, Path]:
     except ValidationError as exc:
         err = exc.errors()[0]
         key = ".".join(str(q) for q in err["loc"]) or None
-        msg = "unknown key (a sweep has name, scene, material, base, vary, points, out, workers, " \
+        msg = "unknown key (a sweep has name, scene, material, base, vary, points, out, store, workers, " \
               "threads_per_worker)" if err["type"] == "extra_forbidden" else err["msg"].removeprefix("Value error, ")
         raise InputError(msg, file=str(path), key=key) from None
     for k, vals in spec.vary.items():
@@ -139,8 +142,10 @@ def load_sweep(path) -> tuple[SweepSpec, Path]:
 
 def plan(spec: SweepSpec, base_dir: Path, out: Path, *, source: str = "<sweep>") -> list[Point]:
     """Every point resolved and validated (bad input stops the sweep before anything runs, naming the
-    sweep file and the point's key), hashed, and given its status from what ``out`` holds."""
+    sweep file and the point's key), hashed, and given its status from what its folder holds
+    (``store/HASH``; the store is ``out/points`` unless the sweep names a shared one)."""
     from .scene import load_scene
+    store = Path(spec.store) if spec.store else out / "points"
     scene = None if spec.scene is None else str((base_dir / spec.scene))
     material = None if spec.material is None else str((base_dir / spec.material))
     points, seen = [], {}
@@ -160,7 +165,7 @@ def plan(spec: SweepSpec, base_dir: Path, out: Path, *, source: str = "<sweep>")
                              key="points", expected="distinct points")
         seen[hsh] = over
         sc = sc.model_copy(update={"name": f"{spec.name}-{hsh}"})
-        pt = Point(over, sc, hsh, out / "points" / hsh, label=_label(over))
+        pt = Point(over, sc, hsh, store / hsh, label=_label(over))
         _read_status(pt)
         points.append(pt)
     return points
@@ -337,6 +342,9 @@ def rows(points: list[Point]) -> list[dict]:
              "geometry": p.scene.geometry}
         r.update({k: v for k, v in p.overrides.items()})
         r.update(splash_numbers(p.scene))
+        if p.scene.drop.solid_core is not None or p.scene.drop.inclusions is not None:
+            from .scene import explain
+            r["initial_solid_fraction"] = explain(p.scene)["initial_solid_fraction"]
         s = p.summary or {}
         for k in MEASURES:
             r[k] = s.get(k)
@@ -433,7 +441,7 @@ def study(table: list[dict], group_keys=None) -> list[dict]:
     but the resolution."""
     done = [r for r in table if r["status"] == "done"]
     skip = {"hash", "label", "status", "folder", "particles_per_diameter", "particles", "wall_s", "error",
-            "reynolds", "weber", "splash_K", "drop.particles_per_diameter", *MEASURES}
+            "reynolds", "weber", "splash_K", "drop.particles_per_diameter", "initial_solid_fraction", *MEASURES}
     if group_keys is None:
         group_keys = sorted({k for r in done for k in r if k not in skip and not k.startswith("share_")})
     groups = {}

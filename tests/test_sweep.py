@@ -176,6 +176,14 @@ def test_sweep_resumes_and_retries_only_the_failed_point(tmp_path):
     f.write_text(TINY.replace("{drop.velocity: 200 m/s}", "{drop.velocity: 250 m/s}"))
     r = _sphv("sweep", str(f), "--out", str(out), "--dry-run")
     assert r.returncode == 0 and r.stdout.count("pending") == 1 and r.stdout.count("done") >= 2
+    # another sweep sharing the store runs only what it does not have (0.15 km/s is the 150 m/s point)
+    g = tmp_path / "other.yaml"
+    base = TINY[TINY.index("base:"):TINY.index("points:")]
+    g.write_text(f"name: other\nmaterial: {MAT}\nstore: {out / 'points'}\nworkers: 1\n{base}"
+                 "vary:\n  drop.velocity: [0.15 km/s, 120 m/s]\n")
+    r = _sphv("sweep", str(g), "--out", str(tmp_path / "other"), "--quiet")
+    run4 = json.loads((tmp_path / "other" / "sweep_run.json").read_text())
+    assert r.returncode == 0 and run4["total"] == 2 and run4["run"] == 1, r.stdout + r.stderr
 
 
 def _free_port():
