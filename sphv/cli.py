@@ -72,7 +72,10 @@ def _print_scene(con, sc):
         items = []
         for k, v in d[sec].items():
             unit = _UNITS.get(f"{sec}.{k}")
-            items.append(f"{k} = {v:.4g} {unit}" if unit else f"{k} = {v}")
+            if isinstance(v, dict):
+                v = "{" + ", ".join(f"{kk}: {vv:.4g} {_UNITS[f'{sec}.{k}.{kk}']}" if f"{sec}.{k}.{kk}" in _UNITS
+                                    else f"{kk}: {vv}" for kk, vv in v.items()) + "}"
+            items.append(f"{k} = {v:.4g} {unit}" if unit and v is not None else f"{k} = {v}")
         con.print(f"  {sec:14s} " + escape(", ".join(items)))
     con.print(f"  {'geometry':14s} {sc.geometry} ({sc.dim}D)")
     con.print(f"  spacing dx = {ex['dx_m']:.4g} m, h = {ex['h_m']:.4g} m; particles {ex['particles']} "

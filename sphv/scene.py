@@ -524,7 +524,10 @@ def explain(sc: Scene) -> dict:
     x, is_drop, _ = positions(sc)
     kern = REGISTRY.get("kernel", sc.physics.kernel)
     h = kern.h_factor * sc.dx
-    c = max(m.sound_speed or np.sqrt((m.bulk_modulus or m.youngs_modulus) / m.density) for m in (steel, sub))
+    # the reference sound speed of each material from the scene's own EOS (which names a missing constant)
+    eos = REGISTRY.from_spec("eos", sc.physics.eos, source=sc.source, key="physics.eos") \
+        if sc.physics.eos is not None else REGISTRY.plugin("eos", sc.physics.mechanics.get("eos", "linear")).obj()
+    c = max(float(eos.sound_speed(m, m.density)) for m in (steel, sub))
     cfl = REGISTRY.plugin("mechanics", "seed").options(sc.physics.mechanics)["cfl"]
     dt = cfl * h / (c + sc.drop.velocity)
     if sc.geometry == "axisymmetric":      # the axis limit: half the step beside the axis (Mechanics.stable_dt_parts)
