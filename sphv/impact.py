@@ -23,7 +23,6 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import SimulationError
 from .output import FrameWriter, load_checkpoint, save_checkpoint
 from .particles import Particles
 from .scene import Scene, build, explain, scene_from_dict, scene_to_dict
@@ -168,7 +167,9 @@ class ImpactRun:
         D = sc.drop.diameter
         box_lo = np.r_[[-half - 20 * D] * (dim - 1), -sc.substrate.thickness - 2 * D]
         box_hi = np.r_[[half + 20 * D] * (dim - 1), 20 * D]
-        dt0 = s.stable_dt()
+        # the solver's guards (sphv.guards) watch the time step, the state and this box
+        s.guards.box, s.guards.box_name = (box_lo, box_hi), "the domain (20 drop diameters around the substrate)"
+        s.guards.dump_dir = self.out
         bar = _Progress(self.quiet, f"impact V={sc.drop.velocity:g} m/s", sc.stop.max_time)
         info = {"vmax": sc.drop.velocity, "dE": 0.0, "stop": None}
         t_start = time.perf_counter()
@@ -191,15 +192,6 @@ class ImpactRun:
                 st = sv.stats
                 if self.interrupt_at == ("impact", st.steps):
                     sig["hit"] = True
-                if st.dt < 1e-3 * dt0:
-                    i = int(np.argmax(np.linalg.norm(sv.p.real("dvdt"), axis=1)))
-                    name, _ = sv.binding_limit()
-                    raise SimulationError(f"time step collapsed to {st.dt:.3e} s (from {dt0:.3e} s), bound by the "
-                                          f"{name} limit", step=st.steps, time=st.t, particle=i)
-                out = np.any((sv.p.real("x")[:, :dim] < box_lo) | (sv.p.real("x")[:, :dim] > box_hi), axis=1)
-                if out.any():
-                    raise SimulationError("a particle left the domain (20 drop diameters around the substrate)",
-                                          step=st.steps, time=st.t, particle=int(np.flatnonzero(out)[0]))
                 stop = False
                 if st.steps % MEASURE_EVERY == 0 or st.t >= sc.stop.max_time * (1 - 1e-12) or sig["hit"]:
                     m, att = measure(sv)
@@ -250,7 +242,8 @@ class ImpactRun:
         thermal = [m for m in modules if not m.carries_momentum]
         kw = dict(kw)
         kw["integrator"] = "euler"          # conduction alone: forward Euler at its own stable step
-        return Solver(p, thermal, restart=state, **kw)
+        from .guards import Guards
+        return Solver(p, thermal, restart=state, guards=Guards(dump_dir=self.out), **kw)
 
     def _thermal(self, s: Solver, writer):
         sc = self.sc

@@ -54,7 +54,9 @@ class Solver:
 
     def __init__(self, particles: Particles, modules, *, kernel, h, domain=None, walls=(),
                  integrator="euler", phase="none", phase_options=None, skin=0.2, frozen=(),
-                 symmetry=(), restart=None, geometry=None):
+                 symmetry=(), restart=None, geometry=None, guards=None):
+        from .guards import Guards
+        self.guards = guards if guards is not None else Guards()
         self.kernel, self.h = kernel, float(h)
         self.domain = domain or neighbours.Domain.open()
         self.skin = float(skin)
@@ -130,6 +132,9 @@ class Solver:
             self.E0, self.KE0 = restart["E0"], restart["KE0"]
             for mod, ms in zip(self.modules, restart["modules"]):
                 mod.set_state(ms)
+            g = restart.get("guards", {})
+            self.guards.dt0 = g.get("dt0", self.guards.dt0)
+            self.guards.median_neighbours = g.get("median_neighbours", self.guards.median_neighbours)
 
     def state(self) -> dict:
         """Everything a restart needs besides the scene: the real particles' fields (rates included),
@@ -142,7 +147,8 @@ class Solver:
                           "wall_s": st.wall_s, "neighbour_s": st.neighbour_s, "history": list(st.history),
                           "reflections": st.reflections},
                 "E0": self.E0, "KE0": self.KE0,
-                "modules": [mod.state() for mod in self.modules]}
+                "modules": [mod.state() for mod in self.modules],
+                "guards": {"dt0": self.guards.dt0, "median_neighbours": self.guards.median_neighbours}}
 
     def _check(self):
         """Every field a module reads exists or is written before it; no field has two writers (the
@@ -192,6 +198,8 @@ class Solver:
         self.nl = neighbours.build(self.p.x if dim == 3 else self.p.x[:, :dim], reach, self.domain, self.p.n_real)
         self._x_built = self.p.real("x").copy() if self.moves else None
         self._nl_cut = self._x_cut = None
+        if x_now is None and self.moves:
+            self.guards.check_neighbours(self, self.nl)
         for mod in self.modules:
             mod.prepare(self.p, self.nl)
         if x_now is not None:
@@ -274,10 +282,10 @@ class Solver:
         after every step; a true return value stops the run there (a stop criterion)."""
         dt_auto = dt is None
         dt_max = self.stable_dt() if dt_auto else float(dt)
-        if not np.isfinite(dt_max) or dt_max <= 0:
-            name, _ = self.binding_limit()
-            raise SimulationError(f"no usable time step ({dt_max}, set by {name})", step=self.stats.steps,
-                                  time=self.stats.t)
+        if dt_auto:
+            self.guards.check_step(self, dt_max)
+        elif not np.isfinite(dt_max) or dt_max <= 0:
+            raise InputError(f"the time step must be a positive number, not {dt}", key="dt", unit="s")
         t0 = _time.perf_counter()
         st = self.stats
         while st.t < t_end * (1 - 1e-14):
@@ -287,15 +295,13 @@ class Solver:
             st.steps += 1
             st.dt = dt
             if self.moves and dt_auto:
+                # a blow-up: a NaN step would end the loop silently (t + NaN is not < t_end)
                 dt_max = self.stable_dt()
-                if not (np.isfinite(dt_max) and dt_max > 0):
-                    # a blow-up: a NaN step would end the loop silently (t + NaN is not < t_end)
-                    self._check_finite()
-                    name, _ = self.binding_limit()
-                    raise SimulationError(f"no usable time step ({dt_max}, set by {name})", step=st.steps, time=st.t,
-                                          particle=self._culprit())
+                self.guards.check_step(self, dt_max)
+            elif self.guards.box is not None:
+                self.guards.check_step(self, dt_max)
             if st.steps % check_every == 0 or st.t >= t_end * (1 - 1e-14):
-                self._check_finite()
+                self.guards.check_state(self)
                 st.history.append({"step": st.steps, "t": st.t, "dt": dt, "energy_error": self.energy_error()})
             if callback is not None and callback(self):
                 break
@@ -359,13 +365,16 @@ class Solver:
                     return int(hit[0])
         return None
 
+    def _fastest(self):
+        """The real particle with the largest acceleration (where a collapsing step is bound), or None."""
+        if "dvdt" not in self.p.fields or self.p.n_real == 0:
+            return None
+        a = np.linalg.norm(self.p.real("dvdt"), axis=1)
+        return int(np.argmax(np.nan_to_num(a, nan=np.inf)))
+
     def _check_finite(self):
-        for y, _ in self.evolve:
-            v = self.p.real(y)
-            bad = ~np.isfinite(v)
-            if bad.any():
-                i = int(np.flatnonzero(bad if bad.ndim == 1 else bad.any(axis=-1))[0])
-                raise SimulationError(f"field '{y}' is not finite", step=self.stats.steps, time=self.stats.t, particle=i)
+        """The state guards (sphv.guards: finite fields, physical density), e.g. before a checkpoint."""
+        self.guards.check_state(self)
 
 
 def thermal_solver(particles, *, scheme="pairwise", options=None, kernel="cubic", h, domain=None,
