@@ -7,6 +7,7 @@
                                                                 the drop-impact study (sphv.impact)
     sphv sweep SWEEP.yaml [--scheduler ADDR] [--workers N] [--threads N] [--retry-failed] [--dry-run]
                                                                 a resumable parameter sweep on Dask (sphv.sweep)
+    sphv stress [--quick] [--out DIR] [--sweep NAME ...]        the numerical-stability map (verification.stress)
     sphv bench conduction|stefan|mechanics|impact|bar|tgv|axisymmetric [--quick] [--out DIR]   benchmarks
     sphv bench report [--out DIR] [--readme README.md]   collect them into one Markdown / JSON report
 
@@ -241,6 +242,19 @@ def cmd_run(args) -> int:
     return 1 if failed else 0
 
 
+def cmd_stress(args) -> int:
+    from rich.markup import escape
+
+    from verification.stress import SWEEPS, run
+    for name in args.sweep or ():
+        if name not in SWEEPS:
+            raise InputError(f"unknown stress sweep '{name}'", key="--sweep", expected=", ".join(SWEEPS))
+    con = _console()
+    run(quick=args.quick, out=args.out, only=args.sweep, echo=lambda t: con.print(escape(t)))
+    con.print((Path(args.out) / "stress.md").read_text(), highlight=False, markup=False)
+    return 0
+
+
 def cmd_sweep(args) -> int:
     from .sweep import print_table, rows, run_sweep
     con = _console()
@@ -322,6 +336,12 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--quiet", action="store_true")
     _dask_args(sw)
     sw.set_defaults(fn=cmd_sweep)
+    stv = sub.add_parser("stress", help="map numerical stability: time-step factors, impact speed, disorder, long runs")
+    stv.add_argument("--quick", action="store_true", help="the quick subset (a few minutes)")
+    stv.add_argument("--out", default="reports/stress", help="report folder (stress.json, stress.md, PNG)")
+    stv.add_argument("--sweep", action="append", help="run only this sweep (repeatable): time_step, impact_speed, "
+                                                      "disorder, long_run")
+    stv.set_defaults(fn=cmd_stress)
     b = sub.add_parser("bench", help="run a benchmark")
     b.add_argument("name", help="conduction, stefan, mechanics, impact, bar, tgv, axisymmetric; report: collect "
                                 "their last results into OUT/report.md and .json")

@@ -92,7 +92,7 @@ class Point:
 # planning
 def point_hash(sc) -> str:
     """A stable content hash of a resolved scene: every scene value (SI) and both materials' resolved
-    property values; not its name, source file or folder."""
+    property values, the null ones (off) left out; not its name, source file or folder."""
     from .scene import resolve_material, scene_to_dict
     d = scene_to_dict(sc)
     for k in ("name", "source", "base_dir"):
@@ -100,8 +100,16 @@ def point_hash(sc) -> str:
     for which in ("drop", "substrate"):
         mat = resolve_material(sc, which)
         d[which]["material"] = {k: v for k, (v, _) in sorted(mat.resolved().items()) if v is not None}
-    text = json.dumps(d, sort_keys=True, default=repr, separators=(",", ":"))
+    text = json.dumps(_drop_none(d), sort_keys=True, default=repr, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _drop_none(d):
+    """The mapping without its null values (an optional key that is off): a key added to the scene
+    schema later, off by default, leaves every existing point's hash as it was."""
+    if isinstance(d, dict):
+        return {k: _drop_none(v) for k, v in d.items() if v is not None}
+    return d
 
 
 def _label(over: dict) -> str:
@@ -460,63 +468,101 @@ def study(table: list[dict], group_keys=None) -> list[dict]:
     return out
 
 
+def _conf_names(confs) -> list[str]:
+    """Short names of the configurations: only the keys that differ between them, a plug-in mapping
+    by its model's name."""
+    import ast
+    keys = [k for k, _ in confs[0]] if confs else []
+    vary = [k for k in keys if len({dict(c).get(k) for c in confs}) > 1]
+
+    def short(v):
+        try:
+            d = ast.literal_eval(v) if isinstance(v, str) and v.startswith("{") else v
+        except (ValueError, SyntaxError):
+            d = v
+        return d.get("model", str(d)) if isinstance(d, dict) else str(d)
+    return [", ".join(short(dict(c)[k]) if k.startswith("physics.") else f"{k.split('.')[-1]}={short(dict(c)[k])}"
+                      for k in vary) or "sphv" for c in confs]
+
+
 def figures(table: list[dict], out: Path) -> list[Path]:
-    """sweep.png: each study measure against velocity, one line per resolution and configuration,
-    the extrapolated values with their error bars and the seed's finding; time_error.png: wall time
-    of a run against its error relative to the extrapolated value."""
+    """sweep.png: each study measure against velocity, one colour per configuration, darker with
+    resolution, the extrapolated values with their GCI error bars, the seed's finding;
+    time_error.png: the wall time of each run against its error relative to the extrapolated value."""
+    from matplotlib.lines import Line2D
+
     from .plots import _plt
     plt = _plt()
     ex = study(table)
     done = [r for r in table if r["status"] == "done"]
     if not done:
         return []
-    confs = sorted({tuple((k, v) for k, v in e.items() if k not in ("velocity_m_s", "resolutions", "wall_s")
-                          and k not in STUDY_MEASURES and k != "drop.velocity") for e in ex})
-    fig, axs = plt.subplots(1, len(STUDY_MEASURES), figsize=(4.2 * len(STUDY_MEASURES), 4.0))
+    skip = ("velocity_m_s", "resolutions", "wall_s", "drop.velocity", *STUDY_MEASURES)
+    confs = sorted({tuple((k, v) for k, v in e.items() if k not in skip) for e in ex})
+    names = _conf_names(confs)
+    allns = sorted({n for e in ex for n in e["resolutions"]})
+    fig, axs = plt.subplots(2, 2, figsize=(10.5, 8.0))
     files = []
-    for ax, (m, title) in zip(axs, STUDY_MEASURES.items()):
+    for ax, (m, title) in zip(axs.ravel(), STUDY_MEASURES.items()):
+        lo, hi = math.inf, -math.inf
         for ci, conf in enumerate(confs):
             mine = [e for e in ex if all(e.get(k) == v for k, v in conf)]
-            cname = ", ".join(f"{k.split('.')[-1]}={v}" for k, v in conf if k != "geometry" or len(confs) > 1)
-            ns = sorted({n for e in mine for n in e["resolutions"]})
-            for k, n in enumerate(ns):
+            for n in allns:
                 pts = sorted((e["velocity_m_s"], e[m]["values"][e["resolutions"].index(n)]) for e in mine
-                             if n in e["resolutions"])
-                ax.plot([q[0] for q in pts], [q[1] for q in pts], "o-", ms=3, lw=0.8, c=f"C{ci}",
-                        alpha=0.3 + 0.7 * (k + 1) / len(ns), label=f"{n}/D {cname}".strip())
+                             if n in e["resolutions"] and e[m]["values"][e["resolutions"].index(n)] is not None)
+                if pts:
+                    ax.plot([q[0] for q in pts], [q[1] for q in pts], "o-", ms=3, lw=1.0, c=f"C{ci}",
+                            alpha=0.25 + 0.75 * (allns.index(n) + 1) / len(allns))
+                    lo, hi = min(lo, *(q[1] for q in pts)), max(hi, *(q[1] for q in pts))
             xe = sorted((e["velocity_m_s"], e[m]["value"], e[m]["error"]) for e in mine if e[m]["error"] is not None)
             if xe:
-                ax.errorbar([q[0] for q in xe], [q[1] for q in xe], yerr=[q[2] for q in xe], fmt="s", c="k",
-                            mfc="none", capsize=3, label=f"extrapolated {cname}".strip())
+                dv = 3.0 * (ci - 0.5 * (len(confs) - 1))          # side by side, not on top of each other
+                ax.errorbar([q[0] + dv for q in xe], [q[1] for q in xe], yerr=[q[2] for q in xe], fmt="s", c=f"C{ci}",
+                            mec="k", capsize=3, lw=0.8)
+                lo, hi = min(lo, *(q[1] for q in xe)), max(hi, *(q[1] for q in xe))
+        pad = 0.15 * (hi - lo) if hi > lo else 0.1
+        ax.set_ylim(lo - pad, hi + pad)
         if m.startswith("crystallized"):
             ax.axhline(0.2, c="0.5", lw=0.8, ls=":")
             ax.axvline(150.0, c="0.5", lw=0.8, ls="--")
-            ax.text(152, 0.22, "seed: ~150 m/s critical,\n< 20 % crystallized above", fontsize=6, color="0.35")
+            ax.text(152, 0.21, "seed: ~150 m/s critical, < 20 % crystallized above", fontsize=6, color="0.35")
         ax.set_xlabel("impact velocity (m/s)")
         ax.set_title(title, fontsize=9)
-        ax.legend(fontsize=5)
-    fig.tight_layout()
+    handles = [Line2D([], [], c=f"C{ci}", marker="o", label=nm) for ci, nm in enumerate(names)]
+    handles += [Line2D([], [], c="k", alpha=0.25 + 0.75 * (k + 1) / len(allns), label=f"{n}/D") for k, n in enumerate(allns)]
+    handles.append(Line2D([], [], c="0.5", marker="s", mec="k", ls="none",
+                          label="Richardson-extrapolated, GCI error bar (clipped to the plot)"))
+    fig.legend(handles=handles, loc="lower center", ncol=min(len(handles), 6), fontsize=7, frameon=False)
+    fig.subplots_adjust(left=0.07, right=0.98, top=0.95, bottom=0.12, hspace=0.3, wspace=0.2)
     fig.savefig(out / "sweep.png", dpi=130)
     plt.close(fig)
     files.append(out / "sweep.png")
-    # run time against error: every run's wall time against |f - f_extrapolated|
-    te = [(e, r) for e in ex for r in done if r["velocity_m_s"] == e["velocity_m_s"]
-          and r["particles_per_diameter"] in e["resolutions"] and all(str(r.get(k)) == str(e.get(k))
-                                                                      for k, _ in confs[0] if k in e)]
-    if any(e["spread_factor_max"]["error"] is not None for e, _ in te):
-        fig, axs = plt.subplots(1, 2, figsize=(9, 3.8))
+    # run time against error: every run's wall time against |f - f_extrapolated| / |f_extrapolated|
+    pairs = []
+    for ci, conf in enumerate(confs):
+        for e in ex:
+            if not all(e.get(k) == v for k, v in conf):
+                continue
+            for r in done:
+                if r["velocity_m_s"] == e["velocity_m_s"] and r["particles_per_diameter"] in e["resolutions"] and \
+                        all(str(r.get(k)) == str(v) for k, v in conf):
+                    pairs.append((ci, e, r))
+    if any(e["spread_factor_max"]["error"] is not None for _, e, _ in pairs):
+        fig, axs = plt.subplots(1, 2, figsize=(10, 4.0))
         for ax, m in zip(axs, ("spread_factor_max", "crystallized_fraction_end_of_impact")):
-            for ci, conf in enumerate(confs):
-                sel = [(e, r) for e, r in te if all(str(e.get(k)) == str(v) for k, v in conf)
-                       and e[m]["error"] is not None]
+            for ci, nm in enumerate(names):
+                sel = [(e, r) for c, e, r in pairs if c == ci and e[m]["error"] is not None and r.get(m) is not None]
                 xs = [r["wall_s"] for _, r in sel]
-                ys = [abs(r[m] - e[m]["value"]) / max(abs(e[m]["value"]), 1e-12) for e, r in sel]
-                ax.loglog(xs, ys, "o", ms=4, c=f"C{ci}", label=", ".join(f"{k.split('.')[-1]}={v}" for k, v in conf))
+                ys = [max(abs(r[m] - e[m]["value"]) / max(abs(e[m]["value"]), 1e-12), 1e-4) for e, r in sel]
+                ax.loglog(xs, ys, "o", ms=4, c=f"C{ci}", label=nm)
+                for (e, r), xv, yv in zip(sel, xs, ys):
+                    ax.annotate(f"{r['particles_per_diameter']}", (xv, yv), fontsize=5, xytext=(2, 2),
+                                textcoords="offset points")
             for lv, ls in ((0.05, ":"), (0.02, "--")):
                 ax.axhline(lv, c="0.5", lw=0.8, ls=ls)
-            ax.set_xlabel("wall time of the run (s)")
-            ax.set_ylabel(f"relative error of {STUDY_MEASURES[m]}\nagainst the extrapolated value")
-            ax.legend(fontsize=6)
+            ax.set_xlabel("wall time of the run (s, 1 thread)")
+            ax.set_ylabel(f"|error| of {STUDY_MEASURES[m]}\nagainst the extrapolated value (relative)")
+            ax.legend(fontsize=7)
         fig.tight_layout()
         fig.savefig(out / "time_error.png", dpi=130)
         plt.close(fig)

@@ -1,0 +1,338 @@
+"""`sphv stress`: where sphv stays stable and accurate (issue 16).  Each sweep states its failure
+criterion, runs, and returns rows (parameter, outcome, figure) for the report.
+
+    time_step     the largest stable time-step factor (a fixed dt = f x the module's own stable dt at the
+                  start) found by bisection, per integrator and module: conduction (the 2 dx
+                  checkerboard mode of a periodic box, the stiffest mode; fails when it grows: the maximum
+                  principle), an elastic block (fails on an energy error above 1 % of its kinetic energy
+                  or a guard), the drop impact in (r, z) with each dissipation kind (fails on the seed's
+                  4 % energy criterion or a guard)
+    impact_speed  the (r, z) drop at 50 to 2000 m/s: the largest energy error over the impact stage, the
+                  smallest time step against the first, the detached fraction; where the 4 % criterion
+                  stops holding
+    disorder      conduction of a smooth mode on a lattice displaced at random by 0-30 % of the spacing:
+                  its error against the analytic decay, and the disorder at which it leaves the verified 1 %
+    long_run      an isolated, insulated elastic disc spinning and ringing for 1e5 steps (quick: 3e3), with
+                  the standard and the corrected gradient: the drift of its energy, linear and angular
+                  momentum
+
+``run(quick, out)`` writes ``OUT/stress.json``, ``stress.md`` and ``stress_*.png``.
+"""
+from __future__ import annotations
+
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from sphv.errors import SphvError
+from sphv.kernels import KERNELS
+from sphv.neighbours import Domain
+from sphv.particles import lattice, make_particles
+from sphv.registry import REGISTRY
+from sphv.solver import Solver, thermal_solver
+
+from .cases.common import seed_material
+
+
+# --------------------------------------------------------------------------------------------------
+def bisect_stable(ok, lo=0.05, hi=4.0, iters=7):
+    """The largest factor f in [lo, hi] with ok(f) true, by bisection on a log scale (ok assumed
+    monotone: stable below a limit).  Returns (f_stable, f_unstable, trials)."""
+    trials = []
+    if not ok(lo):
+        trials.append((lo, False))
+        return 0.0, lo, trials
+    trials.append((lo, True))
+    if ok(hi):
+        trials.append((hi, True))
+        return hi, math.inf, trials
+    trials.append((hi, False))
+    a, b = lo, hi
+    for _ in range(iters):
+        m = math.sqrt(a * b)
+        good = ok(m)
+        trials.append((m, good))
+        a, b = (m, b) if good else (a, m)
+    return a, b, trials
+
+
+def _conduction_ok(integrator, n_steps=200):
+    mat, _ = seed_material()
+    N, L = 16, 1e-5
+    dx = L / N
+    x = lattice([0.0, 0.0], [L, L], dx)
+    idx = np.rint(x / dx - 0.5).astype(int).sum(axis=1)
+    amp = 10.0
+    T0 = 1000.0 + amp * np.where(idx % 2 == 0, 1.0, -1.0)
+    kern = KERNELS["cubic"]
+    dom = Domain.box([0.0, 0.0], [L, L], [True, True])
+
+    def ok(f):
+        p = make_particles(x, dx ** 2, [mat], 0, T0, 2)
+        s = thermal_solver(p, scheme="pairwise", kernel=kern, h=kern.h_factor * dx, domain=dom, integrator=integrator)
+        dt = f * s.stable_dt()
+        try:
+            s.run(n_steps * dt, dt=dt)
+        except SphvError:
+            return False
+        dev = np.max(np.abs(s.p.real("T") - 1000.0))
+        return bool(np.isfinite(dev) and dev <= amp * (1 + 1e-9))
+    return ok
+
+
+def _elastic_ok(integrator, n_steps=1500):
+    """A free 2D steel block (linear EOS, J2 solid far from yield, Monaghan's viscosity) ringing from a
+    sinusoidal velocity: the energy error over n_steps."""
+    steel, _ = seed_material()
+    N, L = 16, 16e-6
+    dx = L / N
+    x = lattice([0.0, 0.0], [L, L], dx)
+    kern = KERNELS["quintic"]
+    h = kern.h_factor * dx
+    mech = REGISTRY.plugin("mechanics", "seed")
+
+    def ok(f):
+        p = make_particles(x, dx ** 2, [steel], 0, 300.0, 2)
+        p["v"] = np.zeros((p.n, 3))
+        p["v"][:, 0] = 2.0 * np.sin(2 * np.pi * x[:, 1] / L)
+        dom = Domain.open()
+        m = mech.obj(kern, h, 2, dom, [steel], **mech.options({"eos": "linear"}))
+        s = Solver(p, [m], kernel=kern, h=h, domain=dom, integrator=integrator)
+        dt = f * s.stable_dt()
+        try:
+            s.run(n_steps * dt, dt=dt)
+        except SphvError:
+            return False
+        return bool(abs(s.energy_error()) <= 0.01)
+    return ok
+
+
+def _impact_ok(integrator, dissipation, t_end=15e-9, ppd=8, velocity=150.0):
+    from sphv.scene import build, load_scene
+    sc = load_scene(None, overrides={"geometry": "axisymmetric", "drop.particles_per_diameter": ppd,
+                                     "drop.velocity": f"{velocity} m/s", "physics.integrator": integrator,
+                                     "physics.dissipation": dissipation})
+
+    def ok(f):
+        p, modules, kw, _ = build(sc)
+        s = Solver(p, modules, **kw)
+        dt = f * s.stable_dt()
+        try:
+            s.run(t_end, dt=dt)
+        except SphvError:
+            return False
+        return bool(abs(s.energy_error()) <= 0.04)
+    return ok
+
+
+def sweep_time_step(quick):
+    rows = []
+    modules = [("conduction (pairwise, 2 dx mode)", _conduction_ok, "the module's step is half the Gershgorin "
+                "bound on 2 / lambda_max, so 2 is guaranteed stable and the exact limit is >= 2; Heun's real-axis "
+                "limit equals Euler's")]
+    if not quick:
+        modules.append(("elastic block (linear EOS, monaghan)", _elastic_ok,
+                        "acoustic CFL: 1 in units of the module's Courant limit (cfl 0.3 of h / c)"))
+    for label, make, theory in modules:
+        for integ in ("euler", "heun"):
+            t0 = time.perf_counter()
+            f_ok, f_bad, trials = bisect_stable(make(integ), iters=4 if quick else 6)
+            rows.append({"sweep": "time_step", "module": label, "integrator": integ, "largest_stable_factor": f_ok,
+                         "smallest_unstable_factor": f_bad, "trials": trials, "theory": theory,
+                         "wall_s": time.perf_counter() - t0})
+    for diss in (("monaghan",) if quick else ("monaghan", "riemann")):
+        for integ in (("heun",) if quick else ("euler", "heun")):
+            t0 = time.perf_counter()
+            f_ok, f_bad, trials = bisect_stable(_impact_ok(integ, diss), lo=0.1, hi=8.0, iters=3 if quick else 5)
+            rows.append({"sweep": "time_step", "module": f"drop impact (r, z) 8/D, {diss}", "integrator": integ,
+                         "largest_stable_factor": f_ok, "smallest_unstable_factor": f_bad, "trials": trials,
+                         "theory": "the factor multiplies the solver's step (cfl 0.3 of h / (c + |v|), the "
+                                   "viscous and axis limits): 1/0.3 = 3.3 would be the bare Courant limit",
+                         "wall_s": time.perf_counter() - t0})
+    return rows
+
+
+def sweep_impact_speed(quick):
+    from sphv.impact import run_scene
+    from sphv.scene import load_scene
+    import tempfile
+    rows = []
+    speeds = (100, 500, 2000) if quick else (50, 100, 200, 500, 1000, 2000)
+    for diss in (("monaghan",) if quick else ("monaghan", "riemann")):
+        for V in speeds:
+            t0 = time.perf_counter()
+            sc = load_scene(None, overrides={"geometry": "axisymmetric", "drop.particles_per_diameter": 12 if quick else 16,
+                                             "drop.velocity": f"{V} m/s", "thermal_stage.enabled": False,
+                                             "physics.dissipation": diss, "output.frame_every": "1 us"})
+            row = {"sweep": "impact_speed", "dissipation": diss, "velocity_m_s": V}
+            with tempfile.TemporaryDirectory() as tmp:
+                try:
+                    s = run_scene(sc, tmp, quiet=True, echo=lambda t: None)
+                    hist = json.loads((Path(tmp) / "history.json").read_text())
+                    dts = [h["dt"] for h in hist if h.get("dt")]
+                    row.update(outcome="ok" if s["energy_error_max"] <= 0.04 else "energy > 4 %",
+                               energy_error_max=s["energy_error_max"], detached=s["detached_fraction"],
+                               dt_min_over_first=min(dts) / dts[0] if dts else None, steps=s["impact_steps"])
+                except SphvError as exc:
+                    row.update(outcome=f"stopped: {exc}")
+            row["wall_s"] = time.perf_counter() - t0
+            rows.append(row)
+    return rows
+
+
+def sweep_disorder(quick):
+    mat, _ = seed_material()
+    alpha = mat.diffusivity
+    L, N = 1e-5, 20
+    dx = L / N
+    kern = KERNELS["cubic"]
+    dom = Domain.box([0.0, 0.0], [L, L], [True, True])
+    rows = []
+    for jit in ((0.0, 0.1, 0.2, 0.3) if quick else (0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3)):
+        errs = []
+        for seed in range(1 if quick else 3):
+            rng = np.random.default_rng(seed)
+            x = lattice([0.0, 0.0], [L, L], dx)
+            x = np.mod(x + jit * dx * rng.uniform(-1, 1, x.shape), L)
+            k = 2 * np.pi / L
+            mode = np.sin(k * x[:, 0]) * np.sin(k * x[:, 1])
+            tau = 1.0 / (2 * k * k * alpha)
+            p = make_particles(x, dx ** 2, [mat], 0, 1000.0 + 10.0 * mode, 2)
+            s = thermal_solver(p, scheme="pairwise", kernel=kern, h=kern.h_factor * dx, domain=dom)
+            s.run(tau)
+            ref = 1000.0 + 10.0 * mode * math.exp(-1.0)
+            errs.append(float(np.sqrt(np.mean((s.p.real("T") - ref) ** 2)) / (10.0 * math.exp(-1.0))))
+        rows.append({"sweep": "disorder", "operator": "conduction (pairwise, cubic, 20 across)", "jitter_dx": jit,
+                     "L2_error": float(np.mean(errs)), "seeds": len(errs),
+                     "outcome": "ok" if np.mean(errs) <= 0.01 else "error > 1 %"})
+    e0 = rows[0]["L2_error"]
+    for r in rows:
+        r["error_over_ordered"] = r["L2_error"] / e0 if e0 > 0 else math.inf
+    return rows
+
+
+def sweep_long_run(quick):
+    """An isolated free steel disc (2D, 24 across; linear EOS, J2 solid, Monaghan), spinning at
+    5 m/s at its rim plus a radial breathing mode of 1 m/s, Heun at the solver's own step, with the
+    standard and the corrected (moment-matrix) velocity gradient.  A rigid rotation has no strain
+    rate; the standard SPH gradient of v = W x at a free surface is W M with M the truncated moment
+    matrix, whose symmetric part is a spurious strain rate there: the surface layer builds a stress
+    that brakes the spin.  The corrected gradient is exact for a linear field."""
+    steel, _ = seed_material()
+    R, n = 6e-6, 24
+    dx = 2 * R / n
+    x = lattice([-R, -R], [R, R], dx)
+    x = x[np.linalg.norm(x, axis=1) < R]
+    kern = KERNELS["quintic"]
+    h = kern.h_factor * dx
+    mech = REGISTRY.plugin("mechanics", "seed")
+    rows = []
+    steps = 3_000 if quick else 100_000
+    for gradient in ("standard", "corrected"):
+        p = make_particles(x, dx ** 2, [steel], 0, 300.0, 2)
+        v = np.zeros((p.n, 3))
+        omega = 5.0 / R
+        v[:, 0], v[:, 1] = -omega * x[:, 1], omega * x[:, 0]
+        v[:, :2] += 1.0 * x / R
+        p["v"] = v
+        dom = Domain.open()
+        m = mech.obj(kern, h, 2, dom, [steel], **mech.options({"eos": "linear", "gradient": gradient}))
+        s = Solver(p, [m], kernel=kern, h=h, domain=dom, integrator="heun")
+
+        def invariants():
+            mm, xx, vv = s.p.real("m"), s.p.real("x")[:, :2], s.p.real("v")[:, :2]
+            return (mm[:, None] * vv).sum(axis=0), float(np.sum(mm * (xx[:, 0] * vv[:, 1] - xx[:, 1] * vv[:, 0])))
+        P0, L0 = invariants()
+        t0 = time.perf_counter()
+        dt = s.stable_dt()
+        row = {"sweep": "long_run", "body": f"free 2D steel disc, {s.p.n_real} particles, Heun, {gradient} gradient",
+               "steps": steps, "rotation_rad": omega * steps * dt}
+        try:
+            s.run(steps * dt, dt=dt, check_every=500)
+            P, Lz = invariants()
+            pscale = float(np.sum(s.p.real("m")) * 5.0)
+            drift = (Lz - L0) / L0
+            row.update(outcome="ok" if abs(drift) < 1e-3 else "angular momentum not kept", energy_drift=s.energy_error(),
+                       momentum_drift=float(np.linalg.norm(P - P0) / pscale), angular_momentum_drift=float(drift))
+        except SphvError as exc:
+            row.update(outcome=f"stopped: {exc}")
+        row["wall_s"] = time.perf_counter() - t0
+        rows.append(row)
+    return rows
+
+
+SWEEPS = {"time_step": sweep_time_step, "impact_speed": sweep_impact_speed, "disorder": sweep_disorder,
+          "long_run": sweep_long_run}
+
+
+def _markdown(rows):
+    out = ["# sphv stress", ""]
+    ts = [r for r in rows if r["sweep"] == "time_step"]
+    if ts:
+        out += ["## Largest stable time-step factor (fixed dt = f x the solver's stable dt at the start)", "",
+                "| module | integrator | stable at | unstable at | theory |", "|---|---|---|---|---|"]
+        out += [f"| {r['module']} | {r['integrator']} | {r['largest_stable_factor']:.3g} | "
+                f"{r['smallest_unstable_factor']:.3g} | {r['theory']} |" for r in ts]
+    sp = [r for r in rows if r["sweep"] == "impact_speed"]
+    if sp:
+        out += ["", "## Impact speed ((r, z); energy criterion 4 %)", "",
+                "| dissipation | V (m/s) | outcome | max \\|dE\\|/KE0 | min dt / first | detached |", "|---|---|---|---|---|---|"]
+        out += [f"| {r['dissipation']} | {r['velocity_m_s']} | {r['outcome']} | {r.get('energy_error_max', float('nan')):.2e} | "
+                f"{(r.get('dt_min_over_first') or float('nan')):.3f} | {r.get('detached', float('nan')):.3f} |" for r in sp]
+    ds = [r for r in rows if r["sweep"] == "disorder"]
+    if ds:
+        out += ["", "## Particle disorder (random displacement, fraction of dx)", "",
+                "| operator | jitter | L2 error | / ordered | outcome |", "|---|---|---|---|---|"]
+        out += [f"| {r['operator']} | {r['jitter_dx']:.2f} | {r['L2_error']:.2e} | {r['error_over_ordered']:.1f} | "
+                f"{r['outcome']} |" for r in ds]
+    lr = [r for r in rows if r["sweep"] == "long_run"]
+    if lr:
+        out += ["", "## Long run", "", "| body | steps (rotation) | outcome | energy drift | momentum drift | "
+                "angular momentum drift |", "|---|---|---|---|---|---|"]
+        out += [f"| {r['body']} | {r['steps']} ({r['rotation_rad']:.2f} rad) | {r['outcome']} | "
+                f"{r.get('energy_drift', float('nan')):.2e} | "
+                f"{r.get('momentum_drift', float('nan')):.2e} | {r.get('angular_momentum_drift', float('nan')):.2e} |"
+                for r in lr]
+    return "\n".join(out) + "\n"
+
+
+def _figures(rows, out: Path):
+    from sphv.plots import _plt
+    plt = _plt()
+    files = []
+    ts = [r for r in rows if r["sweep"] == "time_step"]
+    if ts:
+        fig, ax = plt.subplots(figsize=(7, 0.45 * len(ts) + 1.2))
+        for k, r in enumerate(ts):
+            for f, good in r["trials"]:
+                ax.plot(f, k, "o" if good else "x", c="C2" if good else "C3")
+        ax.set_yticks(range(len(ts)), [f"{r['module']}, {r['integrator']}" for r in ts], fontsize=7)
+        ax.set_xscale("log")
+        ax.axvline(1.0, c="0.5", lw=0.8, ls=":")
+        ax.set_xlabel("time-step factor (o stable, x unstable)")
+        fig.tight_layout()
+        fig.savefig(out / "stress_time_step.png", dpi=130)
+        plt.close(fig)
+        files.append(out / "stress_time_step.png")
+    return files
+
+
+def run(quick=False, out="reports/stress", only=None, echo=print) -> list[dict]:
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for name, fn in SWEEPS.items():
+        if only and name not in only:
+            continue
+        t0 = time.perf_counter()
+        echo(f"stress: {name} ({'quick' if quick else 'full'}) ...")
+        got = fn(quick)
+        rows += got
+        echo(f"stress: {name}: {len(got)} row(s) in {time.perf_counter() - t0:.1f} s")
+    (out / "stress.json").write_text(json.dumps(rows, indent=1, default=float))
+    (out / "stress.md").write_text(_markdown(rows))
+    _figures(rows, out)
+    return rows
