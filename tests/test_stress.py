@@ -1,0 +1,44 @@
+"""`sphv stress`: the bisection finds a stability limit it is given, and the quick disorder sweep
+runs through the command line and writes its report."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from verification.stress import bisect_stable
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@settings(max_examples=50, deadline=None)
+@given(limit=st.floats(0.06, 3.9))
+def test_bisection_brackets_the_limit(limit):
+    f_ok, f_bad, trials = bisect_stable(lambda f: f <= limit, lo=0.05, hi=4.0, iters=8)
+    assert f_ok <= limit < f_bad
+    assert f_bad / f_ok <= (4.0 / 0.05) ** (0.5 ** 8) * (1 + 1e-12)      # the log-bisection's bracket after 8 halvings
+    assert all((f <= limit) == good for f, good in trials)
+
+
+def test_bisection_edges():
+    assert bisect_stable(lambda f: False)[0] == 0.0
+    assert bisect_stable(lambda f: True)[0] == 4.0
+
+
+def test_stress_disorder_through_the_cli(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "sphv.cli", "stress", "--quick", "--sweep", "disorder", "--out",
+                        str(tmp_path)], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    rows = json.loads((tmp_path / "stress.json").read_text())
+    assert [r["jitter_dx"] for r in rows] == [0.0, 0.1, 0.2, 0.3]
+    # the ordered lattice meets the verified 1 % (C1's smooth-data tolerance); disorder raises the error
+    assert rows[0]["L2_error"] <= 0.01 and rows[-1]["L2_error"] > rows[0]["L2_error"]
+    assert "Particle disorder" in (tmp_path / "stress.md").read_text()
+
+
+def test_unknown_stress_sweep_is_bad_input(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "sphv.cli", "stress", "--sweep", "nope", "--out", str(tmp_path)],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 2 and "Traceback" not in r.stderr and "--sweep" in r.stderr
