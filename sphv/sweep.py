@@ -359,10 +359,14 @@ def rows(points: list[Point]) -> list[dict]:
         r["particles"] = s.get("particles")
         r["wall_s"] = sum(s["wall_s"].values()) if s.get("wall_s") else p.wall_s
         share = (s.get("energy_budget_share") or {})
-        for k in ("artificial_viscosity", "dissipation", "plastic", "viscous"):
-            for name, v in share.items():
-                if name.startswith(k):
-                    r[f"share_{name}"] = v
+        for name, v in share.items():          # shares of the impact energy
+            if isinstance(v, (int, float)):
+                r[f"share_{name}"] = v
+        groups = share.get("dissipation_by_material_and_state_J") or {}
+        if groups:                              # the pair dissipation, whichever kind, and where it went
+            r["share_pair_dissipation"] = float(sum(groups.values()))
+            for name, v in groups.items():
+                r[f"share_pair_dissipation:{name}"] = v
         r["error"] = p.error
         out.append(r)
     return out
