@@ -196,3 +196,31 @@ def sync_mirrors(p: Particles, names=None) -> None:
             f[nr:] = s9 * src
         else:
             f[nr:] = src
+
+
+#: rows of the absorbing layer and the exponent of its ramp: measured on the plane P wave of case B1
+#: (80 rows; energy reflected 1.8 % with 4 rows and a quadratic ramp, 2.5 % with the one-row dashpot,
+#: 3.7 % with 6 rows: thicker layers reflect at their own impedance step)
+ABSORBING_ROWS, ABSORBING_RAMP = 4, 2
+
+
+def absorbing_layer(x, bottom: float, dx: float, axis: int, c_normal, c_shear, rows: int = ABSORBING_ROWS,
+                    ramp: float = ABSORBING_RAMP) -> np.ndarray:
+    """Damping rates (n, 3), 1/s, of an absorbing boundary at ``x[axis] = bottom`` (the body above it):
+    the viscous boundary of Lysmer & Kuhlemeyer (1969, J. Eng. Mech. Div. ASCE 95), tractions
+    t_n = -rho c_p v_n and t_t = -rho c_s v_t, which take a normally incident P or S wave out of the
+    body without reflection, spread over the lowest ``rows`` particle rows as a drag dv/dt = -gamma v
+    with a ramp (1 - (d - 1/2)/rows)^ramp normalised so that each column's rates sum to c / dx, i.e.
+    the layer's drag integrates to the dashpot's rho c per unit area.  ``c_normal``, ``c_shear``: the
+    P and S wave speeds per particle (or scalars), m/s."""
+    x = np.asarray(x)
+    depth = (x[:, axis] - bottom) / dx                     # 1/2, 3/2, ... above the bottom
+    layer = depth < rows
+    shape = np.where(layer, np.clip(1.0 - (depth - 0.5) / rows, 0.0, None) ** ramp, 0.0)
+    norm = np.sum(np.clip(1.0 - (np.arange(rows) + 0.5 - 0.5) / rows, 0.0, None) ** ramp)
+    g = np.zeros((len(x), 3))
+    cn = np.broadcast_to(np.asarray(c_normal, float), (len(x),))
+    cs = np.broadcast_to(np.asarray(c_shear, float), (len(x),))
+    for a in range(3):
+        g[:, a] = (cn if a == axis else cs) / dx * shape / norm
+    return g

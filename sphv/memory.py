@@ -46,6 +46,8 @@ def field_bytes(sc) -> dict[str, int]:
     out = dict(_BASE_FIELDS)
     if sc.substrate.bottom == "fixed":
         out["fixed"] = 1
+    if sc.substrate.bottom == "absorbing":
+        out["absorb"] = 24
     if sc.physics.phase != "none":
         out.update(_PHASE_FIELDS)
     out.update(_MECH_FIELDS)

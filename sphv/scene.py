@@ -11,12 +11,18 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
       velocity: 150 m/s                # straight down, -z (-y in 2D)
       particles_per_diameter: 12       # resolution: spacing dx = diameter / particles_per_diameter
       gap: 0 um                        # from the drop's lowest point to the substrate surface (z = 0)
+      solid_core: null                 # a partially molten drop: {radius: 2 um, temperature: 1180 K}
+      inclusions: null                 # solid inclusions: {volume_fraction: 0.1, diameter: 1 um,
+                                       #   temperature: 1180 K, seed: 0}, placed at random, not overlapping
     substrate:
       material: iron.yaml
       temperature: 300 K               # the seed gives none
       width: 32 um                     # full width of the square (2D: of the strip) block
       thickness: 6 um
-      bottom: fixed                    # fixed: the lowest layers (one kernel support) are clamped; free
+      bottom: fixed                    # fixed: the lowest layers (one kernel support) are clamped; free;
+                                       # absorbing: Lysmer-Kuhlemeyer dashpots spread over the lowest
+                                       # 4 rows (sphv.boundaries.absorbing_layer): the impact's stress
+                                       # waves leave instead of reflecting (case B1)
       mechanical_depth: null           # e.g. 3 um: the substrate moves only above this depth and within
       mechanical_radius: null          # this distance of the impact axis; beyond, it is clamped (at rest,
                                        # its stress still evolving where a moving particle is within reach)
@@ -137,7 +143,7 @@ class SubstrateSpec(_Strict):
     temperature: float = "300 K"
     width: float = "32 um"
     thickness: float = "6 um"
-    bottom: Literal["fixed", "free"] = "fixed"
+    bottom: Literal["fixed", "free", "absorbing"] = "fixed"
     mechanical_depth: float | None = None
     mechanical_radius: float | None = None
     _t = field_validator("temperature", mode="before")(_q("K"))
@@ -502,6 +508,16 @@ def build(sc: Scene):
         clamp |= np.linalg.norm(x[:, :dim - 1], axis=1) > sub_spec.mechanical_radius
     if clamp.any():
         p["fixed"] = (~is_drop) & clamp
+    if sub_spec.bottom == "absorbing":
+        from .boundaries import absorbing_layer
+        eos = REGISTRY.from_spec("eos", sc.physics.eos, source=sc.source, key="physics.eos") \
+            if sc.physics.eos is not None else REGISTRY.plugin("eos", sc.physics.mechanics.get("eos", "linear")).obj()
+        cb = float(eos.sound_speed(sub, sub.density))
+        G = sub.shear_modulus or 0.0
+        cp, cs = np.sqrt(cb ** 2 + 4.0 * G / (3.0 * sub.density)), np.sqrt(G / sub.density)
+        g = absorbing_layer(x, -thick, dx, dim - 1, cp, cs)
+        g[is_drop] = 0.0
+        p["absorb"] = g
     mech = REGISTRY.plugin("mechanics", "seed")
     kinds = {kind: REGISTRY.from_spec(kind, getattr(sc.physics, kind), source=sc.source, key=f"physics.{kind}")
              for kind in PRESET_OPTIONS if getattr(sc.physics, kind) is not None}

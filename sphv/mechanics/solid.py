@@ -164,7 +164,8 @@ class Mechanics(Module):
     carries_momentum = True
     geometries = ("cartesian", "axisymmetric")
     reads = ("x", "v", "m", "rho", "e", "mat")
-    optional_reads = ("f", "fixed")          # a phase model's liquid fraction; clamped particles
+    optional_reads = ("f", "fixed", "absorb")  # a phase model's liquid fraction; clamped particles; an
+                                               # absorbing layer's damping rates (1/s per axis)
     writes = ("dvdt", "drhodt", "dSdt", "dedt_mech", "sig", "P", "cs", "L")
 
     def __init__(self, kernel, h, dim, domain, materials, eos="linear", strength=True, alpha=1.0, beta=2.0,
@@ -200,6 +201,7 @@ class Mechanics(Module):
         self.regularisation = regularisation or NoRegularisation()
         self.surface_tension = surface_tension or NoSurfaceTension()
         self._nl = None                     # the neighbour lists of the last build (the regularisation's)
+        self._p_abs = 0.0                   # the absorbed power at the end of the last step (W)
         self._rows = self._dormant = None    # the real particles swept and the dormant ones (prepare)
         self.fuse_conduction = bool(fuse_conduction)
         self.conduction = None
@@ -373,6 +375,8 @@ class Mechanics(Module):
             p["dedt_st"][:nr] = -np.sum(p["a_st"][:nr] * p["v"][:nr], axis=1)
         if cont is not None:
             p["drhodt"][:nr] += p["drho_d"][:nr]
+        if self.has("absorb"):           # an absorbing boundary: the dashpot traction as a drag on its layer
+            p["dvdt"][:nr] -= p["absorb"][:nr] * p["v"][:nr]
         if self.has("fixed"):            # clamped particles: held in place, their stress still evolves
             fx = p["fixed"][:nr]
             p["dvdt"][:nr][fx] = 0.0
@@ -450,10 +454,25 @@ class Mechanics(Module):
         p["L"][:nr, 8] = p["v"][:nr, 0] / r
         p["dvdt"][:nr, 0] -= p["sig"][:nr, 2] / (p.rho[:nr] * r)
 
+    def absorbed_power(self, p) -> float:
+        """The power the absorbing layer takes out of the body, W: sum m gamma v^2 (0 without one)."""
+        if not self.has("absorb"):
+            return 0.0
+        nr = p.n_real
+        return float(np.sum(p.m[:nr, None] * p["absorb"][:nr] * p["v"][:nr] ** 2))
+
+    def radiated_energy(self) -> float:
+        """The energy carried out through an absorbing boundary since the start, J."""
+        return self.budget.get("radiated_J", 0.0)
+
     def post_step(self, p, dt):
         nr = p.n_real
         V = self.volume(p)
         b = self.budget
+        if self.has("absorb"):           # the trapezoid of the power at the step's ends (second order, as Heun)
+            now = self.absorbed_power(p)
+            b["radiated_J"] = b.get("radiated_J", 0.0) + 0.5 * dt * (self._p_abs + now)
+            self._p_abs = now
         heat = p.m[:nr] * p["de_av"][:nr]
         b[self.dissipation.budget_key] += dt * float(np.sum(heat))
         # the pair dissipation's heat by material and phase state (melt / solid), J
@@ -481,11 +500,13 @@ class Mechanics(Module):
             b["regularisation_J"] += self.regularisation.apply(p, self._nl, self, dt)
 
     def state(self) -> dict:
-        return {"budget": dict(self.budget), "dissipation_by_group": dict(self.dissipation_by_group)}
+        return {"budget": dict(self.budget), "dissipation_by_group": dict(self.dissipation_by_group),
+                "absorbed_power": self._p_abs}
 
     def set_state(self, state: dict) -> None:
         self.budget.update(state.get("budget", {}))
         self.dissipation_by_group.update(state.get("dissipation_by_group", {}))
+        self._p_abs = state.get("absorbed_power", 0.0)
 
     def energy_budget(self, p) -> dict:
         """Energies now (J, per unit length in 2D, per unit area in 1D) and the work dissipated so far:

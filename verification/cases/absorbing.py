@@ -1,0 +1,95 @@
+"""B1: the absorbing boundary (``substrate.bottom: absorbing``; sphv.boundaries.absorbing_layer).
+
+A plane wave at normal incidence on the viscous boundary of Lysmer & Kuhlemeyer (1969, J. Eng.
+Mech. Div. ASCE 95:859), whose tractions t_n = -rho c_p v_n, t_t = -rho c_s v_t match the
+impedance of the body, leaves the body without reflection: the continuum's reflection coefficient
+is zero for normally incident P and S waves.  A clamped bottom reflects all of it.
+
+The set-up: a 2D column of iron 8 um deep, 8 spacings wide and periodic across, free at the top,
+linear EOS with the J2 solid far below yield, no artificial viscosity, Heun.  At t = 0 a Gaussian
+velocity pulse (v along the axis for P, across it for S; 1/e half-width H/20) sits at mid-depth; it
+splits into an upward and a downward half.  At t = 2.2 H / c both halves have met the bottom once
+(the upward one after its reflection at the free top) and nothing reflected from the bottom has come
+back: the mechanical energy left, (KE + sum m (e - e0)) / KE0, is the energy reflection
+coefficient R_E (0 for the continuum's dashpot, 1 for the clamped bottom).  The energy carried out
+is booked (``radiated_J``), so the total-energy balance is also checked.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from sphv.boundaries import absorbing_layer
+from sphv.kernels import KERNELS
+from sphv.neighbours import Domain
+from sphv.particles import lattice, make_particles
+from sphv.registry import REGISTRY, register
+from sphv.solver import Solver
+
+from ..harness import Check, Level, Result, Timer, observed_order
+from .common import seed_material
+
+H = 8e-6
+
+
+def reflected(N, wave, bottom):
+    """(R_E, energy error, solver, wall s) for N rows over the depth H."""
+    _, iron = seed_material()
+    dx = H / N
+    W = 8 * dx
+    x = lattice([0.0, -H], [W, 0.0], dx)
+    kern = KERNELS["quintic"]
+    h = kern.h_factor * dx
+    E, G, rho = iron.youngs_modulus, iron.shear_modulus, iron.density
+    K = E * G / (3 * (3 * G - E))                  # the linear EOS's bulk modulus (sphv.eos.Linear)
+    cp, cs = np.sqrt((K + 4 * G / 3) / rho), np.sqrt(G / rho)
+    p = make_particles(x, dx ** 2, [iron], 0, 300.0, 2)
+    v = np.zeros((p.n, 3))
+    v[:, 1 if wave == "P" else 0] = -1.0 * np.exp(-((x[:, 1] + H / 2) / (H / 20)) ** 2)
+    p["v"] = v
+    if bottom == "fixed":
+        p["fixed"] = x[:, 1] < -H + kern.support * h
+    else:
+        p["absorb"] = absorbing_layer(x, -H, dx, 1, cp, cs)
+    dom = Domain.box([0.0, -2 * H], [W, H], [True, False])
+    mech = REGISTRY.plugin("mechanics", "seed")
+    m = mech.obj(kern, h, 2, dom, [iron], **mech.options({"eos": "linear", "alpha": 0.0, "beta": 0.0}))
+    with Timer() as tm:
+        s = Solver(p, [m], kernel=kern, h=h, domain=dom, integrator="heun")
+        ke0 = s._mech.kinetic_energy(s.p)
+        e0 = float(np.sum(s.p.real("m") * s.p.real("e")))
+        s.run(2.2 * H / (cp if wave == "P" else cs))
+    left = s._mech.kinetic_energy(s.p) + float(np.sum(s.p.real("m") * s.p.real("e"))) - e0
+    return left / ke0, s.energy_error(), s, tm.s
+
+
+@register("case", "B1", doc="The absorbing substrate bottom: a plane P (S) wave at normal incidence leaves without reflection")
+def case_b1(quick=False):
+    out = []
+    Ns = (40, 80, 160)
+    for wave in (("P",) if quick else ("P", "S")):
+        r = Result("B1", f"{wave} wave", f"plane {wave} wave at normal incidence on the absorbing bottom (iron column, "
+                   "linear elastic, Heun)", "Lysmer & Kuhlemeyer (1969): no reflection at normal incidence (R_E = 0); "
+                   "a clamped bottom reflects all (R_E = 1)")
+        for N in Ns:
+            R, de, s, wall = reflected(N, wave, "absorbing")
+            r.levels.append(Level(N, H / N, {"L2": R, "energy_error": de}, wall, s.p.n_real, s.stats.steps))
+        Rf, _, s, wall = reflected(Ns[0], wave, "fixed")
+        Rs = [lv.errors["L2"] for lv in r.levels]
+        order = observed_order([lv.dx for lv in r.levels], Rs)
+        r.metrics.update({"energy_reflected": Rs, "energy_reflected_fixed_bottom": Rf, "order": order})
+        r.checks = [
+            Check("energy reflected at 160 rows", Rs[-1], "<=", 0.01,
+                  "the dashpot is exact for normal incidence in the continuum; what reflects is the pulse's "
+                  "discretisation (8 spacings wide at 160 rows) and the 4-row layer's own impedance step, "
+                  "which vanish with dx (measured 12 / 1.8 / 0.6 %)"),
+            Check("observed order of the reflected energy", order, ">=", 1.5,
+                  "the reflection is a discretisation error of a smooth pulse: it must fall with dx (measured "
+                  "~2; 1.5 leaves room for the coarsest level, where the pulse is 2 spacings wide)"),
+            Check("energy reflected by the clamped bottom (control)", Rf, ">=", 0.95,
+                  "the control: a clamped bottom reflects the wave, so the check above can fail"),
+            Check("|energy balance| at 160 rows (radiated energy booked)", abs(r.levels[-1].errors["energy_error"]),
+                  "<=", 0.01, "the radiated energy is booked by the trapezoid rule at the step's ends (second "
+                  "order, as Heun); without artificial viscosity the elastic run keeps its energy to ~1e-3"),
+        ]
+        out.append(r)
+    return out
