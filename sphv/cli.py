@@ -86,6 +86,8 @@ def _print_scene(con, sc):
     have, where = machine_memory()
     con.print(f"  memory: ~{fmt_bytes(ex['memory_estimate_bytes'])} at the peak "
               f"(~{ex['memory_bytes_per_particle']:.0f} B a particle); this machine has {fmt_bytes(have)} ({where})")
+    for w in ex["warnings"]:
+        con.print(f"  [yellow]warning[/yellow]: {escape(w)}")
 
 
 def cmd_explain(args) -> int:

@@ -564,8 +564,9 @@ def explain(sc: Scene) -> dict:
             np.ones(n)
         T = solid_parts(sc, x, is_drop, vol, steel, np.full(n, sc.drop.temperature))
         solid = float(vol[is_drop & (T < sc.drop.temperature)].sum() / vol[is_drop].sum())
+    from .stability import scene_warnings
     return {"scene": sc.model_dump(exclude={"base_dir"}), "dx_m": sc.dx, "h_m": h, "particles": n,
-            "initial_solid_fraction": solid,
+            "initial_solid_fraction": solid, "warnings": scene_warnings(sc),
             "memory_estimate_bytes": mem["peak_bytes"], "memory_bytes_per_particle": mem["bytes_per_particle"],
             "drop_particles": int(is_drop.sum()), "substrate_particles": int((~is_drop).sum()),
             "time_step_s": dt, "impact_time_estimate_s": t_imp, "steps_estimate": int(t_imp / dt),

@@ -42,3 +42,13 @@ def test_unknown_stress_sweep_is_bad_input(tmp_path):
     r = subprocess.run([sys.executable, "-m", "sphv.cli", "stress", "--sweep", "nope", "--out", str(tmp_path)],
                        capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 2 and "Traceback" not in r.stderr and "--sweep" in r.stderr
+
+
+def test_explain_warns_outside_the_mapped_region():
+    from sphv.scene import explain, load_scene
+    w = explain(load_scene(None, overrides={"drop.velocity": "3000 m/s", "drop.particles_per_diameter": 8,
+                                             "physics.mechanics.cfl": 0.95}))["warnings"]
+    assert any("velocity" in x for x in w) and any("particles per diameter" in x for x in w)
+    assert any("cfl" in x for x in w)
+    w = explain(load_scene(None, overrides={"drop.particles_per_diameter": 16, "geometry": "axisymmetric"}))["warnings"]
+    assert w == []

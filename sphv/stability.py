@@ -1,0 +1,37 @@
+"""Where sphv's schemes were mapped stable and accurate (`sphv stress`, verification/stress.py), and
+the warnings `sphv explain` gives for a scene outside that region.  The numbers are measurements;
+rerun `sphv stress` after a change of the numerics and update them here (the README's Stability
+section has the full map)."""
+from __future__ import annotations
+
+#: the drop impact, (r, z), 8/D, 15 ns, fixed dt = f x the solver's step (cfl 0.3): the largest f at which
+#: the energy error stayed within 4 % and no guard tripped (`sphv stress --sweep time_step`, 2026-12-15)
+IMPACT_STABLE_FACTOR = {"heun": 2.67}
+#: impact speeds the energy criterion was checked at ((r, z), `sphv stress --sweep impact_speed`)
+SPEED_RANGE_M_S = (50.0, 2000.0)
+#: resolutions of the converged-study sweeps (sphv sweep, docs/sweeps/): the spread factor still moved
+#: by 4-15 % between the two finest, so below the smallest the answer is coarse
+STUDY_RESOLUTIONS = (16, 48)
+
+
+def scene_warnings(sc) -> list[str]:
+    """Warnings for a scene outside the mapped region (it may still run: these are not errors)."""
+    out = []
+    V = sc.drop.velocity
+    if not SPEED_RANGE_M_S[0] <= V <= SPEED_RANGE_M_S[1]:
+        out.append(f"drop.velocity {V:g} m/s is outside the speeds whose energy balance was mapped "
+                   f"({SPEED_RANGE_M_S[0]:g}-{SPEED_RANGE_M_S[1]:g} m/s, sphv stress)")
+    n = sc.drop.particles_per_diameter
+    if n < STUDY_RESOLUTIONS[0]:
+        out.append(f"{n} particles per diameter is below the study's resolutions ({STUDY_RESOLUTIONS[0]}-"
+                   f"{STUDY_RESOLUTIONS[1]}/D): the spread factor and the crystallized fraction are coarse "
+                   "(the spread factor 15-25 % below the 48/D values at 16/D)")
+    cfl = float(sc.physics.mechanics.get("cfl", 0.3))
+    f = IMPACT_STABLE_FACTOR.get(sc.physics.integrator)
+    if f is not None and cfl > 0.3 * f:
+        out.append(f"physics.mechanics.cfl {cfl:g} is above the largest stable step mapped for "
+                   f"{sc.physics.integrator} ({0.3 * f:.2g}; sphv stress)")
+    elif f is None and cfl > 0.3:
+        out.append(f"physics.mechanics.cfl {cfl:g} with the {sc.physics.integrator} integrator: no stable step "
+                   "was mapped above the default 0.3 (sphv stress)")
+    return out
