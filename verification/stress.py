@@ -12,6 +12,8 @@ criterion, runs, and returns rows (parameter, outcome, figure) for the report.
                   stops holding
     disorder      conduction of a smooth mode on a lattice displaced at random by 0-30 % of the spacing:
                   its error against the analytic decay, and the disorder at which it leaves the verified 1 %
+    contrast      two half-spaces in contact with conductivity ratios 1e-3 to 1e3 and density ratios 1 and 10:
+                  the contact temperature against its analytic value, the profile against the erf solution
     long_run      an isolated, insulated elastic disc spinning and ringing for 1e5 steps (quick: 3e3), with
                   the standard and the corrected gradient: the drift of its energy, linear and angular
                   momentum
@@ -215,14 +217,14 @@ def sweep_disorder(quick):
 
 
 def sweep_long_run(quick):
-    """An isolated free steel disc (2D, 24 across; linear EOS, J2 solid, Monaghan), spinning at
+    """An isolated free steel disc (2D, 12 across; linear EOS, J2 solid, Monaghan), spinning at
     5 m/s at its rim plus a radial breathing mode of 1 m/s, Heun at the solver's own step, with the
     standard and the corrected (moment-matrix) velocity gradient.  A rigid rotation has no strain
     rate; the standard SPH gradient of v = W x at a free surface is W M with M the truncated moment
     matrix, whose symmetric part is a spurious strain rate there: the surface layer builds a stress
     that brakes the spin.  The corrected gradient is exact for a linear field."""
     steel, _ = seed_material()
-    R, n = 6e-6, 24
+    R, n = 6e-6, 12
     dx = 2 * R / n
     x = lattice([-R, -R], [R, R], dx)
     x = x[np.linalg.norm(x, axis=1) < R]
@@ -264,8 +266,57 @@ def sweep_long_run(quick):
     return rows
 
 
+def sweep_contrast(quick):
+    """Two half-spaces in contact (1D, 36NHTU steel at 1380 K against a copy at 300 K whose
+    conductivity and density are scaled), pairwise conduction: the contact temperature against the
+    analytic T_c = (e1 T1 + e2 T2) / (e1 + e2), e = sqrt(k rho c), and the profile's L2 error against
+    the erf solution (REFERENCES.md 1b), each of T1 - T2."""
+    from scipy.special import erf
+
+    from .cases.common import box_walls, run_level
+    steel, _ = seed_material()
+    T1, T2 = 1380.0, 300.0
+    rows = []
+    ks = (1e-2, 1.0, 1e2) if quick else (1e-3, 1e-2, 1e-1, 1.0, 1e1, 1e2, 1e3)
+    rhos = (1.0,) if quick else (1.0, 10.0)
+    for rr in rhos:
+        for kr in ks:
+            other = steel.with_values(conductivity=steel.conductivity * kr, density=steel.density * rr)
+            e1 = math.sqrt(steel.conductivity * steel.density * steel.heat_capacity)
+            e2 = math.sqrt(other.conductivity * other.density * other.heat_capacity)
+            Tc = (e1 * T1 + e2 * T2) / (e1 + e2)
+            a1, a2 = steel.diffusivity, other.diffusivity
+            # each side 8 diffusion lengths of the faster one deep, the spacing a fifth of the slower
+            # side's diffusion length (both profiles resolved; the fast side sets the step)
+            t_end = 1e-7
+            half = 8 * math.sqrt(max(a1, a2) * t_end)
+            dx = math.sqrt(min(a1, a2) * t_end) / 5
+            dx = half / math.ceil(half / dx)
+            x = lattice([-half], [half], dx)
+            mat = (x[:, 0] > 0).astype(np.int32)
+            walls = box_walls(1, [-half], [half], ["dirichlet"], [(T1, T2)])
+            t0 = time.perf_counter()
+            s, _ = run_level(x, dx, [steel, other], mat, np.where(mat == 0, T1, T2), 1, "pairwise", {}, "cubic",
+                             t_end, walls=walls)
+            T = s.p.real("T")
+            xx = x[:, 0]
+            ref = np.where(xx < 0, Tc + (T1 - Tc) * erf(-xx / (2 * math.sqrt(a1 * t_end))),
+                           Tc + (T2 - Tc) * erf(xx / (2 * math.sqrt(a2 * t_end))))
+            i = int(np.argmin(np.abs(xx + dx / 2)))
+            tl = T[i] + (T[i] - T[i - 1]) / 2
+            tr = T[i + 1] - (T[i + 2] - T[i + 1]) / 2
+            tc_err = abs(0.5 * (tl + tr) - Tc) / (T1 - T2)
+            l2 = float(np.sqrt(np.mean((T - ref) ** 2)) / (T1 - T2))
+            resolved = math.sqrt(min(a1, a2) * t_end) / dx
+            rows.append({"sweep": "contrast", "conductivity_ratio": kr, "density_ratio": rr, "T_contact_exact_K": Tc,
+                         "contact_error": tc_err, "L2_error": l2, "slow_side_diffusion_length_dx": resolved,
+                         "outcome": "ok" if tc_err <= 0.01 else "contact T error > 1 %",
+                         "wall_s": time.perf_counter() - t0})
+    return rows
+
+
 SWEEPS = {"time_step": sweep_time_step, "impact_speed": sweep_impact_speed, "disorder": sweep_disorder,
-          "long_run": sweep_long_run}
+          "contrast": sweep_contrast, "long_run": sweep_long_run}
 
 
 def _markdown(rows):
@@ -288,6 +339,14 @@ def _markdown(rows):
                 "| operator | jitter | L2 error | / ordered | outcome |", "|---|---|---|---|---|"]
         out += [f"| {r['operator']} | {r['jitter_dx']:.2f} | {r['L2_error']:.2e} | {r['error_over_ordered']:.1f} | "
                 f"{r['outcome']} |" for r in ds]
+    ct = [r for r in rows if r["sweep"] == "contrast"]
+    if ct:
+        out += ["", "## Property contrast (two half-spaces in contact, 1D, pairwise conduction)", "",
+                "| k ratio | rho ratio | T_c exact (K) | contact T error (of T1 - T2) | profile L2 | slow side's "
+                "diffusion length (dx) | outcome |", "|---|---|---|---|---|---|---|"]
+        out += [f"| {r['conductivity_ratio']:g} | {r['density_ratio']:g} | {r['T_contact_exact_K']:.1f} | "
+                f"{r['contact_error']:.2e} | {r['L2_error']:.2e} | {r['slow_side_diffusion_length_dx']:.2f} | "
+                f"{r['outcome']} |" for r in ct]
     lr = [r for r in rows if r["sweep"] == "long_run"]
     if lr:
         out += ["", "## Long run", "", "| body | steps (rotation) | outcome | energy drift | momentum drift | "
