@@ -223,14 +223,14 @@ def run_point(scene_dict: dict, folder: str, point_hash_: str, threads: int = 1)
         summ["point_hash"] = point_hash_
         (out / "summary.json").write_text(json.dumps(summ, indent=1, default=float))
         return {"status": "done", "summary": summ, "wall_s": time.perf_counter() - t0}
+    except KeyboardInterrupt:               # stopped, not failed: the point resumes from its checkpoint
+        raise
     except BaseException as exc:            # noqa: BLE001 -- a point's failure is data, not a crash of the sweep
         kind = "input" if isinstance(exc, InputError) else "simulation" if isinstance(exc, SphvError) else "error"
         msg = str(exc) if isinstance(exc, SphvError) else f"{type(exc).__name__}: {exc}"
         rec = {"error": msg, "kind": kind, "traceback": traceback.format_exc(), "point_hash": point_hash_,
                "wall_s": time.perf_counter() - t0}
         (out / "error.json").write_text(json.dumps(rec, indent=1))
-        if isinstance(exc, KeyboardInterrupt):
-            raise
         return {"status": "failed", "error": msg, "wall_s": rec["wall_s"]}
 
 
