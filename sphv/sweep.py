@@ -157,13 +157,14 @@ def plan(spec: SweepSpec, base_dir: Path, out: Path, *, source: str = "<sweep>")
     scene = None if spec.scene is None else str((base_dir / spec.scene))
     material = None if spec.material is None else str((base_dir / spec.material))
     points, seen = [], {}
+    n_prod = max(1, math.prod(len(v) for v in spec.vary.values()))
     for i, over in enumerate(expand(spec)):
         full = {**spec.base, **over}
         try:
             sc = load_scene(scene, material=material, overrides=full)
         except InputError as exc:
             where = "base" if exc.key in spec.base and exc.key not in over else \
-                ("vary" if exc.key in spec.vary else f"points[{i}]")
+                ("vary" if exc.key in spec.vary else f"points[{i // n_prod}]")
             key = f"{where}.{exc.key}" if exc.key in full else exc.key
             raise InputError(f"point {_label(over)}: {exc.detail}", file=source, key=key, expected=exc.expected,
                              unit=exc.unit) from None
