@@ -20,6 +20,12 @@ references:
   youngs_modulus: pure iron, ~211 GPa (CRC Handbook) [M]
   shear_modulus: pure iron, ~82 GPa (CRC Handbook) [M]
   yield_stress: Johnson & Cook (1983) Armco iron, A = 175 MPa (REFERENCES.md 5e) [M]
+  jc_hardening: Johnson & Cook (1983) Armco iron, B = 380 MPa (REFERENCES.md 5e) [M]
+  jc_hardening_exponent: Johnson & Cook (1983) Armco iron, n = 0.32 (REFERENCES.md 5e) [M]
+  jc_rate: Johnson & Cook (1983) Armco iron, C = 0.060 (REFERENCES.md 5e) [M]
+  jc_softening: Johnson & Cook (1983) Armco iron, m = 0.55 (REFERENCES.md 5e; Uintah lists 1.44, needs checking) [M]
+  jc_reference_temperature: room temperature, taken as 300 K (the paper's T_room; the substrate's initial temperature)
+  jc_reference_strain_rate: 1 /s, Johnson & Cook's normalisation
   sound_speed: Fe, Meyers, as collected in REFERENCES.md 6 (valid above 13 GPa)
   hugoniot_slope: Fe, Meyers (REFERENCES.md 6)
   gruneisen: Fe, Meyers (REFERENCES.md 6)
@@ -28,3 +34,10 @@ references:
 sound_speed: 3570 m/s
 hugoniot_slope: 1.92
 gruneisen: 1.8
+# Johnson-Cook flow stress (used by physics.constitutive: johnson-cook; the seed's solid ignores them)
+jc_hardening: 380 MPa
+jc_hardening_exponent: 0.32
+jc_rate: 0.060
+jc_softening: 0.55
+jc_reference_temperature: 300 K
+jc_reference_strain_rate: 1 1/s
