@@ -5,8 +5,11 @@ section has the full map)."""
 from __future__ import annotations
 
 #: the drop impact, (r, z), 8/D, 15 ns, fixed dt = f x the solver's step (cfl 0.3): the largest f at which
-#: the energy error stayed within 4 % and no guard tripped (`sphv stress --sweep time_step`, 2026-12-15)
-IMPACT_STABLE_FACTOR = {"heun": 2.67}
+#: the energy error stayed within 4 % and no guard tripped, by (integrator, dissipation) (`sphv stress
+#: --sweep time_step`, 2026-12-15; the forward-Euler scheme is unstable for undamped waves, so its
+#: factor is below 1: the seed's first-order scheme needs a smaller step than the default)
+IMPACT_STABLE_FACTOR = {("heun", "monaghan"): 3.52, ("heun", "riemann"): 2.03,
+                        ("euler", "monaghan"): 0.78, ("euler", "riemann"): 0.198}
 #: impact speeds the energy criterion was checked at ((r, z), `sphv stress --sweep impact_speed`)
 SPEED_RANGE_M_S = (50.0, 2000.0)
 #: resolutions of the converged-study sweeps (sphv sweep, docs/sweeps/): the spread factor still moved
@@ -27,11 +30,13 @@ def scene_warnings(sc) -> list[str]:
                    f"{STUDY_RESOLUTIONS[1]}/D): the spread factor and the crystallized fraction are coarse "
                    "(the spread factor 15-25 % below the 48/D values at 16/D)")
     cfl = float(sc.physics.mechanics.get("cfl", 0.3))
-    f = IMPACT_STABLE_FACTOR.get(sc.physics.integrator)
+    d = sc.physics.dissipation
+    diss = (d.get("model") if isinstance(d, dict) else d) or "monaghan"
+    f = IMPACT_STABLE_FACTOR.get((sc.physics.integrator, diss))
     if f is not None and cfl > 0.3 * f:
         out.append(f"physics.mechanics.cfl {cfl:g} is above the largest stable step mapped for "
-                   f"{sc.physics.integrator} ({0.3 * f:.2g}; sphv stress)")
+                   f"{sc.physics.integrator} with {diss} (cfl {0.3 * f:.2g}; sphv stress)")
     elif f is None and cfl > 0.3:
-        out.append(f"physics.mechanics.cfl {cfl:g} with the {sc.physics.integrator} integrator: no stable step "
+        out.append(f"physics.mechanics.cfl {cfl:g} with {sc.physics.integrator} and {diss}: no stable step "
                    "was mapped above the default 0.3 (sphv stress)")
     return out

@@ -47,8 +47,8 @@ def test_unknown_stress_sweep_is_bad_input(tmp_path):
 def test_explain_warns_outside_the_mapped_region():
     from sphv.scene import explain, load_scene
     w = explain(load_scene(None, overrides={"drop.velocity": "3000 m/s", "drop.particles_per_diameter": 8,
-                                             "physics.mechanics.cfl": 0.95}))["warnings"]
+                                             "physics.integrator": "euler"}))["warnings"]
     assert any("velocity" in x for x in w) and any("particles per diameter" in x for x in w)
-    assert any("cfl" in x for x in w)
+    assert any("cfl" in x and "euler" in x for x in w)      # forward Euler is stable only below the default step
     w = explain(load_scene(None, overrides={"drop.particles_per_diameter": 16, "geometry": "axisymmetric"}))["warnings"]
     assert w == []
