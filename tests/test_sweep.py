@@ -224,3 +224,27 @@ def test_sweep_on_a_separately_started_scheduler(tmp_path):
                     proc.wait(20)
                 except subprocess.TimeoutExpired:
                     proc.kill()
+
+
+def test_an_interrupted_point_resumes_from_its_checkpoint(tmp_path, monkeypatch):
+    """A point cut off mid-impact (a stopped sweep, a killed worker) keeps its checkpoint and no
+    error.json; running the point again resumes there, and its summary is the uninterrupted run's."""
+    from sphv.impact import Interrupted, run_scene
+    from sphv.scene import scene_to_dict
+    from sphv.sweep import run_point
+    sc = load_scene(None, material=MAT, overrides={"geometry": "axisymmetric", "drop.particles_per_diameter": 8,
+                                                    "stop.max_time": "6 ns", "thermal_stage.max_time": "100 ns",
+                                                    "output.checkpoint_every": 25, "output.frame_every": "2 ns"})
+    full = run_scene(sc, tmp_path / "full", quiet=True, echo=lambda t: None)
+    with pytest.raises(Interrupted):
+        run_scene(sc, tmp_path / "cut", quiet=True, echo=lambda t: None, interrupt_at=("impact", 50))
+    assert (tmp_path / "cut" / "checkpoint.npz").is_file() and not (tmp_path / "cut" / "error.json").exists()
+    import sphv.impact
+    calls, real = [], sphv.impact.resume
+    monkeypatch.setattr(sphv.impact, "resume", lambda ck, **kw: calls.append(ck) or real(ck, **kw))
+    res = run_point(scene_to_dict(sc), str(tmp_path / "cut"), point_hash(sc), 1)
+    assert res["status"] == "done", res
+    assert len(calls) == 1                              # it resumed (it did not start again)
+    for k in ("crystallized_fraction", "spread_factor_max", "energy_error_max", "impact_steps", "frames"):
+        assert res["summary"][k] == full[k], k
+    assert json.loads((tmp_path / "cut" / "summary.json").read_text())["point_hash"] == point_hash(sc)
