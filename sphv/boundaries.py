@@ -204,6 +204,14 @@ def sync_mirrors(p: Particles, names=None) -> None:
 ABSORBING_ROWS, ABSORBING_RAMP = 4, 2
 
 
+def elastic_wave_speeds(material, eos) -> tuple[float, float]:
+    """(c_p, c_s), m/s: the P wave speed sqrt(c_b^2 + 4 G / (3 rho)) from the EOS's reference bulk
+    sound speed c_b and the shear modulus G, and the S wave speed sqrt(G / rho)."""
+    cb = float(eos.sound_speed(material, material.density))
+    G = material.shear_modulus or 0.0
+    return float(np.sqrt(cb ** 2 + 4.0 * G / (3.0 * material.density))), float(np.sqrt(G / material.density))
+
+
 def absorbing_layer(x, bottom: float, dx: float, axis: int, c_normal, c_shear, rows: int = ABSORBING_ROWS,
                     ramp: float = ABSORBING_RAMP) -> np.ndarray:
     """Damping rates (n, 3), 1/s, of an absorbing boundary at ``x[axis] = bottom`` (the body above it):

@@ -68,7 +68,7 @@ class Guards:
             return None
         p = solver.p
         try:
-            nl = getattr(solver, "_nl_full", None) or getattr(solver, "nl", None)
+            nl = getattr(solver, "nl", None)
             if nl is not None and particle < len(nl.off) - 1:
                 rows = np.r_[particle, nl.nbr[nl.off[particle]:nl.off[particle + 1]]]
             else:

@@ -471,9 +471,26 @@ def solid_parts(sc: Scene, x, is_drop, vol, melt, T0):
     return T0
 
 
+def _geometry(sc: Scene, dom):
+    """The scene's geometry object (sphv.geometry): (r, z) rings, or Cartesian with the quarter's planes."""
+    from .boundaries import Symmetry
+    from .registry import REGISTRY
+    if sc.geometry == "axisymmetric":
+        return REGISTRY.get("geometry", "axisymmetric")(dom)
+    sym = [Symmetry(0, 0.0, "lo"), Symmetry(1, 0.0, "lo")] if sc.geometry == "quarter" else []
+    return REGISTRY.get("geometry", "cartesian")(sc.dim, dom, sym)
+
+
+def scene_eos(sc: Scene):
+    """The scene's equation of state: the one named under physics, else the seed preset's option."""
+    from .registry import REGISTRY
+    if sc.physics.eos is not None:
+        return REGISTRY.from_spec("eos", sc.physics.eos, source=sc.source, key="physics.eos")
+    return REGISTRY.plugin("eos", sc.physics.mechanics.get("eos", "linear")).obj()
+
+
 def build(sc: Scene):
     """Particles, modules and solver keyword arguments for a scene (nothing is run)."""
-    from .boundaries import Symmetry
     from .neighbours import Domain
     from .particles import make_particles
     from .registry import REGISTRY
@@ -484,16 +501,12 @@ def build(sc: Scene):
     dim, dx = sc.dim, sc.dx
     x, is_drop, thick = positions(sc)
     mat = np.where(is_drop, 0, 1).astype(np.int32)
-    T0 = np.where(is_drop, sc.drop.temperature, sc.substrate.temperature)
-    vol0 = REGISTRY.get("geometry", "axisymmetric")(Domain.open()).particle_volume(x, dx) \
-        if sc.geometry == "axisymmetric" else np.full(len(x), dx ** dim)
-    T0 = solid_parts(sc, x, is_drop, vol0, steel, T0)
     dom = Domain.open()
-    sym = [Symmetry(0, 0.0, "lo"), Symmetry(1, 0.0, "lo")] if sc.geometry == "quarter" else []
-    geometry = (REGISTRY.get("geometry", "axisymmetric")(dom) if sc.geometry == "axisymmetric"
-                else REGISTRY.get("geometry", "cartesian")(dim, dom, sym))
+    geometry = _geometry(sc, dom)
     # the geometry's particle volume: dx^dim, or the ring's 2 pi r dx^2 (ring masses)
-    p = make_particles(x, geometry.particle_volume(x, dx), [steel, sub], mat, T0, dim)
+    vol = np.broadcast_to(geometry.particle_volume(x, dx), (len(x),))
+    T0 = solid_parts(sc, x, is_drop, vol, steel, np.where(is_drop, sc.drop.temperature, sc.substrate.temperature))
+    p = make_particles(x, vol, [steel, sub], mat, T0, dim)
     p["v"] = np.zeros((p.n, 3))
     p["v"][is_drop, dim - 1] = -sc.drop.velocity
     kern = REGISTRY.get("kernel", sc.physics.kernel)
@@ -509,13 +522,8 @@ def build(sc: Scene):
     if clamp.any():
         p["fixed"] = (~is_drop) & clamp
     if sub_spec.bottom == "absorbing":
-        from .boundaries import absorbing_layer
-        eos = REGISTRY.from_spec("eos", sc.physics.eos, source=sc.source, key="physics.eos") \
-            if sc.physics.eos is not None else REGISTRY.plugin("eos", sc.physics.mechanics.get("eos", "linear")).obj()
-        cb = float(eos.sound_speed(sub, sub.density))
-        G = sub.shear_modulus or 0.0
-        cp, cs = np.sqrt(cb ** 2 + 4.0 * G / (3.0 * sub.density)), np.sqrt(G / sub.density)
-        g = absorbing_layer(x, -thick, dx, dim - 1, cp, cs)
+        from .boundaries import absorbing_layer, elastic_wave_speeds
+        g = absorbing_layer(x, -thick, dx, dim - 1, *elastic_wave_speeds(sub, scene_eos(sc)))
         g[is_drop] = 0.0
         p["absorb"] = g
     mech = REGISTRY.plugin("mechanics", "seed")
@@ -541,8 +549,7 @@ def explain(sc: Scene) -> dict:
     kern = REGISTRY.get("kernel", sc.physics.kernel)
     h = kern.h_factor * sc.dx
     # the reference sound speed of each material from the scene's own EOS (which names a missing constant)
-    eos = REGISTRY.from_spec("eos", sc.physics.eos, source=sc.source, key="physics.eos") \
-        if sc.physics.eos is not None else REGISTRY.plugin("eos", sc.physics.mechanics.get("eos", "linear")).obj()
+    eos = scene_eos(sc)
     c = max(float(eos.sound_speed(m, m.density)) for m in (steel, sub))
     cfl = REGISTRY.plugin("mechanics", "seed").options(sc.physics.mechanics)["cfl"]
     dt = cfl * h / (c + sc.drop.velocity)
@@ -558,10 +565,8 @@ def explain(sc: Scene) -> dict:
     mem = scene_memory(sc)
     solid = 0.0
     if sc.drop.solid_core is not None or sc.drop.inclusions is not None:
-        from .geometry import Axisymmetric
         from .neighbours import Domain
-        vol = Axisymmetric(Domain.open()).particle_volume(x, sc.dx) if sc.geometry == "axisymmetric" else \
-            np.ones(n)
+        vol = np.broadcast_to(_geometry(sc, Domain.open()).particle_volume(x, sc.dx), (n,))
         T = solid_parts(sc, x, is_drop, vol, steel, np.full(n, sc.drop.temperature))
         solid = float(vol[is_drop & (T < sc.drop.temperature)].sum() / vol[is_drop].sum())
     from .stability import scene_warnings

@@ -349,7 +349,7 @@ def rows(points: list[Point]) -> list[dict]:
         r = {"hash": p.hash, "label": p.label, "status": p.status, "folder": str(p.folder),
              "velocity_m_s": p.scene.drop.velocity, "particles_per_diameter": p.scene.drop.particles_per_diameter,
              "geometry": p.scene.geometry}
-        r.update({k: v for k, v in p.overrides.items()})
+        r.update(p.overrides)
         r.update(splash_numbers(p.scene))
         if p.scene.drop.solid_core is not None or p.scene.drop.inclusions is not None:
             from .scene import explain

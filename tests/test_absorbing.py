@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from sphv.boundaries import ABSORBING_ROWS, absorbing_layer
+from sphv.boundaries import absorbing_layer
 from sphv.impact import run_scene
 from sphv.scene import load_scene
 
@@ -34,4 +34,3 @@ def test_drop_on_an_absorbing_substrate(tmp_path):
     assert rad > 0.005 * a["impact_energy_J"]                # the impact's waves leave through the bottom
     assert "radiated_J" not in f["energy_budget_J"]
     assert a["energy_error_max"] <= 1e-3                      # booked: the balance holds (the seed's bound is 4e-2)
-    assert ABSORBING_ROWS == 4

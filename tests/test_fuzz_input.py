@@ -136,7 +136,7 @@ def _scene_case(data):
     with tempfile.TemporaryDirectory() as tmp:
         p = _write(tmp, data, "scene.yaml")
         rc, err = _cli("explain", str(p))
-        if rc == 0 and "particles" in err + "particles":       # valid: also build it when small
+        if rc == 0:                                   # valid: also build it when small
             from sphv.errors import InputError
             from sphv.scene import build, explain, load_scene
             try:

@@ -319,42 +319,50 @@ SWEEPS = {"time_step": sweep_time_step, "impact_speed": sweep_impact_speed, "dis
           "contrast": sweep_contrast, "long_run": sweep_long_run}
 
 
+def _nan(r, k):
+    v = r.get(k)
+    return float("nan") if v is None else v
+
+
+#: the report's tables: sweep -> (heading, [(column, cell format of a row)])
+TABLES = {
+    "time_step": ("Largest stable time-step factor (fixed dt = f x the solver's stable dt at the start)",
+                  [("module", lambda r: r["module"]), ("integrator", lambda r: r["integrator"]),
+                   ("stable at", lambda r: f"{r['largest_stable_factor']:.3g}"),
+                   ("unstable at", lambda r: f"{r['smallest_unstable_factor']:.3g}"), ("theory", lambda r: r["theory"])]),
+    "impact_speed": ("Impact speed ((r, z); energy criterion 4 %)",
+                     [("dissipation", lambda r: r["dissipation"]), ("V (m/s)", lambda r: f"{r['velocity_m_s']}"),
+                      ("outcome", lambda r: r["outcome"]),
+                      ("max \\|dE\\|/KE0", lambda r: f"{_nan(r, 'energy_error_max'):.2e}"),
+                      ("min dt / first", lambda r: f"{_nan(r, 'dt_min_over_first'):.3f}"),
+                      ("detached", lambda r: f"{_nan(r, 'detached'):.3f}")]),
+    "disorder": ("Particle disorder (random displacement, fraction of dx)",
+                 [("operator", lambda r: r["operator"]), ("jitter", lambda r: f"{r['jitter_dx']:.2f}"),
+                  ("L2 error", lambda r: f"{r['L2_error']:.2e}"), ("/ ordered", lambda r: f"{r['error_over_ordered']:.1f}"),
+                  ("outcome", lambda r: r["outcome"])]),
+    "contrast": ("Property contrast (two half-spaces in contact, 1D, pairwise conduction)",
+                 [("k ratio", lambda r: f"{r['conductivity_ratio']:g}"), ("rho ratio", lambda r: f"{r['density_ratio']:g}"),
+                  ("T_c exact (K)", lambda r: f"{r['T_contact_exact_K']:.1f}"),
+                  ("contact T error (of T1 - T2)", lambda r: f"{r['contact_error']:.2e}"),
+                  ("profile L2", lambda r: f"{r['L2_error']:.2e}"),
+                  ("slow side's diffusion length (dx)", lambda r: f"{r['slow_side_diffusion_length_dx']:.2f}"),
+                  ("outcome", lambda r: r["outcome"])]),
+    "long_run": ("Long run",
+                 [("body", lambda r: r["body"]), ("steps (rotation)", lambda r: f"{r['steps']} ({r['rotation_rad']:.2f} rad)"),
+                  ("outcome", lambda r: r["outcome"]), ("energy drift", lambda r: f"{_nan(r, 'energy_drift'):.2e}"),
+                  ("momentum drift", lambda r: f"{_nan(r, 'momentum_drift'):.2e}"),
+                  ("angular momentum drift", lambda r: f"{_nan(r, 'angular_momentum_drift'):.2e}")]),
+}
+
+
 def _markdown(rows):
-    out = ["# sphv stress", ""]
-    ts = [r for r in rows if r["sweep"] == "time_step"]
-    if ts:
-        out += ["## Largest stable time-step factor (fixed dt = f x the solver's stable dt at the start)", "",
-                "| module | integrator | stable at | unstable at | theory |", "|---|---|---|---|---|"]
-        out += [f"| {r['module']} | {r['integrator']} | {r['largest_stable_factor']:.3g} | "
-                f"{r['smallest_unstable_factor']:.3g} | {r['theory']} |" for r in ts]
-    sp = [r for r in rows if r["sweep"] == "impact_speed"]
-    if sp:
-        out += ["", "## Impact speed ((r, z); energy criterion 4 %)", "",
-                "| dissipation | V (m/s) | outcome | max \\|dE\\|/KE0 | min dt / first | detached |", "|---|---|---|---|---|---|"]
-        out += [f"| {r['dissipation']} | {r['velocity_m_s']} | {r['outcome']} | {r.get('energy_error_max', float('nan')):.2e} | "
-                f"{(r.get('dt_min_over_first') or float('nan')):.3f} | {r.get('detached', float('nan')):.3f} |" for r in sp]
-    ds = [r for r in rows if r["sweep"] == "disorder"]
-    if ds:
-        out += ["", "## Particle disorder (random displacement, fraction of dx)", "",
-                "| operator | jitter | L2 error | / ordered | outcome |", "|---|---|---|---|---|"]
-        out += [f"| {r['operator']} | {r['jitter_dx']:.2f} | {r['L2_error']:.2e} | {r['error_over_ordered']:.1f} | "
-                f"{r['outcome']} |" for r in ds]
-    ct = [r for r in rows if r["sweep"] == "contrast"]
-    if ct:
-        out += ["", "## Property contrast (two half-spaces in contact, 1D, pairwise conduction)", "",
-                "| k ratio | rho ratio | T_c exact (K) | contact T error (of T1 - T2) | profile L2 | slow side's "
-                "diffusion length (dx) | outcome |", "|---|---|---|---|---|---|---|"]
-        out += [f"| {r['conductivity_ratio']:g} | {r['density_ratio']:g} | {r['T_contact_exact_K']:.1f} | "
-                f"{r['contact_error']:.2e} | {r['L2_error']:.2e} | {r['slow_side_diffusion_length_dx']:.2f} | "
-                f"{r['outcome']} |" for r in ct]
-    lr = [r for r in rows if r["sweep"] == "long_run"]
-    if lr:
-        out += ["", "## Long run", "", "| body | steps (rotation) | outcome | energy drift | momentum drift | "
-                "angular momentum drift |", "|---|---|---|---|---|---|"]
-        out += [f"| {r['body']} | {r['steps']} ({r['rotation_rad']:.2f} rad) | {r['outcome']} | "
-                f"{r.get('energy_drift', float('nan')):.2e} | "
-                f"{r.get('momentum_drift', float('nan')):.2e} | {r.get('angular_momentum_drift', float('nan')):.2e} |"
-                for r in lr]
+    out = ["# sphv stress"]
+    for sweep, (heading, cols) in TABLES.items():
+        mine = [r for r in rows if r["sweep"] == sweep]
+        if not mine:
+            continue
+        out += ["", f"## {heading}", "", "| " + " | ".join(c for c, _ in cols) + " |", "|" + "---|" * len(cols)]
+        out += ["| " + " | ".join(f(r) for _, f in cols) + " |" for r in mine]
     return "\n".join(out) + "\n"
 
 

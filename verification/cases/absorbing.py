@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sphv.boundaries import absorbing_layer
+from sphv.boundaries import absorbing_layer, elastic_wave_speeds
 from sphv.kernels import KERNELS
 from sphv.neighbours import Domain
 from sphv.particles import lattice, make_particles
@@ -39,9 +39,7 @@ def reflected(N, wave, bottom):
     x = lattice([0.0, -H], [W, 0.0], dx)
     kern = KERNELS["quintic"]
     h = kern.h_factor * dx
-    E, G, rho = iron.youngs_modulus, iron.shear_modulus, iron.density
-    K = E * G / (3 * (3 * G - E))                  # the linear EOS's bulk modulus (sphv.eos.Linear)
-    cp, cs = np.sqrt((K + 4 * G / 3) / rho), np.sqrt(G / rho)
+    cp, cs = elastic_wave_speeds(iron, REGISTRY.plugin("eos", "linear").obj())   # the run's linear EOS
     p = make_particles(x, dx ** 2, [iron], 0, 300.0, 2)
     v = np.zeros((p.n, 3))
     v[:, 1 if wave == "P" else 0] = -1.0 * np.exp(-((x[:, 1] + H / 2) / (H / 20)) ** 2)
