@@ -39,7 +39,10 @@ def _sweeps(seed, n, dim, kernel, diss_kind, corrected, art, xsph, ghosts, with_
     B = cloud_corrected_matrices(x, m, rho, h, dim, kernel) if corrected else None
     diss = {"none": None,
             "monaghan": MonaghanAV(1.0, 2.0, float(h), 0.01 * h * h, cs, rng.uniform(0.2, 1.0, n)),
-            "riemann": RiemannAcoustic(3.0, True, -sig[:, 0], cs, None)}[diss_kind]
+            "riemann": RiemannAcoustic(3.0, True, -sig[:, 0], cs, None),
+            # the reconstructed jump (sphv.dissipation.reconstruction), with random velocity gradients
+            "monaghan-reconstructed": MonaghanAV(1.0, 2.0, float(h), 0.01 * h * h, cs, rng.uniform(0.2, 1.0, n),
+                                                 rng.normal(0.0, 1e8, (n, 9)))}[diss_kind]
     art_t = None
     if art:
         R = np.zeros((n, 6))
@@ -68,7 +71,7 @@ def _sweeps(seed, n, dim, kernel, diss_kind, corrected, art, xsph, ghosts, with_
 #: the term combinations checked (each is a compile of both sweeps, so a few that together switch every
 #: term on): (dim, dissipation, corrected gradient, artificial stress, XSPH, conduction)
 COMBOS = [(3, "monaghan", False, True, True, True), (2, "riemann", True, False, False, True),
-          (2, "monaghan", False, False, True, False), (1, "none", False, True, False, True)]
+          (2, "monaghan-reconstructed", False, False, True, False), (1, "none", False, True, False, True)]
 
 
 @settings(max_examples=12, deadline=None)

@@ -17,14 +17,16 @@ from numba import njit, prange
 
 from ..registry import Param, register
 from . import Dissipation, pair_model
+from .reconstruction import rate_copy, reconstructed_jump
 
 #: the pair term's data: coefficients, h, the regularisation 0.01 h^2, sound speeds, Balsara factors
-MonaghanAV = namedtuple("MonaghanAV", "alpha beta h eta2 cs fav")
+MonaghanAV = namedtuple("MonaghanAV", "alpha beta h eta2 cs fav Lr", defaults=(None,))
 
 
 @pair_model(MonaghanAV)
 def _monaghan_pair(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho):
-    vr = -(u0 * d0 + u1 * d1 + u2 * d2)          # v_ij . x_ij
+    # v_ij . x_ij = -r J, J the normal jump along e_ab (reconstructed: sphv.dissipation.reconstruction)
+    vr = -reconstructed_jump(model.Lr, i, j, d0, d1, d2, u0 * d0 + u1 * d1 + u2 * d2)
     if vr < 0.0:
         cs, fav = model.cs, model.fav
         mu = model.h * vr / (r2 + model.eta2)
@@ -54,17 +56,25 @@ _WHY = "a negative artificial viscosity would feed energy into every compression
     Param("alpha", 1.0, "1", "linear term (shock capturing)", low=0.0, why=_WHY),
     Param("beta", 2.0, "1", "quadratic term (against interpenetration)", low=0.0, why=_WHY),
     Param("balsara", False, "1", "Balsara switch: off in shear and rotation, on in compression"),
+    Param("reconstruction", "none", "1", "none: mu_ab from the pair's whole velocity jump; linear: from what a "
+          "limited linear reconstruction leaves (sphv.dissipation.reconstruction; Frontiere et al. 2017)",
+          choices=("none", "linear")),
 ])
 class Monaghan(Dissipation):
     """Monaghan (1992) artificial viscosity, optionally with the Balsara (1995) switch."""
 
-    def __init__(self, alpha=1.0, beta=2.0, balsara=False):
+    def __init__(self, alpha=1.0, beta=2.0, balsara=False, reconstruction="none"):
         self.alpha, self.beta, self.balsara = float(alpha), float(beta), bool(balsara)
+        self.reconstruction = str(reconstruction)
+        self._Lr = None
 
     def allocate(self, p) -> None:
         p.add("f_av", fill=1.0)
+        if self.reconstruction == "linear":
+            p.add("L_rec", (9,))
 
     def prepare(self, p, h: float) -> None:
+        self._Lr = rate_copy(p) if self.reconstruction == "linear" else None
         if self.balsara:
             balsara(p["L"], p["cs"], h, p.n, p["f_av"])
 
@@ -73,4 +83,4 @@ class Monaghan(Dissipation):
         stands (a viscous pressure ~ rho Pi, times 2 pi r), so ``ring`` changes nothing."""
         if not (self.alpha > 0.0 or self.beta > 0.0):
             return None
-        return MonaghanAV(self.alpha, self.beta, float(h), 0.01 * h * h, p["cs"], p["f_av"])
+        return MonaghanAV(self.alpha, self.beta, float(h), 0.01 * h * h, p["cs"], p["f_av"], self._Lr)

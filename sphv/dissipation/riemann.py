@@ -53,10 +53,11 @@ import numpy as np
 from ..pairs import ring_circumference
 from ..registry import Param, register
 from . import Dissipation, continuity_model, pair_model
+from .reconstruction import rate_copy, reconstructed_jump
 
 #: the pair term's data: the limiter's eta, pressures and sound speeds of the particles, and in (r, z)
 #: their ring radii (None in Cartesian coordinates)
-RiemannAcoustic = namedtuple("RiemannAcoustic", "eta limited P cs ring", defaults=(None,))
+RiemannAcoustic = namedtuple("RiemannAcoustic", "eta limited P cs ring Lr", defaults=(None, None))
 #: the continuity term's data: pressures and sound speeds
 RiemannContinuity = namedtuple("RiemannContinuity", "P cs")
 
@@ -71,7 +72,8 @@ def _riemann_pair(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho):
     za = rho[i] / ra * cs[i]
     zb = rho[j] / rb * cs[j]
     zs = za + zb
-    jump = (u0 * d0 + u1 * d1 + u2 * d2) / np.sqrt(r2)      # U_L - U_R = (v_a - v_b) . e_ab
+    r = np.sqrt(r2)
+    jump = reconstructed_jump(model.Lr, i, j, d0, d1, d2, u0 * d0 + u1 * d1 + u2 * d2) / r  # U_L - U_R = (v_a - v_b) . e_ab
     cbar = 0.5 * (cs[i] + cs[j])
     beta = min(model.eta * max(jump, 0.0), cbar) if model.limited else cbar
     pstar = (zb * P[i] + za * P[j]) / zs + za * zb / zs * (beta / cbar) * jump
@@ -104,18 +106,27 @@ def _riemann_continuity(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, 
     Param("continuity", False, "1", "the interface velocity U* in the continuity equation (Zhang et al. 2017): "
           "diffuses the pressure, damping acoustic noise; false (default): the seed's drho/dt = -rho tr L (R2: U* "
           "damps the Taylor-Green vortex's kinetic energy by 4 % more at 50 x 50 and does not lower its L1 error)"),
+    Param("reconstruction", "none", "1", "none: the solver sees the pair's whole normal velocity jump; linear: only "
+          "what a limited linear reconstruction from the two particles' velocity gradients leaves "
+          "(sphv.dissipation.reconstruction), so a smooth flow is not dissipated", choices=("none", "linear")),
 ])
 class Riemann(Dissipation):
     """Low-dissipation acoustic Riemann solver (Zhang, Hu & Adams 2017) with impedance-weighted states."""
 
     budget_key = "riemann_dissipation_J"
 
-    def __init__(self, eta=3.0, limiter=True, continuity=False):
+    def __init__(self, eta=3.0, limiter=True, continuity=False, reconstruction="none"):
         self.eta, self.limiter, self.continuity = float(eta), bool(limiter), bool(continuity)
+        self.reconstruction = str(reconstruction)
 
     def allocate(self, p) -> None:
         if self.continuity:
             p.add("drho_d")
+        if self.reconstruction == "linear":
+            p.add("L_rec", (9,))
+
+    def prepare(self, p, h: float) -> None:
+        self._Lr = rate_copy(p) if self.reconstruction == "linear" else None
 
     def continuity_term(self, p, h: float):
         return RiemannContinuity(p["P"], p["cs"]) if self.continuity else None
@@ -123,4 +134,4 @@ class Riemann(Dissipation):
     def term(self, p, h: float, ring=None):
         """(r, z) (``ring``): P* from the physical states (impedances rho c with rho = eta / (2 pi r)),
         its pair force weighted by the ring factor pi (r_a + r_b): a uniform pressure exerts none."""
-        return RiemannAcoustic(self.eta, self.limiter, p["P"], p["cs"], ring)
+        return RiemannAcoustic(self.eta, self.limiter, p["P"], p["cs"], ring, getattr(self, "_Lr", None))

@@ -35,7 +35,7 @@ from ..kernels import kernel_fac, kernel_w
 from ..neighbours import counting_sort
 from ..pairs import separation
 from ..thermal.pairwise import heat_pair
-from .momentum import _artificial_stress_pair, _axis_times_b, _row_times_b, _stress_pair, _stress_row0_j
+from .momentum import _artificial_stress_pair, _axis_times_b, _row_times_b, _stress_pair, _stress_row0_j, _viscous_pair
 
 
 @njit(cache=True)
@@ -77,7 +77,7 @@ def slabs(x, n_real, width, dim):
 
 @njit(cache=True, inline="always")
 def _slab_pass(k, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat, xsph, slab, order,
-               start, acc, g, eav, q, xs, bad, aq, axis_q):
+               start, acc, g, eav, q, xs, bad, aq, axis_q, visc, evs):
     ih = 1.0 / h
     for t in range(start[k], start[k + 1]):
         i = order[t]
@@ -92,6 +92,7 @@ def _slab_pass(k, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, 
         x2 = 0.0
         qa0 = 0.0
         qa1 = 0.0
+        ev = 0.0
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
             real = j < n_real
@@ -155,11 +156,18 @@ def _slab_pass(k, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, 
                 t1 += e1
                 t2 += e2
                 e += ee
+            cv = 0.0
+            if visc is not None:
+                c0, c1, c2, cv = _viscous_pair(visc, i, j, d0, d1, d2, r2, f, u0, u1, u2, m, rho)
+                t0 += c0
+                t1 += c1
+                t2 += c2
             vj = m[j] / rho[j]
             a0 += t0
             a1 += t1
             a2 += t2
             ea += e
+            ev += cv
             qa += hq
             x0 += y0
             x1 += y1
@@ -180,6 +188,8 @@ def _slab_pass(k, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, 
                 acc[j, 1] -= r * t1
                 acc[j, 2] -= r * t2
                 eav[j] += r * e
+                if visc is not None:
+                    evs[j] += r * cv
                 if heat is not None:
                     q[j] -= hq * (m[i] * rho[j]) / (m[j] * rho[i])
                 if xsph is not None:
@@ -199,6 +209,8 @@ def _slab_pass(k, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, 
         acc[i, 1] += a1
         acc[i, 2] += a2
         eav[i] += ea
+        if visc is not None:
+            evs[i] += ev
         q[i] += qa
         xs[i, 0] += x0
         xs[i, 1] += x1
@@ -219,9 +231,9 @@ def _slab_pass(k, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, 
 
 @njit(parallel=True, cache=True)
 def momentum_sweep_half(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat, xsph, dvdt, L,
-                        de_av, dedt_th, xdot, slab, order, start, axis_q=None):
+                        de_av, dedt_th, xdot, slab, order, start, axis_q=None, visc=None, de_visc=None):
     """The outputs of :func:`sphv.mechanics.momentum.momentum_sweep` (without its continuity and rows
-    arguments; ``axis_q``: the (r, z) axis term, as there), each pair evaluated once; ``slab``, ``order``, ``start`` from :func:`slabs`.  Returns False
+    arguments; ``axis_q``: the (r, z) axis term, ``visc``, ``de_visc``: the pairwise viscosity, as there), each pair evaluated once; ``slab``, ``order``, ``start`` from :func:`slabs`.  Returns False
     (and the outputs are not to be used) when a listed pair spans more than adjacent slabs."""
     g = np.zeros((n_real, 9))
     q = np.zeros(n_real)
@@ -233,11 +245,13 @@ def momentum_sweep_half(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, 
         dvdt[i, 1] = 0.0
         dvdt[i, 2] = 0.0
         de_av[i] = 0.0
+        if visc is not None:
+            de_visc[i] = 0.0
     ns = len(start) - 1
     for parity in range(2):
         for kk in prange((ns - parity + 1) // 2):
             _slab_pass(2 * kk + parity, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat,
-                       xsph, slab, order, start, dvdt, g, de_av, q, xs, bad, aq, axis_q)
+                       xsph, slab, order, start, dvdt, g, de_av, q, xs, bad, aq, axis_q, visc, de_visc)
     for i in prange(n_real):
         if B is not None:
             _row_times_b(L, B, i, 0, g[i, 0], g[i, 1], g[i, 2])

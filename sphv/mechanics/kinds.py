@@ -159,6 +159,10 @@ class NoStrength(Constitutive):
 
 
 class Viscosity:
+    #: False: the viscous stress 2 mu dev D is part of sigma (two passes: D from one sweep, its divergence in
+    #: the next); True: a pair term of the momentum sweep (sphv.mechanics.momentum._viscous_pair)
+    pairwise = False
+
     def mu(self, materials) -> np.ndarray:
         """The dynamic viscosity of each material's melt, Pa s."""
         raise NotImplementedError
@@ -170,6 +174,18 @@ class Newtonian(Viscosity):
 
     def mu(self, materials) -> np.ndarray:
         return np.array([m.viscosity or 0.0 for m in materials])
+
+
+@register("viscosity", "pairwise")
+class PairwiseNewtonian(Newtonian):
+    """The same Newtonian melt (2 mu dev D, zero bulk viscosity) with its Laplacian part div(mu grad v)
+    as a pair term (Morris, Fox & Zhu 1997; sphv.mechanics.momentum._viscous_pair) and the rest,
+    (mu/3) tr(D) I, in the stress: the Laplacian in one sweep instead of the stress's two, so its
+    modal error is the kernel's second moment's (decay rate of the Taylor-Green mode at 50 particles a
+    wavelength: -0.3 % against -1.4 %), and its heating is >= 0 pair by pair.  Cartesian geometries
+    only (the (r, z) hoop term -mu v_r / r^2 is not in it)."""
+
+    pairwise = True
 
 
 @register("viscosity", "none")

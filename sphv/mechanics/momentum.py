@@ -226,6 +226,37 @@ def _artificial_stress_pair(art, i, j, wq, mj, w0, w1, w2, box):
     return rxx * w0 + rxy * w1 + rxz * w2, rxy * w0 + ryy * w1 + ryz * w2, rxz * w0 + ryz * w1 + rzz * w2
 
 
+#: the pairwise Newtonian viscosity's data (sphv.mechanics.kinds.PairwiseNewtonian): each particle's
+#: dynamic viscosity (0 where it is not melt), Pa s
+PairViscosity = namedtuple("PairViscosity", "mu")
+
+
+@njit(cache=True, inline="always")
+def _viscous_pair(visc, i, j, d0, d1, d2, r2, f, u0, u1, u2, m, rho):
+    """One pair's viscous acceleration of i and heating (per unit mass of i): the Laplacian part
+    (1/rho) div(mu grad v) of a Newtonian melt's (1/rho) div(2 mu dev D) (Morris, Fox & Zhu 1997),
+
+        a_ab = m_b (mu_a + mu_b) / (rho_a rho_b) G u,   u = v_b - v_a, G = -W'(r)/r >= 0,
+
+    2 sum V_b u G ~ lap v over a full neighbourhood (the kernel's second moment, which a lattice
+    keeps to 1e-3 at h = dx with the quintic spline).  G is finite as r -> 0 (W' ~ r W''(0)), so
+    Morris's regularisation r^2 / (r^2 + 0.01 h^2), a fixed -0.5 % of the operator at h = dx that does
+    not converge away, is left out.  The rest of the operator, (mu/3) grad div v
+    for uniform mu, is an isotropic stress (mu/3) tr(D) I in sigma (assemble_stress's ``mu_iso``).
+    (A line-of-centres form, Espanol & Revenga 2003, would carry it in the pair term, but it rests on
+    the fourth moment, which a square lattice at h = dx misses by 17 % (xxyy 0.208 against 1/4),
+    a 2 % error of the decay rate that does not converge.)  The force is antisymmetric (momentum
+    exact; not along x_ab, so angular momentum is not); the heating e = 1/2 a_ab . u >= 0 is the
+    pair's work."""
+    g = -f * m[j] * (visc.mu[i] + visc.mu[j]) / (rho[i] * rho[j])
+    if g == 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    a0 = g * u0
+    a1 = g * u1
+    a2 = g * u2
+    return a0, a1, a2, 0.5 * (a0 * u0 + a1 * u1 + a2 * u2)
+
+
 @njit(cache=True, inline="always")
 def _stress_row0_j(sig, B, j, c, w0, w1, w2, box):
     """c (sigma_b . grad W)_0, or c (sigma_b B_b . grad W)_0: the r-row of b's share of the stress term."""
@@ -260,7 +291,7 @@ def _axis_times_b(axis_q, B, i, q0, q1):
 
 @njit(parallel=True, cache=True)
 def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat, xsph, dvdt, L, de_av,
-                   dedt_th, xdot, cont=None, drho_d=None, axis_q=None, rows=None):
+                   dedt_th, xdot, cont=None, drho_d=None, axis_q=None, rows=None, visc=None, de_visc=None):
     """One pass over the pairs for the whole thermo-mechanical right-hand side (sphv.pairs):
 
     * always: the stress term (``B``: None for the kernel gradient, else the corrected-gradient
@@ -273,6 +304,8 @@ def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss,
     * ``heat``: a conduction pair term (sphv.thermal.pairwise.PairHeat; None: off), its rate into
       ``dedt_th``: one pair loop for a thermo-mechanical evaluation;
     * ``xsph``: an :data:`XSPH` (None: off), the smoothed velocity into ``xdot``;
+    * ``visc``: a :data:`PairViscosity` (None: the melt's viscosity, if any, is in ``sig``), its
+      acceleration into ``dvdt`` and its heating into ``de_visc``;
     * ``cont``: a dissipation model's continuity term (sphv.dissipation.pair_continuity; None: off),
       its d rho / dt into ``drho_d``;
     * ``axis_q``: axisymmetric (r, z) (None: Cartesian).  The caller passes the ring-weighted fields
@@ -314,6 +347,7 @@ def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss,
         rd = 0.0
         qa0 = 0.0
         qa1 = 0.0
+        ev = 0.0
         for p in range(off[i], off[i + 1]):
             j = nbr[p]
             d0, d1, d2, r2 = separation(x, i, j, box)
@@ -368,6 +402,12 @@ def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss,
                 a1 += e1
                 a2 += e2
                 eav += ee
+            if visc is not None:
+                c0, c1, c2, ce = _viscous_pair(visc, i, j, d0, d1, d2, r2, f, u0, u1, u2, m, rho)
+                a0 += c0
+                a1 += c1
+                a2 += c2
+                ev += ce
             if cont is not None:
                 rd += pair_continuity(cont, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho)
         dvdt[i, 0] = a0
@@ -396,6 +436,8 @@ def momentum_sweep(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss,
             xdot[i, 2] = v[i, 2] + xsph.eps * x2
         if cont is not None:
             drho_d[i] = rd
+        if visc is not None:
+            de_visc[i] = ev
         if axis_q is not None:
             _axis_times_b(axis_q, B, i, qa0, qa1)
 

@@ -29,14 +29,17 @@ from ..eos import sound_speed as _c
 from ..boundaries import sync_mirrors
 from ..pairs import box_of
 from ..thermal.pairwise import PairHeat
-from .momentum import (XSPH, ArtificialStress, artificial_stress_tensor, corrected_gradient_matrix, dormant_rows,
-                       heat_rows, momentum_sweep)
+from .momentum import (XSPH, ArtificialStress, PairViscosity, artificial_stress_tensor, corrected_gradient_matrix,
+                       dormant_rows, heat_rows, momentum_sweep)
 
 
 @njit(parallel=True, cache=True)
-def assemble_stress(rho, e, e0, mat, phase, eos, eosc, G, mu, S, L, n, P, cs, sig, has_phase, strength, p_floor):
+def assemble_stress(rho, e, e0, mat, phase, eos, eosc, G, mu, S, L, n, P, cs, sig, has_phase, strength, p_floor,
+                    mu_iso=None):
     """Pressure and sound speed from the EOS ``eos`` (sphv.eos: 0 for sphv's own, a plug-in's named
-    tuple) with the material rows ``eosc``; the stress sigma = -P I + s (solid) or -P I + 2 mu dev(D)."""
+    tuple) with the material rows ``eosc``; the stress sigma = -P I + s (solid) or -P I + 2 mu dev(D)
+    in the melt, plus ``mu_iso`` tr(D) I there (per material; the pairwise viscosity's
+    (mu/3) div v, whose Laplacian part is a pair term; None: nothing)."""
     for i in prange(n):
         c = eosc[mat[i]]
         from_e = e[i] - e0[i]
@@ -54,6 +57,11 @@ def assemble_stress(rho, e, e0, mat, phase, eos, eosc, G, mu, S, L, n, P, cs, si
             sig[i, 3] = m2 * 0.5 * (L[i, 1] + L[i, 3])
             sig[i, 4] = m2 * 0.5 * (L[i, 2] + L[i, 6])
             sig[i, 5] = m2 * 0.5 * (L[i, 5] + L[i, 7])
+            if mu_iso is not None:
+                b = mu_iso[mat[i]] * 3.0 * tr
+                sig[i, 0] += b
+                sig[i, 1] += b
+                sig[i, 2] += b
         else:
             sig[i, 0] = -P[i] + S[i, 0]
             sig[i, 1] = -P[i] + S[i, 1]
@@ -225,6 +233,8 @@ class Mechanics(Module):
         self.G = np.array([m.shear_modulus or 0.0 for m in materials])
         self.Y = np.array([m.yield_stress if m.yield_stress is not None else np.inf for m in materials])
         self.mu = self.viscosity.mu(materials)
+        # with a pairwise viscosity the stress carries none (mu_stress = 0) and the sweep's pair term does it
+        self.mu_stress = np.zeros_like(self.mu) if self.viscosity.pairwise else self.mu
         self.L = np.array([m.latent_heat or 0.0 for m in materials])
         self.strength, self.cfl = self.constitutive.strength, float(cfl)
         self.budget = {"plastic_J": 0.0, "viscous_J": 0.0, self.dissipation.budget_key: 0.0}
@@ -249,7 +259,8 @@ class Mechanics(Module):
         bad = [name for name, on in (("density: summation", self.summation),
                                      ("artificial_stress", self.art_eps > 0), ("xsph", self.xsph > 0),
                                      ("riemann continuity", getattr(self.dissipation, "continuity", False)),
-                                     ("regularisation", self.regularisation.active)) if on]
+                                     ("regularisation", self.regularisation.active),
+                                     ("viscosity: pairwise", self.viscosity.pairwise)) if on]
         if bad:
             raise InputError(f"the axisymmetric mechanics does not support {', '.join(bad)} yet", key="geometry",
                              expected="cartesian geometry for these options")
@@ -264,7 +275,8 @@ class Mechanics(Module):
             p.add(name, shape)
         if self.corrected:                  # inverse moment matrices: identity until the first evaluation
             p.add("B_corr", (6,))[:, :3] = 1.0
-        for name in ("P", "cs", "drhodt", "dedt_mech", "de_av", "eps_p"):
+        for name in ("P", "cs", "drhodt", "dedt_mech", "de_av", "eps_p", *(("de_visc",) if self.viscosity.pairwise
+                                                                          else ())):
             p.add(name)
         self.dissipation.allocate(p)
         self.regularisation.allocate(p)
@@ -334,8 +346,9 @@ class Mechanics(Module):
             if p.ghosts is not None and p.ghosts.n:
                 sync_mirrors(p, ("B_corr",))
         # over ghosts too (mirror ghosts carry their sources' reflected state, so theirs is the reflected stress)
-        assemble_stress(p.rho, p.e, p["e0"], p.mat, p["phase"], self.eos_model, self.eosc, self.G, self.mu, p["S"],
-                        p["L"], p.n, p["P"], p["cs"], p["sig"], has_phase, self.strength, self.p_floor)
+        assemble_stress(p.rho, p.e, p["e0"], p.mat, p["phase"], self.eos_model, self.eosc, self.G, self.mu_stress, p["S"],
+                        p["L"], p.n, p["P"], p["cs"], p["sig"], has_phase, self.strength, self.p_floor,
+                        self.mu / 3.0 if self.viscosity.pairwise else None)
         st = self.surface_tension
         art = None
         if self.art_eps > 0:
@@ -348,17 +361,22 @@ class Mechanics(Module):
         sig_s = p["sig"] * (2.0 * np.pi * ring)[:, None] if axi else p["sig"]
         # a continuity term (the Riemann solver's U*) is a pressure-difference flux even at rest: no dormant rows
         rows, dormant = (self._rows, self._dormant) if cont is None else (None, None)
+        visc = None
+        if self.viscosity.pairwise:       # each particle's viscosity where it is melt (the rule of assemble_stress)
+            visc = PairViscosity(self.mu[p.mat[:p.n]] * self.liquid(p))
         if (self.pair_loop == "half" and cont is None and dormant is None
-                and self._half(p, nl, rho_s, sig_s, B, heat, art, xsph, ring)):
+                and self._half(p, nl, rho_s, sig_s, B, heat, art, xsph, ring, visc)):
             pass
         else:
             momentum_sweep(self.box, p.x, p["v"], p.m, rho_s, sig_s, B, nr, nl.off, nl.nbr, kid, self.h, self.s,
                            self.dissipation.term(p, self.h, ring), art, heat, xsph, p["dvdt"], p["L"], p["de_av"],
                            None if heat is None else p.add("dedt"), p["xdot"] if xsph is not None else None,
-                           cont, None if cont is None else p["drho_d"], p["axis_q"] if axi else None, rows)
+                           cont, None if cont is None else p["drho_d"], p["axis_q"] if axi else None, rows,
+                           visc, None if visc is None else p["de_visc"])
         if dormant is not None:             # the skipped rows: exact zeros, and their conduction
             d = dormant
-            for name in ("dvdt", "L", "de_av", *(("xdot",) if xsph is not None else ()), *(("axis_q",) if axi else ())):
+            for name in ("dvdt", "L", "de_av", *(("xdot",) if xsph is not None else ()), *(("axis_q",) if axi else ()),
+                         *(("de_visc",) if visc is not None else ())):
                 p[name][d] = 0.0
             if heat is not None:
                 heat_rows(self.box, p.x, p.m, rho_s, d, nl.off, nl.nbr, kid, self.h, self.s, heat, p["dedt"])
@@ -368,6 +386,8 @@ class Mechanics(Module):
             self._hoop(p)
         mechanics_rates(p.rho, p["sig"], p["S"], p["L"], p.mat, p["phase"], self.G, nr, has_phase, self.strength,
                         p["drhodt"], p["dSdt"], p["dedt_mech"], p["de_av"])
+        if visc is not None:       # the pairwise viscosity's heating (its stress power is not in sigma : L)
+            p["dedt_mech"][:nr] += p["de_visc"][:nr]
         if axi:     # the work of the r-row's signed ring weight behind the axis (momentum_sweep, axis_q)
             sg, q = p["sig"][:nr], p["axis_q"][:nr]
             p["dedt_mech"][:nr] -= 2.0 * (sg[:, 0] * q[:, 0] + sg[:, 3] * q[:, 1]) / p.rho[:nr]
@@ -383,7 +403,7 @@ class Mechanics(Module):
             if self.xsph > 0:
                 p["xdot"][:nr][fx] = 0.0
 
-    def _half(self, p, nl, rho_s, sig_s, B, heat, art, xsph, ring=None) -> bool:
+    def _half(self, p, nl, rho_s, sig_s, B, heat, art, xsph, ring=None, visc=None) -> bool:
         """The half-pair sweep (sphv.mechanics.halfpair) into the gather sweep's outputs; False when a listed
         pair is longer than the slabs are wide (the caller then runs the gather sweep)."""
         from ..neighbours import CUT_SKIN
@@ -396,7 +416,8 @@ class Mechanics(Module):
                                  self.h, self.s, self.dissipation.term(p, self.h, ring), art, heat, xsph, p["dvdt"],
                                  p["L"], p["de_av"], None if heat is None else p.add("dedt"),
                                  p["xdot"] if xsph is not None else None, slab, order, start,
-                                 p["axis_q"] if ring is not None else None)
+                                 p["axis_q"] if ring is not None else None, visc,
+                                 None if visc is None else p["de_visc"])
         if not ok:
             self.half_fallbacks += 1
         return bool(ok)
@@ -484,7 +505,9 @@ class Mechanics(Module):
                 self.dissipation_by_group[key] = self.dissipation_by_group.get(key, 0.0) + dt * float(by[2 * k + col])
         mu = self.mu[p.mat[:nr]]
         liquid = (mu > 0) & ((not self.strength) | (self.has("f") & (p["phase"][:nr] == 2)))
-        if liquid.any():
+        if self.viscosity.pairwise:       # the pair term's heating, >= 0 pair by pair
+            b["viscous_J"] += dt * float(np.sum(p.m[:nr] * p["de_visc"][:nr]))
+        elif liquid.any():
             L = p["L"][:nr][liquid]
             D = 0.5 * (L.reshape(-1, 3, 3) + L.reshape(-1, 3, 3).transpose(0, 2, 1))
             Dd = D - np.trace(D, axis1=1, axis2=2)[:, None, None] / 3 * np.eye(3)

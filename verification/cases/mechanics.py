@@ -32,6 +32,18 @@ def _lattice_moment(kernel):
     return float(np.sum(j * g))
 
 
+def _lattice_second_moment(kernel):
+    """m2 = sum_b V_b y_b^2 G(y_b) on a 1D lattice (dx = 1, the kernel's own h), G = -W'(r)/r: the
+    factor the pair Laplacian's 2 sum V u G puts on a smooth mode's second derivative (1 for a full
+    continuous neighbourhood)."""
+    h = kernel.h_factor
+    n = int(np.ceil(kernel.support * h)) + 1
+    y = np.arange(-n, n + 1, dtype=float)
+    y = y[y != 0]
+    gw = kernel.grad(np.c_[-y, np.zeros((len(y), 2))], h, 1)[:, 0]      # grad_a W at x_a - x_b = -y
+    return float(np.sum(gw * y))
+
+
 def standing_wave(kernel, N, integrator, density="continuity", gradient="standard", dissipation=None):
     """``dissipation``: a dissipation spec ({model: ...}); None: the seed preset with alpha = beta = 0."""
     mat, _ = seed_material()
@@ -117,9 +129,11 @@ def case_m3(quick=False):
     return out
 
 
-def shear_wave(kernel, N, integrator, mu, diss=None, reg=None):
+def shear_wave(kernel, N, integrator, mu, diss=None, reg=None, viscosity="newtonian"):
     """Decaying transverse shear wave v_y = V0 sin(kx) exp(-nu k^2 t) in a periodic 1D viscous melt;
-    ``diss``, ``reg``: a pair dissipation and a regularisation by spec (default: none of either)."""
+    ``diss``, ``reg``: a pair dissipation and a regularisation by spec (default: none of either);
+    ``viscosity``: the viscous operator (newtonian: the seed's stress form; pairwise: its Laplacian
+    as a pair term)."""
     from sphv.materials import material_from_dict
     melt = material_from_dict({"name": "test melt", "density": "7870 kg/m^3", "heat_capacity": "560 J/(kg*K)",
                                "conductivity": "28 W/(m*K)", "viscosity": f"{mu} Pa*s",
@@ -136,6 +150,7 @@ def shear_wave(kernel, N, integrator, mu, diss=None, reg=None):
     h = kern.h_factor * dx
     dom = Domain.box([0.0], [WAVELENGTH], [True])
     mech = REGISTRY.get("mechanics", "seed")(kern, h, 1, dom, [melt], eos="linear", strength=False,
+                                              viscosity=REGISTRY.from_spec("viscosity", viscosity),
                                               dissipation=REGISTRY.from_spec("dissipation", diss or "none"),
                                               regularisation=REGISTRY.from_spec("regularisation", reg or "none"))
     with Timer() as tm:
@@ -157,24 +172,40 @@ def case_m5(quick=False):
     kernels = ("cubic", "quintic") if quick else tuple(sorted(KERNELS))
     # no pair dissipation with each kernel; then the drop study's quintic with a Riemann solver and with
     # particle shifting too: neither may pollute a smooth viscous flow
-    combos = [(k, None, None) for k in kernels] + [("quintic", "riemann", None), ("quintic", "riemann", "shifting")]
-    for kern, diss, reg in combos:
-        label = f"heun/{kern}" + (f"/{diss}" if diss else "") + (f"+{reg}" if reg else "")
+    # and the pairwise viscosity (its Laplacian as a pair term) with each kernel
+    combos = ([(k, None, None, "newtonian") for k in kernels]
+              + [("quintic", "riemann", None, "newtonian"), ("quintic", "riemann", "shifting", "newtonian")]
+              + [(k, None, None, "pairwise") for k in kernels])
+    for kern, diss, reg, visc in combos:
+        label = (f"heun/{kern}" + (f"/{diss}" if diss else "") + (f"+{reg}" if reg else "")
+                 + ("/pairwise viscosity" if visc == "pairwise" else ""))
         r = Result("M5", label, "1D periodic transverse shear wave in a Newtonian melt (mu = 5.4 Pa s)",
                    "v_y = V0 sin(kx) exp(-nu k^2 t), nu = mu / rho")
         for N in (16, 32, 64, 128):
-            rate_err, l2, s, w = shear_wave(kern, N, "heun", mu, diss and {"model": diss}, reg and {"model": reg})
+            rate_err, l2, s, w = shear_wave(kern, N, "heun", mu, diss and {"model": diss}, reg and {"model": reg},
+                                            visc)
             r.levels.append(Level(N, WAVELENGTH / N, {"L2": l2, "rate_err": rate_err}, w, s.p.n_real, s.stats.steps))
+        pair = visc == "pairwise"
         mom = _lattice_moment(KERNELS[kern])
         r.metrics["lattice_first_moment"] = mom
+        if pair:         # the pair Laplacian carries the lattice's second moment m2 once, not m1 twice
+            m2 = _lattice_second_moment(KERNELS[kern])
+            r.metrics["lattice_second_moment"] = m2
         xs = s.p.real("x")[:, 0]
         r.profile = {"x": xs, "sph": s.p.real("v")[:, 1],
                      "ref": V0 * np.sin(2 * np.pi / WAVELENGTH * xs) * np.exp(-1.0),
                      "xlabel": "x (m)", "ylabel": "v_y (m/s) after one decay time"}
-        floor = abs(mom - 1.0) > 1e-3
+        bias = (m2 if pair else mom * mom)      # the operator's lattice factor on nu k^2
+        floor = abs(bias - 1.0) > 2e-3
         r.checks = [Check("|decay rate / nu k^2 - 1| (finest)", abs(r.levels[-1].errors["rate_err"]), "<=", 0.01,
                           "a second-order operator resolves a 128-particle wave's decay to well under 1 %")]
-        if floor:
+        if floor and pair:
+            for lv in r.levels:
+                lv.errors["rate_err_op"] = abs((1.0 + lv.errors["rate_err"]) / bias - 1.0)
+            r.checks.append(Check("order of the decay-rate error vs m2 nu k^2", r.order("rate_err_op"), ">=", 1.5,
+                                  f"the pair Laplacian scales the rate by the lattice second moment m2 = {m2:.4f}; "
+                                  "with that bias removed the rest is the O((kh)^2) dispersion of a smooth mode"))
+        elif floor:
             # the operator's limit: two gradient passes scale the viscous term by m1^2
             for lv in r.levels:
                 lv.errors["rate_err_op"] = abs((1.0 + lv.errors["rate_err"]) / (mom * mom) - 1.0)
@@ -183,9 +214,12 @@ def case_m5(quick=False):
                                   "with that bias removed the rest is the O((kh)^2) dispersion of a smooth mode"))
         else:
             r.checks.append(Check("order L2(v_y)", r.order(), ">=", 1.5, "smooth mode on a lattice: second order expected"))
-        if floor and abs(mom * mom - 1.0) >= 0.5 * 0.01:   # declared where the predicted floor takes half the tolerance
-            r.expect_fail("|decay rate / nu k^2 - 1| (finest)", f"lattice first moment {mom:.4f}: the viscous term's two gradient passes carry "
-                                  f"its square, a {abs(mom * mom - 1) * 100:.1f} % decay-rate bias")
+        if floor and abs(bias - 1.0) >= 0.5 * 0.01:   # declared where the predicted floor takes half the tolerance
+            why = (f"lattice second moment {m2:.4f}: the pair Laplacian carries it, a {abs(bias - 1) * 100:.1f} % "
+                   "decay-rate bias" if pair else
+                   f"lattice first moment {mom:.4f}: the viscous term's two gradient passes carry "
+                   f"its square, a {abs(bias - 1) * 100:.1f} % decay-rate bias")
+            r.expect_fail("|decay rate / nu k^2 - 1| (finest)", why)
         out.append(r)
     return out
 

@@ -29,15 +29,23 @@ FLUID = {"name": "Taylor-Green fluid (Re = 100)", "density": "1 kg/m^3", "heat_c
 RE = 100.0
 T_END = 2.0
 #: the combination the goal is held to, and the ones beside it that show what each piece does:
-#: name -> (dissipation spec, regularisation spec, resolutions)
+#: name -> (dissipation spec, regularisation spec, resolutions, the mechanics' gradient, the viscosity)
 SHIFTING = {"model": "shifting"}
-GOAL = "riemann+shifting"
+RECONSTRUCTED = {"model": "riemann", "reconstruction": "linear"}
+GOAL = "riemann (reconstructed) + shifting, corrected gradient, pairwise viscosity"
 VARIANTS = {
-    "riemann+shifting": ({"model": "riemann"}, SHIFTING, (25, 50, 100, 200)),
-    "riemann": ({"model": "riemann"}, "none", (25, 50)),
-    "riemann(U*)+shifting": ({"model": "riemann", "continuity": True}, SHIFTING, (25, 50)),
-    "none+shifting": ({"model": "none"}, SHIFTING, (25, 50)),
-    "monaghan+shifting": ({"model": "monaghan"}, SHIFTING, (25, 50)),
+    GOAL: (RECONSTRUCTED, SHIFTING, (25, 50, 100, 200), "corrected", "pairwise"),
+    "riemann + shifting, corrected gradient": ({"model": "riemann"}, SHIFTING, (25, 50, 100), "corrected",
+                                               "newtonian"),
+    "riemann + shifting, corrected gradient, pairwise viscosity": ({"model": "riemann"}, SHIFTING, (25, 50),
+                                                                   "corrected", "pairwise"),
+    "riemann (reconstructed) + shifting, corrected gradient": (RECONSTRUCTED, SHIFTING, (25, 50), "corrected",
+                                                               "newtonian"),
+    "riemann + shifting": ({"model": "riemann"}, SHIFTING, (25, 50, 100), "standard", "newtonian"),
+    "riemann": ({"model": "riemann"}, "none", (25, 50), "standard", "newtonian"),
+    "riemann(U*) + shifting": ({"model": "riemann", "continuity": True}, SHIFTING, (25, 50), "standard", "newtonian"),
+    "none + shifting": ({"model": "none"}, SHIFTING, (25, 50), "standard", "newtonian"),
+    "monaghan + shifting": ({"model": "monaghan"}, SHIFTING, (25, 50), "standard", "newtonian"),
 }
 #: the quick run: the goal's combination at three resolutions (about 10 minutes on 2 cores)
 QUICK_SIZES = (25, 50, 100)
@@ -50,9 +58,12 @@ def exact(x, t):
     return f * np.c_[-np.cos(X) * np.sin(Y), np.sin(X) * np.cos(Y)]
 
 
-def taylor_green(n, diss, reg="none", t_end=T_END, kernel="quintic"):
+def taylor_green(n, diss, reg="none", t_end=T_END, kernel="quintic", gradient="standard", viscosity="newtonian"):
     """(errors, solver, wall s) of one run on n x n particles: ``diss``, ``reg`` are plug-in specs as a
-    scene gives them (a mapping with ``model``, or a bare name)."""
+    scene gives them (a mapping with ``model``, or a bare name); ``gradient``: the mechanics' kernel
+    gradient (standard, or corrected: exact for linear fields, so the velocity gradient that the
+    shifting's correction and the melt's viscous stress use is too); ``viscosity``: newtonian (the
+    seed's 2 mu dev D in the stress) or pairwise (its Laplacian as a pair term)."""
     mat = material_from_dict(FLUID, "<verification/cases/taylor_green.py>")
     dx = 1.0 / n
     x = lattice([0.0, 0.0], [1.0, 1.0], dx)
@@ -65,6 +76,7 @@ def taylor_green(n, diss, reg="none", t_end=T_END, kernel="quintic"):
     h = k.h_factor * dx
     dom = Domain.box([0.0, 0.0], [1.0, 1.0], [True, True])
     mech = REGISTRY.get("mechanics", "seed")(k, h, 2, dom, [mat], eos="linear", strength=False,
+                                              gradient=gradient, viscosity=REGISTRY.from_spec("viscosity", viscosity),
                                               dissipation=REGISTRY.from_spec("dissipation", diss),
                                               regularisation=REGISTRY.from_spec("regularisation", reg))
     s = Solver(p, [mech], kernel=k, h=h, domain=dom, integrator="heun")
@@ -88,14 +100,14 @@ def taylor_green(n, diss, reg="none", t_end=T_END, kernel="quintic"):
           "per dissipation and regularisation")
 def case_r2(quick=False):
     out = []
-    for name, (diss, reg, sizes) in VARIANTS.items():
+    for name, (diss, reg, sizes, gradient, viscosity) in VARIANTS.items():
         if quick and name != GOAL:
             continue
         r = Result("R2", name, f"Taylor-Green vortex, Re = 100, c0 = 10 U, t = {T_END:g} (dissipation "
-                   f"{diss}, regularisation {reg})",
+                   f"{diss}, regularisation {reg}, {gradient} gradient, {viscosity} viscosity)",
                    "exact decay u(t) = u(0) exp(-8 pi^2 t / Re)")
         for n in (QUICK_SIZES if quick else sizes):
-            err, s, wall = taylor_green(n, diss, reg)
+            err, s, wall = taylor_green(n, diss, reg, gradient=gradient, viscosity=viscosity)
             r.levels.append(Level(n, 1.0 / n, err, wall, s.p.n_real, s.stats.steps))
         by = {lv.n: lv.errors for lv in r.levels}
         xs = s.p.real("x")
