@@ -101,7 +101,8 @@ def test_unsupported_modules_and_options_refuse_the_geometry():
     with pytest.raises(InputError, match="does not support the axisymmetric geometry") as e:
         Solver(p, [th], kernel=k, h=1e-6, geometry=geom)
     assert e.value.exit_code == 2
-    for opts in ({"density": "summation"}, {"xsph": 0.5}, {"artificial_stress": 0.3}):
+    for opts in ({"density": "summation"}, {"xsph": 0.5}, {"artificial_stress": 0.3},
+                 {"viscosity": REGISTRY.from_spec("viscosity", "pairwise")}):
         mech = REGISTRY.get("mechanics", "seed")(k, 1e-6, 2, Domain.open(), [steel], **opts)
         with pytest.raises(InputError, match="axisymmetric mechanics does not support"):
             Solver(p, [mech], kernel=k, h=1e-6, geometry=Axisymmetric())

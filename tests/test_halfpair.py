@@ -14,7 +14,7 @@ from sphv.dissipation.monaghan import MonaghanAV
 from sphv.dissipation.riemann import RiemannAcoustic
 from sphv.kernels import KERNELS
 from sphv.mechanics.halfpair import momentum_sweep_half, slabs
-from sphv.mechanics.momentum import XSPH, ArtificialStress, artificial_stress_tensor, momentum_sweep
+from sphv.mechanics.momentum import XSPH, ArtificialStress, PairViscosity, artificial_stress_tensor, momentum_sweep
 from sphv.neighbours import Domain, build
 from sphv.pairs import box_of
 from sphv.thermal.pairwise import PairHeat
@@ -25,7 +25,7 @@ ROOT = Path(__file__).resolve().parents[1]
 TOL = 1e-11
 
 
-def _sweeps(seed, n, dim, kernel, diss_kind, corrected, art, xsph, ghosts, with_heat=True):
+def _sweeps(seed, n, dim, kernel, diss_kind, corrected, art, xsph, ghosts, with_heat=True, with_visc=False):
     x, v, m, rho, sig, cs, h = _random_cloud(seed, n, dim, False, jitter=0.3)
     n = x.shape[0]
     rng = np.random.default_rng(seed + 1)
@@ -53,33 +53,37 @@ def _sweeps(seed, n, dim, kernel, diss_kind, corrected, art, xsph, ghosts, with_
     kk = rng.uniform(10, 50, n)
     mat = rng.integers(0, 2, n).astype(np.int32)
     heat = PairHeat(T, kk, kk * T, mat, True, rng.uniform(0.9, 1.1, n), (0.1 * h) ** 2, None) if with_heat else None
+    visc = PairViscosity(rng.uniform(0.0, 2e-2, n) * (rng.random(n) < 0.7)) if with_visc else None
     out = {}
     for mode in ("gather", "half"):
         dvdt, L, eav, dedt, xdot = np.zeros((n, 3)), np.zeros((n, 9)), np.zeros(n), np.zeros(n), np.zeros((n, 3))
+        ev = np.zeros(n)
         if mode == "gather":
             momentum_sweep(box, x, v, m, rho, sig, B, nreal, nl.off, nl.nbr, k.kid, h, s, diss, art_t, heat, xs,
-                           dvdt, L, eav, dedt, xdot if xsph else None)
+                           dvdt, L, eav, dedt, xdot if xsph else None, None, None, None, None, visc,
+                           ev if with_visc else None)
         else:
             slab, order, start = slabs(x, nreal, 1.01 * k.support * h, dim)
             assert momentum_sweep_half(box, x, v, m, rho, sig, B, nreal, nl.off, nl.nbr, k.kid, h, s, diss, art_t, heat,
-                                       xs, dvdt, L, eav, dedt, xdot if xsph else None, slab, order, start)
+                                       xs, dvdt, L, eav, dedt, xdot if xsph else None, slab, order, start, None, visc,
+                                       ev if with_visc else None)
         out[mode] = {"dvdt": dvdt[:nreal], "L": L[:nreal], "eav": eav[:nreal], "dedt": dedt[:nreal],
-                     "xdot": xdot[:nreal]}
+                     "xdot": xdot[:nreal], "de_visc": ev[:nreal]}
     return out, m[:nreal]
 
 
 #: the term combinations checked (each is a compile of both sweeps, so a few that together switch every
-#: term on): (dim, dissipation, corrected gradient, artificial stress, XSPH, conduction)
-COMBOS = [(3, "monaghan", False, True, True, True), (2, "riemann", True, False, False, True),
-          (2, "monaghan-reconstructed", False, False, True, False), (1, "none", False, True, False, True)]
+#: term on): (dim, dissipation, corrected gradient, artificial stress, XSPH, conduction, pairwise viscosity)
+COMBOS = [(3, "monaghan", False, True, True, True, False), (2, "riemann", True, False, False, True, True),
+          (2, "monaghan-reconstructed", False, False, True, False, False), (1, "none", False, True, False, True, False)]
 
 
 @settings(max_examples=12, deadline=None)
 @given(seed=st.integers(0, 2 ** 31), n=st.integers(20, 250), kernel=st.sampled_from(["cubic", "quintic", "wendland2"]),
        ghosts=st.booleans(), combo=st.sampled_from(COMBOS))
 def test_half_pair_sweep_equals_the_gather_sweep(seed, n, kernel, ghosts, combo):
-    dim, diss, corrected, art, xsph, heat = combo
-    out, m = _sweeps(seed, n, dim, kernel, diss, corrected, art, xsph, ghosts, heat)
+    dim, diss, corrected, art, xsph, heat, visc = combo
+    out, m = _sweeps(seed, n, dim, kernel, diss, corrected, art, xsph, ghosts, heat, visc)
     for f, g in out["gather"].items():
         scale = np.abs(g).max()
         assert np.abs(out["half"][f] - g).max() <= TOL * max(scale, 1e-300), f

@@ -77,7 +77,7 @@ def slabs(x, n_real, width, dim):
 
 @njit(cache=True, inline="always")
 def _slab_pass(k, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat, xsph, slab, order,
-               start, acc, g, eav, q, xs, bad, aq, axis_q, visc, evs):
+               start, acc, g, eav, q, xs, bad, aq, axis_q, visc):
     ih = 1.0 / h
     for t in range(start[k], start[k + 1]):
         i = order[t]
@@ -188,10 +188,10 @@ def _slab_pass(k, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, 
                 acc[j, 1] -= r * t1
                 acc[j, 2] -= r * t2
                 eav[j] += r * e
-                if visc is not None:
-                    evs[j] += r * cv
+                if visc is not None:     # q's second column: the viscous heating
+                    q[j, 1] += r * cv
                 if heat is not None:
-                    q[j] -= hq * (m[i] * rho[j]) / (m[j] * rho[i])
+                    q[j, 0] -= hq * (m[i] * rho[j]) / (m[j] * rho[i])
                 if xsph is not None:
                     xs[j, 0] -= r * y0
                     xs[j, 1] -= r * y1
@@ -210,8 +210,8 @@ def _slab_pass(k, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, 
         acc[i, 2] += a2
         eav[i] += ea
         if visc is not None:
-            evs[i] += ev
-        q[i] += qa
+            q[i, 1] += ev
+        q[i, 0] += qa
         xs[i, 0] += x0
         xs[i, 1] += x1
         xs[i, 2] += x2
@@ -236,7 +236,7 @@ def momentum_sweep_half(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, 
     arguments; ``axis_q``: the (r, z) axis term, ``visc``, ``de_visc``: the pairwise viscosity, as there), each pair evaluated once; ``slab``, ``order``, ``start`` from :func:`slabs`.  Returns False
     (and the outputs are not to be used) when a listed pair spans more than adjacent slabs."""
     g = np.zeros((n_real, 9))
-    q = np.zeros(n_real)
+    q = np.zeros((n_real, 2))          # the conduction's rate and the pairwise viscosity's heating
     xs = np.zeros((n_real, 3))
     bad = np.zeros(1, np.int64)
     aq = np.zeros((n_real if axis_q is not None else 0, 2))
@@ -245,13 +245,11 @@ def momentum_sweep_half(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, 
         dvdt[i, 1] = 0.0
         dvdt[i, 2] = 0.0
         de_av[i] = 0.0
-        if visc is not None:
-            de_visc[i] = 0.0
     ns = len(start) - 1
     for parity in range(2):
         for kk in prange((ns - parity + 1) // 2):
             _slab_pass(2 * kk + parity, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat,
-                       xsph, slab, order, start, dvdt, g, de_av, q, xs, bad, aq, axis_q, visc, de_visc)
+                       xsph, slab, order, start, dvdt, g, de_av, q, xs, bad, aq, axis_q, visc)
     for i in prange(n_real):
         if B is not None:
             _row_times_b(L, B, i, 0, g[i, 0], g[i, 1], g[i, 2])
@@ -263,7 +261,9 @@ def momentum_sweep_half(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, 
         if axis_q is not None:
             _axis_times_b(axis_q, B, i, aq[i, 0], aq[i, 1])
         if heat is not None:
-            dedt_th[i] = q[i] / rho[i]
+            dedt_th[i] = q[i, 0] / rho[i]
+        if visc is not None:
+            de_visc[i] = q[i, 1]
         if xsph is not None:
             xdot[i, 0] = v[i, 0] + xsph.eps * xs[i, 0]
             xdot[i, 1] = v[i, 1] + xsph.eps * xs[i, 1]
