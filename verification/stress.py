@@ -11,7 +11,9 @@ criterion, runs, and returns rows (parameter, outcome, figure) for the report.
                   smallest time step against the first, the detached fraction; where the 4 % criterion
                   stops holding
     disorder      conduction of a smooth mode on a lattice displaced at random by 0-30 % of the spacing:
-                  its error against the analytic decay, and the disorder at which it leaves the verified 1 %
+                  its error against the analytic decay, and the disorder at which it leaves the verified 1 %;
+                  the elastic wave speed of a standing wave in a 2D strip (standard and corrected
+                  gradient) and the disorder at which it leaves M3's verified 2 %
     contrast      two half-spaces in contact with conductivity ratios 1e-3 to 1e3 and density ratios 1 and 10:
                   the contact temperature against its analytic value, the profile against the erf solution
     long_run      an isolated, insulated elastic disc spinning and ringing for 1e5 steps (quick: 3e3), with
@@ -213,6 +215,59 @@ def sweep_disorder(quick):
     e0 = rows[0]["L2_error"]
     for r in rows:
         r["error_over_ordered"] = r["L2_error"] / e0 if e0 > 0 else math.inf
+    return rows + _elastic_disorder(quick)
+
+
+def elastic_wave_speed(jitter, seed, N=32, ny=6, gradient="standard"):
+    """|c / c_L - 1| of a standing longitudinal wave in a periodic 2D steel strip (N a wavelength, ny
+    across; linear EOS, J2 solid below yield, no dissipation, quintic h = dx, Heun) whose particles are
+    displaced at random by up to ``jitter`` dx: c from the first zero of the mode's projection, as
+    M3 measures it (M3's verified tolerance: 2 %)."""
+    mat, _ = seed_material()
+    G = mat.shear_modulus
+    K = mat.youngs_modulus * G / (3 * (3 * G - mat.youngs_modulus))
+    cL = np.sqrt((K + 4 * G / 3) / mat.density)
+    lam = 10e-6
+    dx = lam / N
+    k = 2 * np.pi / lam
+    rng = np.random.default_rng(seed)
+    box = [lam, ny * dx]
+    x = lattice([0.0, 0.0], box, dx)
+    x = np.mod(x + jitter * dx * rng.uniform(-1, 1, x.shape), box)
+    p = make_particles(x, dx * dx, [mat], 0, 1380.0, 2)
+    p["v"] = np.zeros((p.n, 3))
+    p["v"][:, 0] = 0.1 * np.sin(k * x[:, 0])
+    kern = KERNELS["quintic"]
+    h = kern.h_factor * dx
+    dom = Domain.box([0.0, 0.0], box, [True, True])
+    mech = REGISTRY.get("mechanics", "seed")(kern, h, 2, dom, [mat], eos="linear", alpha=0.0, beta=0.0,
+                                              gradient=gradient)
+    s = Solver(p, [mech], kernel=kern, h=h, domain=dom, integrator="heun")
+    amp = []
+    s.run(0.4 * 2 * np.pi / (cL * k),
+          callback=lambda sv: amp.append((sv.stats.t, 2 * np.mean(sv.p.real("v")[:, 0] * np.sin(k * sv.p.real("x")[:, 0])))))
+    a = np.array(amp)
+    neg = np.flatnonzero(a[:, 1] < 0)
+    if not neg.size:
+        return math.inf
+    i = neg[0]
+    t0 = a[i - 1, 0] + (0 - a[i - 1, 1]) / (a[i, 1] - a[i - 1, 1]) * (a[i, 0] - a[i - 1, 0])
+    return abs((np.pi / 2) / (k * t0) / cL - 1.0)
+
+
+def _elastic_disorder(quick):
+    rows = []
+    for grad in ("standard", "corrected"):
+        for jit in ((0.0, 0.1, 0.3) if quick else (0.0, 0.05, 0.1, 0.15, 0.2, 0.3)):
+            errs = [elastic_wave_speed(jit, seed, gradient=grad) for seed in range(1 if quick or jit == 0 else 3)]
+            err = float(np.mean(errs))
+            rows.append({"sweep": "disorder", "operator": f"elastic wave speed (quintic, 32 a wavelength, {grad} gradient)",
+                         "jitter_dx": jit, "L2_error": err, "seeds": len(errs),
+                         "outcome": "ok" if err <= 0.02 else "error > 2 %"})
+        base = [r for r in rows if grad in r["operator"]][0]["L2_error"]
+        for r in rows:
+            if grad in r["operator"]:
+                r["error_over_ordered"] = r["L2_error"] / base if base > 0 else math.inf
     return rows
 
 
@@ -338,7 +393,7 @@ TABLES = {
                       ("detached", lambda r: f"{_nan(r, 'detached'):.3f}")]),
     "disorder": ("Particle disorder (random displacement, fraction of dx)",
                  [("operator", lambda r: r["operator"]), ("jitter", lambda r: f"{r['jitter_dx']:.2f}"),
-                  ("L2 error", lambda r: f"{r['L2_error']:.2e}"), ("/ ordered", lambda r: f"{r['error_over_ordered']:.1f}"),
+                  ("error (conduction: L2 of T; wave: abs(c/c_L - 1))", lambda r: f"{r['L2_error']:.2e}"), ("/ ordered", lambda r: f"{r['error_over_ordered']:.1f}"),
                   ("outcome", lambda r: r["outcome"])]),
     "contrast": ("Property contrast (two half-spaces in contact, 1D, pairwise conduction)",
                  [("k ratio", lambda r: f"{r['conductivity_ratio']:g}"), ("rho ratio", lambda r: f"{r['density_ratio']:g}"),

@@ -50,6 +50,16 @@ def _bars(geometry, N):
     return np.concatenate([xa, xb]), len(xa), dx
 
 
+def _moment_diameter(r, z, w, dx):
+    """The foot's diameter from the second radial moment of the layer one spacing thick at the wall
+    (z within dx of the lowest particle), weighted by mass (ring masses in (r, z), so both geometries
+    weigh the same 3D body): 2 sqrt(2 <r^2>), the diameter of the uniform disc with that moment.  It
+    is a sum over the layer, so it does not move in the outermost particle's steps of dx / 2; it is
+    reported beside the outermost-particle foot (which the check reads, as M7 does)."""
+    layer = z < z.min() + dx
+    return 2.0 * float(np.sqrt(2.0 * np.sum(w[layer] * r[layer] ** 2) / np.sum(w[layer])))
+
+
 def taylor_cylinder(geometry, N):
     """(measures, solver, wall s) of one run: ``geometry`` "axisymmetric" or "3d"."""
     mat, _ = seed_material()
@@ -69,6 +79,8 @@ def taylor_cylinder(geometry, N):
     kw = {"geometry": geom} if axi else {}
     ra = np.abs(x[:na, 0]) if axi else np.hypot(x[:na, 0], x[:na, 1])
     foot0 = 2.0 * (float(ra.max()) + dx / 2)         # the initial diameter as each lattice fills the disc
+    w0 = vol[:na] if axi else np.ones(na)
+    foot0_m = _moment_diameter(ra, x[:na, -1], w0, dx)
     with Timer() as tm:
         s = Solver(p, [mech], kernel=kern, h=h, integrator="heun", **kw)
         s.run(T_END)
@@ -87,8 +99,9 @@ def taylor_cylinder(geometry, N):
             X = k * dx
             break
     foot = 2.0 * (float(r.max()) + dx / 2)
+    foot_m = _moment_diameter(r, z, s.p.real("m")[bar_a], dx)
     Y = mat.density * V ** 2 * (L0 - X) / (2 * (L0 - Lf) * np.log(L0 / X))
-    return {"Lf_over_L0": Lf / L0, "foot_over_D0": foot / foot0, "X_over_L0": X / L0,
+    return {"Lf_over_L0": Lf / L0, "foot_over_D0": foot / foot0, "foot_moment_over_D0": foot_m / foot0_m, "X_over_L0": X / L0,
             "Y_rel": Y / mat.yield_stress, "energy_err": float(s.energy_error()),
             "ke_left": mech.kinetic_energy(s.p) / s.KE0}, s, tm.s
 
@@ -108,9 +121,11 @@ def case_a5(quick=False):
                 ref = runs["3d"][sizes.index(N)][0]
                 errors["Lf_vs_3d"] = m["Lf_over_L0"] / ref["Lf_over_L0"] - 1.0
                 errors["foot_vs_3d"] = m["foot_over_D0"] / ref["foot_over_D0"] - 1.0
+                errors["foot_moment_vs_3d"] = m["foot_moment_over_D0"] / ref["foot_moment_over_D0"] - 1.0
             r.levels.append(Level(N, L0 / N, errors, w, s.p.n_real, s.stats.steps))
         fin = r.levels[-1].errors
         r.metrics.update({"Lf_over_L0": fin["Lf_over_L0"], "foot_over_D0": fin["foot_over_D0"],
+                          "foot_moment_over_D0": fin["foot_moment_over_D0"],
                           "Y_Taylor_over_Y0": fin["Y_rel"]})
         r.checks = [Check("|energy error| / KE0 (every level)", max(abs(lv.errors["energy_err"]) for lv in r.levels),
                           "<=", 1e-2, "Heun at CFL 0.3 with artificial viscosity, as M7: well under 1 % of the "
@@ -121,7 +136,9 @@ def case_a5(quick=False):
                       "the issue's bound: the same bar at the same dx; the geometries differ in how the lattice "
                       "fills the disc, not in the physics"),
                 Check("|foot diameter (r, z) / (3D) - 1| (finest)", abs(fin["foot_vs_3d"]), "<=", 0.02,
-                      "the issue's bound, as for L_f (the foot is read off the outermost particle +- dx/2 in both)"),
+                      "the issue's bound, as for L_f; the foot read as M7 reads the mushroom, off the outermost "
+                      "particle + dx/2, against each lattice's own initial diameter (foot_moment_vs_3d: the wall "
+                      "layer's second-moment diameter, reported beside it)"),
                 Check("|Y_Taylor / Y0 - 1| (finest)", abs(fin["Y_rel"] - 1.0), "<=", 0.15,
                       "M7's tolerance for Taylor's 1D estimate (it neglects the radial inertia and the elastic "
                       "precursor; 10-15 % off Y in the literature)"),
