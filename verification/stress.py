@@ -218,7 +218,7 @@ def sweep_disorder(quick):
     return rows + _elastic_disorder(quick)
 
 
-def elastic_wave_speed(jitter, seed, N=32, ny=6, gradient="standard"):
+def elastic_wave_speed(jitter, seed, N=32, ny=8, gradient="standard"):
     """|c / c_L - 1| of a standing longitudinal wave in a periodic 2D steel strip (N a wavelength, ny
     across; linear EOS, J2 solid below yield, no dissipation, quintic h = dx, Heun) whose particles are
     displaced at random by up to ``jitter`` dx: c from the first zero of the mode's projection, as
