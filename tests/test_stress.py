@@ -32,9 +32,14 @@ def test_stress_disorder_through_the_cli(tmp_path):
                         str(tmp_path)], capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 0, r.stderr
     rows = json.loads((tmp_path / "stress.json").read_text())
-    assert [r["jitter_dx"] for r in rows] == [0.0, 0.1, 0.2, 0.3]
+    heat = [r for r in rows if r["operator"].startswith("conduction")]
+    assert [r["jitter_dx"] for r in heat] == [0.0, 0.1, 0.2, 0.3]
     # the ordered lattice meets the verified 1 % (C1's smooth-data tolerance); disorder raises the error
-    assert rows[0]["L2_error"] <= 0.01 and rows[-1]["L2_error"] > rows[0]["L2_error"]
+    assert heat[0]["L2_error"] <= 0.01 and heat[-1]["L2_error"] > heat[0]["L2_error"]
+    for grad in ("standard", "corrected"):       # the elastic wave speed: M3's 2 % ordered, worse disordered
+        wave = [r for r in rows if r["operator"].startswith("elastic") and grad in r["operator"]]
+        assert [r["jitter_dx"] for r in wave] == [0.0, 0.1, 0.3]
+        assert wave[0]["L2_error"] <= 0.02 and wave[-1]["L2_error"] > wave[0]["L2_error"]
     assert "Particle disorder" in (tmp_path / "stress.md").read_text()
 
 
