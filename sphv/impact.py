@@ -4,7 +4,9 @@ Two stages, each paying only for the physics it needs:
 
 1. *impact*: full thermo-mechanics (EOS, viscous melt, elastic-plastic solid, conduction, phase
    change) with the acoustic time step, until the fastest particle attached to the substrate is
-   slower than ``stop.max_speed`` (the seed's 50 m/s) or ``stop.max_time``;
+   slower than ``stop.max_speed`` (the seed's 50 m/s) and than half the impact speed (the seed's
+   criterion at its slowest case, 100 m/s: without it a drop at or below 50 m/s "stops" as soon
+   as the first compression wave has crossed it), or ``stop.max_time``;
 2. *thermal* (optional): conduction and phase change only, positions frozen, with the diffusion time
    step, until every attached drop particle has crystallized or ``thermal_stage.max_time``.
 
@@ -38,6 +40,14 @@ def _shares(budget, ke0):
         return None
     return {k: (_shares(v, ke0) if isinstance(v, dict) else v / ke0) for k, v in budget.items()}
 
+
+def impact_stop_speed(sc) -> float:
+    """The speed below which the impact stage ends, m/s: ``stop.max_speed`` (the seed's 50 m/s), or half
+    the impact speed if that is lower.  The two agree at the seed's slowest case (100 m/s) and the
+    seed's criterion binds above it; below it an absolute 50 m/s would be met by a 50 m/s drop as soon
+    as its first compression wave had crossed it (8/D: after 30 steps, 1.6 ns, with 99 % of its
+    kinetic energy left)."""
+    return min(float(sc.stop.max_speed), 0.5 * float(sc.drop.velocity))
 
 class Interrupted(Exception):
     """Ctrl-C during a run: a checkpoint was written."""
@@ -172,6 +182,7 @@ class ImpactRun:
         s.guards.dump_dir = self.out
         bar = _Progress(self.quiet, f"impact V={sc.drop.velocity:g} m/s", sc.stop.max_time)
         info = {"vmax": sc.drop.velocity, "dE": 0.0, "stop": None}
+        stop_speed = impact_stop_speed(sc)
         t_start = time.perf_counter()
         wall0 = self.wall["impact"]
 
@@ -197,7 +208,7 @@ class ImpactRun:
                     m, att = measure(sv)
                     info["vmax"], info["dE"] = m["max_speed_attached"], m["energy_error"]
                     bar.update(st.t, st.dt, info["vmax"], info["dE"])
-                    if m["max_speed_attached"] < sc.stop.max_speed and is_drop.any():
+                    if m["max_speed_attached"] < stop_speed and is_drop.any():
                         info["stop"] = "max_speed"
                         stop = True
                     if st.t >= self.next_frame or stop:

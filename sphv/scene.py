@@ -46,6 +46,7 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
                                        # density, strength) choose, and there is no surface tension
     stop:
       max_speed: 50 m/s                # the seed's criterion, over the particles attached to the substrate
+                                       # (or half the impact speed, if lower: sphv.impact.impact_stop_speed)
       max_time: 300 ns                 # cap of the impact stage
     thermal_stage:
       enabled: true                    # then conduction + phase change only, until the attached drop is solid

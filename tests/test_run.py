@@ -245,3 +245,18 @@ def test_restart_between_stages(tmp_path, monkeypatch):
     for k in a["fields"]:
         assert np.array_equal(a["fields"][k], b["fields"][k]), k
     assert full["crystallized_fraction"] == resumed["crystallized_fraction"] and full["frames"] == resumed["frames"]
+
+
+@pytest.mark.parametrize("speed", [40.0, 150.0])
+def test_impact_stage_ends_only_after_the_impact(tmp_path, speed):
+    """The impact stage stops on speed only once every attached particle is slower than the stop speed,
+    which is at most half the impact speed (sphv.impact.impact_stop_speed), so the kinetic energy left
+    is at most a quarter of the impact energy, at any speed.  (With the seed's absolute 50 m/s alone,
+    a 50 m/s drop at 8/D ended its impact after 30 steps, 1.6 ns, with 99 % of its kinetic energy.)"""
+    sc = _tiny(**{"geometry": "axisymmetric", "drop.velocity": f"{speed} m/s", "stop.max_time": "400 ns",
+                  "thermal_stage.enabled": False, "output.frame_every": "100 ns"})
+    s = run_scene(sc, tmp_path, quiet=True)
+    assert s["impact_stop"] == "max_speed"
+    hist = [h for h in json.loads((tmp_path / "history.json").read_text()) if h.get("stage") == "impact"]
+    assert hist[-1]["ke_over_ke0"] <= 0.25
+    assert hist[-1]["max_speed_attached"] < 0.5 * speed

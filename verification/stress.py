@@ -7,7 +7,8 @@ criterion, runs, and returns rows (parameter, outcome, figure) for the report.
                   principle), an elastic block (fails on an energy error above 1 % of its kinetic energy
                   or a guard), the drop impact in (r, z) with each dissipation kind (fails on the seed's
                   4 % energy criterion or a guard)
-    impact_speed  the (r, z) drop at 50 to 2000 m/s: the largest energy error over the impact stage, the
+    impact_speed  the (r, z) drop (16/D) and the quarter-3D drop (8/D, full run) at 50 to 2000 m/s: the
+                  largest energy error over the impact stage, the
                   smallest time step against the first, the detached fraction; where the 4 % criterion
                   stops holding
     disorder      conduction of a smooth mode on a lattice displaced at random by 0-30 % of the spacing:
@@ -16,6 +17,8 @@ criterion, runs, and returns rows (parameter, outcome, figure) for the report.
                   gradient) and the disorder at which it leaves M3's verified 2 %
     contrast      two half-spaces in contact with conductivity ratios 1e-3 to 1e3 and density ratios 1 and 10:
                   the contact temperature against its analytic value, the profile against the erf solution
+    resolution    the (r, z) drop at 150 m/s from 4 to 32 per diameter: the fewest particles that still
+                  give a physical answer (criteria in sweep_resolution), and what `sphv explain` says
     long_run      an isolated, insulated elastic disc spinning and ringing for 1e5 steps (quick: 3e3), with
                   the standard and the corrected gradient: the drift of its energy, linear and angular
                   momentum
@@ -31,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sphv.errors import SphvError
+from sphv.errors import InputError, SphvError
 from sphv.kernels import KERNELS
 from sphv.neighbours import Domain
 from sphv.particles import lattice, make_particles
@@ -160,30 +163,76 @@ def sweep_time_step(quick):
 
 
 def sweep_impact_speed(quick):
+    speeds = (100, 500, 2000) if quick else (50, 100, 200, 500, 1000, 2000)
+    # (geometry, particles per diameter, dissipation): (r, z) at 16/D with both kinds, and the quarter-3D
+    # drop at 8/D with the study's Monaghan term (full run only)
+    runs = [("axisymmetric", 12 if quick else 16, d) for d in (("monaghan",) if quick else ("monaghan", "riemann"))]
+    if not quick:
+        runs.append(("quarter", 8, "monaghan"))
+    return impact_rows(runs, speeds)
+
+
+def impact_rows(runs, speeds):
+    """One row per (geometry, particles per diameter, dissipation) of ``runs`` and speed (m/s): the
+    impact stage of the default scene so changed."""
     from sphv.impact import run_scene
     from sphv.scene import load_scene
     import tempfile
     rows = []
-    speeds = (100, 500, 2000) if quick else (50, 100, 200, 500, 1000, 2000)
-    for diss in (("monaghan",) if quick else ("monaghan", "riemann")):
+    for geometry, ppd, diss in runs:
         for V in speeds:
             t0 = time.perf_counter()
-            sc = load_scene(None, overrides={"geometry": "axisymmetric", "drop.particles_per_diameter": 12 if quick else 16,
-                                             "drop.velocity": f"{V} m/s", "thermal_stage.enabled": False,
-                                             "physics.dissipation": diss, "output.frame_every": "1 us"})
-            row = {"sweep": "impact_speed", "dissipation": diss, "velocity_m_s": V}
+            row = {"sweep": "impact_speed", "dissipation": diss, "velocity_m_s": V,
+                   "geometry": f"{geometry}, {ppd}/D"}
             with tempfile.TemporaryDirectory() as tmp:
                 try:
+                    sc = load_scene(None, overrides={"geometry": geometry, "drop.particles_per_diameter": ppd,
+                                                     "drop.velocity": f"{V} m/s", "thermal_stage.enabled": False,
+                                                     "physics.dissipation": diss, "output.frame_every": "1 us"})
                     s = run_scene(sc, tmp, quiet=True, echo=lambda t: None)
                     hist = json.loads((Path(tmp) / "history.json").read_text())
                     dts = [h["dt"] for h in hist if h.get("dt")]
                     row.update(outcome="ok" if s["energy_error_max"] <= 0.04 else "energy > 4 %",
                                energy_error_max=s["energy_error_max"], detached=s["detached_fraction"],
-                               dt_min_over_first=min(dts) / dts[0] if dts else None, steps=s["impact_steps"])
+                               dt_min_over_first=min(dts) / dts[0] if dts else None, steps=s["impact_steps"],
+                               spread=s["spread_factor_max"], crystallized=s["crystallized_fraction_end_of_impact"],
+                               impact_stop=s["impact_stop"], impact_time_s=s["impact_time_s"])
+                except InputError as exc:          # the scene refuses it (a resolution below the minimum)
+                    row.update(outcome=f"refused: {exc}")
                 except SphvError as exc:
                     row.update(outcome=f"stopped: {exc}")
             row["wall_s"] = time.perf_counter() - t0
             rows.append(row)
+    return rows
+
+
+def sweep_resolution(quick):
+    """The (r, z) drop at 150 m/s (Monaghan, the study's default) from 4 to 32 particles per diameter: the
+    fewest that still give a physical answer, i.e. the impact stage completes within the seed's 4 %
+    energy criterion, with less than 5 % of the drop detached, and a spread factor within 10 % and an
+    end-of-impact crystallized fraction within 0.05 of the finest level's (which is itself not
+    converged: the sweeps of docs/sweeps/ move it by 1-2 % from 32 to 48/D); and what `sphv explain`
+    says of each (sphv.stability.scene_warnings)."""
+    from sphv.scene import load_scene
+    from sphv.stability import scene_warnings
+    sizes = (6, 8, 16) if quick else (4, 6, 8, 10, 12, 16, 24, 32)
+    rows = impact_rows([("axisymmetric", n, "monaghan") for n in sizes], (150,))
+    ref = rows[-1]
+    for r, n in zip(rows, sizes):
+        r["sweep"] = "resolution"
+        r["particles_per_diameter"] = n
+        try:
+            r["warnings"] = scene_warnings(load_scene(None, overrides={"geometry": "axisymmetric",
+                                                                       "drop.particles_per_diameter": n}))
+        except InputError as exc:
+            r["warnings"] = [f"refused: {exc}"]
+        if "spread" not in r or "spread" not in ref:
+            r["physical"] = False
+            continue
+        r["spread_vs_finest"] = r["spread"] / ref["spread"] - 1.0
+        r["crystallized_vs_finest"] = r["crystallized"] - ref["crystallized"]
+        r["physical"] = bool(r["outcome"] == "ok" and r["detached"] < 0.05 and abs(r["spread_vs_finest"]) <= 0.10
+                             and abs(r["crystallized_vs_finest"]) <= 0.05)
     return rows
 
 
@@ -371,7 +420,7 @@ def sweep_contrast(quick):
 
 
 SWEEPS = {"time_step": sweep_time_step, "impact_speed": sweep_impact_speed, "disorder": sweep_disorder,
-          "contrast": sweep_contrast, "long_run": sweep_long_run}
+          "contrast": sweep_contrast, "long_run": sweep_long_run, "resolution": sweep_resolution}
 
 
 def _nan(r, k):
@@ -385,8 +434,9 @@ TABLES = {
                   [("module", lambda r: r["module"]), ("integrator", lambda r: r["integrator"]),
                    ("stable at", lambda r: f"{r['largest_stable_factor']:.3g}"),
                    ("unstable at", lambda r: f"{r['smallest_unstable_factor']:.3g}"), ("theory", lambda r: r["theory"])]),
-    "impact_speed": ("Impact speed ((r, z); energy criterion 4 %)",
-                     [("dissipation", lambda r: r["dissipation"]), ("V (m/s)", lambda r: f"{r['velocity_m_s']}"),
+    "impact_speed": ("Impact speed (energy criterion 4 %)",
+                     [("geometry", lambda r: r.get("geometry", "axisymmetric")),
+                      ("dissipation", lambda r: r["dissipation"]), ("V (m/s)", lambda r: f"{r['velocity_m_s']}"),
                       ("outcome", lambda r: r["outcome"]),
                       ("max \\|dE\\|/KE0", lambda r: f"{_nan(r, 'energy_error_max'):.2e}"),
                       ("min dt / first", lambda r: f"{_nan(r, 'dt_min_over_first'):.3f}"),
@@ -402,6 +452,15 @@ TABLES = {
                   ("profile L2", lambda r: f"{r['L2_error']:.2e}"),
                   ("slow side's diffusion length (dx)", lambda r: f"{r['slow_side_diffusion_length_dx']:.2f}"),
                   ("outcome", lambda r: r["outcome"])]),
+    "resolution": ("Resolution extremes ((r, z), 150 m/s, Monaghan; against the finest level)",
+                   [("n/D", lambda r: f"{r['particles_per_diameter']}"), ("outcome", lambda r: r["outcome"]),
+                    ("spread", lambda r: f"{_nan(r, 'spread'):.3f}"),
+                    ("vs finest", lambda r: f"{_nan(r, 'spread_vs_finest'):+.1%}"),
+                    ("crystallized", lambda r: f"{_nan(r, 'crystallized'):.3f}"),
+                    ("detached", lambda r: f"{_nan(r, 'detached'):.3f}"),
+                    ("max \\|dE\\|/KE0", lambda r: f"{_nan(r, 'energy_error_max'):.1e}"),
+                    ("physical", lambda r: "yes" if r.get("physical") else "no"),
+                    ("sphv explain", lambda r: "; ".join(w.split(":")[0] for w in r["warnings"]) or "no warning")]),
     "long_run": ("Long run",
                  [("body", lambda r: r["body"]), ("steps (rotation)", lambda r: f"{r['steps']} ({r['rotation_rad']:.2f} rad)"),
                   ("outcome", lambda r: r["outcome"]), ("energy drift", lambda r: f"{_nan(r, 'energy_drift'):.2e}"),
