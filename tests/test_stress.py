@@ -55,5 +55,8 @@ def test_explain_warns_outside_the_mapped_region():
                                              "physics.integrator": "euler"}))["warnings"]
     assert any("velocity" in x for x in w) and any("particles per diameter" in x for x in w)
     assert any("cfl" in x and "euler" in x for x in w)      # forward Euler is stable only below the default step
+    # 16/D runs well but its spread is 16 % short of 32/D's (the resolution map): said; 32/D is inside
     w = explain(load_scene(None, overrides={"drop.particles_per_diameter": 16, "geometry": "axisymmetric"}))["warnings"]
+    assert len(w) == 1 and "16 % below" in w[0]
+    w = explain(load_scene(None, overrides={"drop.particles_per_diameter": 32, "geometry": "axisymmetric"}))["warnings"]
     assert w == []

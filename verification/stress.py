@@ -186,9 +186,11 @@ def impact_rows(runs, speeds):
                    "geometry": f"{geometry}, {ppd}/D"}
             with tempfile.TemporaryDirectory() as tmp:
                 try:
-                    sc = load_scene(None, overrides={"geometry": geometry, "drop.particles_per_diameter": ppd,
-                                                     "drop.velocity": f"{V} m/s", "thermal_stage.enabled": False,
-                                                     "physics.dissipation": diss, "output.frame_every": "1 us"})
+                    over = {"geometry": geometry, "drop.particles_per_diameter": ppd, "drop.velocity": f"{V} m/s",
+                            "thermal_stage.enabled": False, "output.frame_every": "1 us"}
+                    if diss is not None:          # None: the scene's own (Monaghan 1, 2 with the Balsara switch)
+                        over["physics.dissipation"] = diss
+                    sc = load_scene(None, overrides=over)
                     s = run_scene(sc, tmp, quiet=True, echo=lambda t: None)
                     hist = json.loads((Path(tmp) / "history.json").read_text())
                     dts = [h["dt"] for h in hist if h.get("dt")]
@@ -198,7 +200,7 @@ def impact_rows(runs, speeds):
                                spread=s["spread_factor_max"], crystallized=s["crystallized_fraction_end_of_impact"],
                                impact_stop=s["impact_stop"], impact_time_s=s["impact_time_s"])
                 except InputError as exc:          # the scene refuses it (a resolution below the minimum)
-                    row.update(outcome=f"refused: {exc}")
+                    row.update(outcome="refused", message=str(exc))
                 except SphvError as exc:
                     row.update(outcome=f"stopped: {exc}")
             row["wall_s"] = time.perf_counter() - t0
@@ -207,7 +209,8 @@ def impact_rows(runs, speeds):
 
 
 def sweep_resolution(quick):
-    """The (r, z) drop at 150 m/s (Monaghan, the study's default) from 4 to 32 particles per diameter: the
+    """The (r, z) drop at 150 m/s (the scene's default dissipation, Monaghan 1, 2 with the Balsara switch)
+    from 4 to 32 particles per diameter: the
     fewest that still give a physical answer, i.e. the impact stage completes within the seed's 4 %
     energy criterion, with less than 5 % of the drop detached, and a spread factor within 10 % and an
     end-of-impact crystallized fraction within 0.05 of the finest level's (which is itself not
@@ -216,7 +219,7 @@ def sweep_resolution(quick):
     from sphv.scene import load_scene
     from sphv.stability import scene_warnings
     sizes = (6, 8, 16) if quick else (4, 6, 8, 10, 12, 16, 24, 32)
-    rows = impact_rows([("axisymmetric", n, "monaghan") for n in sizes], (150,))
+    rows = impact_rows([("axisymmetric", n, None) for n in sizes], (150,))
     ref = rows[-1]
     for r, n in zip(rows, sizes):
         r["sweep"] = "resolution"
@@ -224,8 +227,8 @@ def sweep_resolution(quick):
         try:
             r["warnings"] = scene_warnings(load_scene(None, overrides={"geometry": "axisymmetric",
                                                                        "drop.particles_per_diameter": n}))
-        except InputError as exc:
-            r["warnings"] = [f"refused: {exc}"]
+        except InputError:
+            r["warnings"] = ["refused (see the row's message)"]
         if "spread" not in r or "spread" not in ref:
             r["physical"] = False
             continue
@@ -452,7 +455,7 @@ TABLES = {
                   ("profile L2", lambda r: f"{r['L2_error']:.2e}"),
                   ("slow side's diffusion length (dx)", lambda r: f"{r['slow_side_diffusion_length_dx']:.2f}"),
                   ("outcome", lambda r: r["outcome"])]),
-    "resolution": ("Resolution extremes ((r, z), 150 m/s, Monaghan; against the finest level)",
+    "resolution": ("Resolution extremes ((r, z), 150 m/s, the scene's Monaghan 1, 2 + Balsara; against the finest level)",
                    [("n/D", lambda r: f"{r['particles_per_diameter']}"), ("outcome", lambda r: r["outcome"]),
                     ("spread", lambda r: f"{_nan(r, 'spread'):.3f}"),
                     ("vs finest", lambda r: f"{_nan(r, 'spread_vs_finest'):+.1%}"),
