@@ -505,8 +505,11 @@ class Mechanics(Module):
                 self.dissipation_by_group[key] = self.dissipation_by_group.get(key, 0.0) + dt * float(by[2 * k + col])
         mu = self.mu[p.mat[:nr]]
         liquid = (mu > 0) & ((not self.strength) | (self.has("f") & (p["phase"][:nr] == 2)))
-        if self.viscosity.pairwise:       # the pair term's heating, >= 0 pair by pair
+        if self.viscosity.pairwise:       # the pair term's heating (>= 0 pair by pair) and the (mu/3) div v stress's
             b["viscous_J"] += dt * float(np.sum(p.m[:nr] * p["de_visc"][:nr]))
+            if liquid.any():
+                tr = p["L"][:nr][liquid][:, [0, 4, 8]].sum(axis=1)
+                b["viscous_J"] += dt * float(np.sum(V[liquid] * mu[liquid] / 3.0 * tr * tr))
         elif liquid.any():
             L = p["L"][:nr][liquid]
             D = 0.5 * (L.reshape(-1, 3, 3) + L.reshape(-1, 3, 3).transpose(0, 2, 1))
