@@ -14,14 +14,14 @@ from pathlib import Path
 
 from .common import echo, save
 
-#: name -> (dissipation spec, regularisation spec[, taylor_green's gradient / viscosity])
-COMBOS = {"none": ({"model": "none"}, "none"), "monaghan": ({"model": "monaghan"}, "none"),
-          "riemann": ({"model": "riemann"}, "none"),
-          "riemann-acoustic": ({"model": "riemann", "limiter": False}, "none"),
-          "none+shifting": ({"model": "none"}, {"model": "shifting"}),
-          "monaghan+shifting": ({"model": "monaghan"}, {"model": "shifting"}),
-          "riemann+shifting": ({"model": "riemann"}, {"model": "shifting"}),
-          "riemann(U*)+shifting": ({"model": "riemann", "continuity": True}, {"model": "shifting"}),
+#: name -> (dissipation spec, regularisation spec, taylor_green's other options)
+COMBOS = {"none": ({"model": "none"}, "none", {}), "monaghan": ({"model": "monaghan"}, "none", {}),
+          "riemann": ({"model": "riemann"}, "none", {}),
+          "riemann-acoustic": ({"model": "riemann", "limiter": False}, "none", {}),
+          "none+shifting": ({"model": "none"}, {"model": "shifting"}, {}),
+          "monaghan+shifting": ({"model": "monaghan"}, {"model": "shifting"}, {}),
+          "riemann+shifting": ({"model": "riemann"}, {"model": "shifting"}, {}),
+          "riemann(U*)+shifting": ({"model": "riemann", "continuity": True}, {"model": "shifting"}, {}),
           # R2's goal combination: the reconstructed jump, the corrected gradient, the pair Laplacian
           "riemann(reconstructed)+shifting, corrected, pairwise viscosity": (
               {"model": "riemann", "reconstruction": "linear"}, {"model": "shifting"},
@@ -31,12 +31,12 @@ COMBOS = {"none": ({"model": "none"}, "none"), "monaghan": ({"model": "monaghan"
 def main(quick=False, out=Path("reports/bench")):
     from verification.cases.taylor_green import taylor_green
     sizes, t_end = ((25,), 0.5) if quick else ((25, 50), 2.0)
-    for _, (d, r, *kw) in COMBOS.items():              # compile each combination once, outside the timings
-        taylor_green(8, d, r, t_end=0.01, **(kw[0] if kw else {}))
+    for _, (d, r, kw) in COMBOS.items():               # compile each combination once, outside the timings
+        taylor_green(8, d, r, t_end=0.01, **kw)
     rec = {"date": time.strftime("%Y-%m-%dT%H:%M:%S"), "t_end": t_end, "runs": []}
-    for name, (diss, reg, *kw) in COMBOS.items():
+    for name, (diss, reg, kw) in COMBOS.items():
         for n in sizes:
-            err, s, wall = taylor_green(n, diss, reg, t_end, **(kw[0] if kw else {}))
+            err, s, wall = taylor_green(n, diss, reg, t_end, **kw)
             row = {"combination": name, "n": n, "L1": err["L1"], "kinetic_energy_ratio": err["kinetic_energy_ratio"],
                    "energy_error": err["energy"], "regularisation_energy": err["regularisation_energy"],
                    "steps": s.stats.steps, "wall_s": wall, "step_s": err["step_s"]}

@@ -49,6 +49,7 @@ def impact_stop_speed(sc) -> float:
     kinetic energy left)."""
     return min(float(sc.stop.max_speed), 0.5 * float(sc.drop.velocity))
 
+
 class Interrupted(Exception):
     """Ctrl-C during a run: a checkpoint was written."""
 

@@ -16,7 +16,9 @@ SPEED_RANGE_M_S = (50.0, 2000.0)
 #: by 4-15 % between the two finest, so below the smallest the answer is coarse
 STUDY_RESOLUTIONS = (16, 48)
 #: the (r, z) drop at 150 m/s (`sphv stress --sweep resolution`, 2026-12-15): the spread factor against
-#: its 32/D value, by particles per diameter (the scene refuses fewer than 8; 48/D gives 2.01, +4 %)
+#: its value at RESOLUTION_REFERENCE per diameter, by particles per diameter (the scene refuses fewer than
+#: 8; 48/D gives 2.01, +4 % on 32/D's)
+RESOLUTION_REFERENCE = 32
 RESOLUTION_SPREAD_DEFICIT = {8: -0.282, 10: -0.230, 12: -0.206, 16: -0.165, 24: -0.155}
 
 
@@ -24,7 +26,8 @@ def _deficit(n) -> str:
     """The measured spread-factor deficit of the (r, z) 150 m/s drop at the nearest mapped resolution at or
     below n, in words."""
     at = max([k for k in RESOLUTION_SPREAD_DEFICIT if k <= n] or [min(RESOLUTION_SPREAD_DEFICIT)])
-    return f"{-100 * RESOLUTION_SPREAD_DEFICIT[at]:.0f} % below its 32/D value at {at}/D in (r, z), 150 m/s"
+    return (f"{-100 * RESOLUTION_SPREAD_DEFICIT[at]:.0f} % below its {RESOLUTION_REFERENCE}/D value at {at}/D in "
+            "(r, z), 150 m/s")
 
 
 def scene_warnings(sc) -> list[str]:
@@ -39,9 +42,9 @@ def scene_warnings(sc) -> list[str]:
         out.append(f"{n} particles per diameter is below the study's resolutions ({STUDY_RESOLUTIONS[0]}-"
                    f"{STUDY_RESOLUTIONS[1]}/D): the spread factor and the crystallized fraction are coarse "
                    f"({_deficit(n)})")
-    elif n < 32:
+    elif n < RESOLUTION_REFERENCE:
         out.append(f"{n} particles per diameter: the spread factor is still {_deficit(n)} (sphv stress --sweep "
-                   "resolution); 32/D or more gives it within 5 % of the 48/D value")
+                   f"resolution); {RESOLUTION_REFERENCE}/D or more gives it within 5 % of the 48/D value")
     cfl = float(sc.physics.mechanics.get("cfl", 0.3))
     d = sc.physics.dissipation
     diss = (d.get("model") if isinstance(d, dict) else d) or "monaghan"

@@ -60,5 +60,7 @@ def test_linear_field_with_its_gradient_is_not_dissipated(seed, n, dim):
     for plain, rec in zip(_models(P, cs, h, n, None), _models(P, cs, h, n, Lr)):
         a0, e0 = _sweep(x, v, m, rho, plain, h, dim)
         a1, e1 = _sweep(x, v, m, rho, rec, h, dim)
+        if n >= 20:          # a cloud this dense has pairs in reach: the plain term does dissipate the field
+            assert np.abs(e0).max() > 0.0
         assert np.abs(a1).max() <= 1e-10 * (np.abs(a0).max() + 1e-300)
         assert np.abs(e1).max() <= 1e-10 * (np.abs(e0).max() + 1e-300)

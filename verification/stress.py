@@ -275,10 +275,9 @@ def elastic_wave_speed(jitter, seed, N=32, ny=8, gradient="standard"):
     across; linear EOS, J2 solid below yield, no dissipation, quintic h = dx, Heun) whose particles are
     displaced at random by up to ``jitter`` dx: c from the first zero of the mode's projection, as
     M3 measures it (M3's verified tolerance: 2 %)."""
+    from .cases.mechanics import first_zero, longitudinal_wave_speed
     mat, _ = seed_material()
-    G = mat.shear_modulus
-    K = mat.youngs_modulus * G / (3 * (3 * G - mat.youngs_modulus))
-    cL = np.sqrt((K + 4 * G / 3) / mat.density)
+    cL = longitudinal_wave_speed(mat)
     lam = 10e-6
     dx = lam / N
     k = 2 * np.pi / lam
@@ -298,28 +297,23 @@ def elastic_wave_speed(jitter, seed, N=32, ny=8, gradient="standard"):
     amp = []
     s.run(0.4 * 2 * np.pi / (cL * k),
           callback=lambda sv: amp.append((sv.stats.t, 2 * np.mean(sv.p.real("v")[:, 0] * np.sin(k * sv.p.real("x")[:, 0])))))
-    a = np.array(amp)
-    neg = np.flatnonzero(a[:, 1] < 0)
-    if not neg.size:
-        return math.inf
-    i = neg[0]
-    t0 = a[i - 1, 0] + (0 - a[i - 1, 1]) / (a[i, 1] - a[i - 1, 1]) * (a[i, 0] - a[i - 1, 0])
-    return abs((np.pi / 2) / (k * t0) / cL - 1.0)
+    return abs((np.pi / 2) / (k * first_zero(amp)) / cL - 1.0)
 
 
 def _elastic_disorder(quick):
     rows = []
     for grad in ("standard", "corrected"):
+        mine = []
         for jit in ((0.0, 0.1, 0.3) if quick else (0.0, 0.05, 0.1, 0.15, 0.2, 0.3)):
             errs = [elastic_wave_speed(jit, seed, gradient=grad) for seed in range(1 if quick or jit == 0 else 3)]
             err = float(np.mean(errs))
-            rows.append({"sweep": "disorder", "operator": f"elastic wave speed (quintic, 32 a wavelength, {grad} gradient)",
+            mine.append({"sweep": "disorder", "operator": f"elastic wave speed (quintic, 32 a wavelength, {grad} gradient)",
                          "jitter_dx": jit, "L2_error": err, "seeds": len(errs),
                          "outcome": "ok" if err <= 0.02 else "error > 2 %"})
-        base = [r for r in rows if grad in r["operator"]][0]["L2_error"]
-        for r in rows:
-            if grad in r["operator"]:
-                r["error_over_ordered"] = r["L2_error"] / base if base > 0 else math.inf
+        base = mine[0]["L2_error"]
+        for r in mine:
+            r["error_over_ordered"] = r["L2_error"] / base if base > 0 else math.inf
+        rows += mine
     return rows
 
 

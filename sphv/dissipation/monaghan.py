@@ -17,7 +17,8 @@ from numba import njit, prange
 
 from ..registry import Param, register
 from . import Dissipation, pair_model
-from .reconstruction import rate_copy, reconstructed_jump
+from . import reconstruction
+from .reconstruction import RECONSTRUCTION, reconstructed_jump
 
 #: the pair term's data: coefficients, h, the regularisation 0.01 h^2, sound speeds, Balsara factors
 MonaghanAV = namedtuple("MonaghanAV", "alpha beta h eta2 cs fav Lr", defaults=(None,))
@@ -56,9 +57,7 @@ _WHY = "a negative artificial viscosity would feed energy into every compression
     Param("alpha", 1.0, "1", "linear term (shock capturing)", low=0.0, why=_WHY),
     Param("beta", 2.0, "1", "quadratic term (against interpenetration)", low=0.0, why=_WHY),
     Param("balsara", False, "1", "Balsara switch: off in shear and rotation, on in compression"),
-    Param("reconstruction", "none", "1", "none: mu_ab from the pair's whole velocity jump; linear: from what a "
-          "limited linear reconstruction leaves (sphv.dissipation.reconstruction; Frontiere et al. 2017)",
-          choices=("none", "linear")),
+    RECONSTRUCTION,
 ])
 class Monaghan(Dissipation):
     """Monaghan (1992) artificial viscosity, optionally with the Balsara (1995) switch."""
@@ -70,11 +69,10 @@ class Monaghan(Dissipation):
 
     def allocate(self, p) -> None:
         p.add("f_av", fill=1.0)
-        if self.reconstruction == "linear":
-            p.add("L_rec", (9,))
+        reconstruction.allocate(p, self.reconstruction)
 
     def prepare(self, p, h: float) -> None:
-        self._Lr = rate_copy(p) if self.reconstruction == "linear" else None
+        self._Lr = reconstruction.rate_copy(p, self.reconstruction)
         if self.balsara:
             balsara(p["L"], p["cs"], h, p.n, p["f_av"])
 

@@ -30,6 +30,14 @@ from __future__ import annotations
 from numba import types
 from numba.extending import overload
 
+from ..registry import Param
+
+#: the option both dissipation models take (sphv.dissipation.monaghan, .riemann)
+RECONSTRUCTION = Param("reconstruction", "none", "1", "none: the pair term sees the pair's whole normal velocity "
+                       "jump; linear: only what a limited linear reconstruction from the two particles' velocity "
+                       "gradients leaves (sphv.dissipation.reconstruction), so a smooth flow is not dissipated",
+                       choices=("none", "linear"))
+
 
 def reconstructed_jump(Lr, i, j, d0, d1, d2, jump):
     """r J_rec from ``jump`` = r J = (v_a - v_b) . (x_b - x_a) (everything above is homogeneous in r, so
@@ -60,9 +68,18 @@ def _reconstructed_jump(Lr, i, j, d0, d1, d2, jump):
     return impl
 
 
-def rate_copy(p):
-    """The reconstruction's gradient: a copy of the previous evaluation's L (all particles, ghosts
-    included: they carry their sources' reflected L), in the field ``L_rec``."""
+def allocate(p, mode: str) -> None:
+    """The reconstruction's field ``L_rec`` (n, 9), where ``mode`` is "linear"."""
+    if mode == "linear":
+        p.add("L_rec", (9,))
+
+
+def rate_copy(p, mode: str):
+    """The reconstruction's gradient for this evaluation (None where ``mode`` is "none"): a copy of the
+    previous evaluation's L (all particles, ghosts included: they carry their sources' reflected L),
+    in the field ``L_rec``, since the sweep rewrites L."""
+    if mode != "linear":
+        return None
     Lr = p.add("L_rec", (9,))
     Lr[:p.n] = p["L"][:p.n]
     return Lr

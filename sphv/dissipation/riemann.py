@@ -53,7 +53,8 @@ import numpy as np
 from ..pairs import ring_circumference
 from ..registry import Param, register
 from . import Dissipation, continuity_model, pair_model
-from .reconstruction import rate_copy, reconstructed_jump
+from . import reconstruction
+from .reconstruction import RECONSTRUCTION, reconstructed_jump
 
 #: the pair term's data: the limiter's eta, pressures and sound speeds of the particles, and in (r, z)
 #: their ring radii (None in Cartesian coordinates)
@@ -106,9 +107,7 @@ def _riemann_continuity(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, 
     Param("continuity", False, "1", "the interface velocity U* in the continuity equation (Zhang et al. 2017): "
           "diffuses the pressure, damping acoustic noise; false (default): the seed's drho/dt = -rho tr L (R2: U* "
           "damps the Taylor-Green vortex's kinetic energy by 4 % more at 50 x 50 and does not lower its L1 error)"),
-    Param("reconstruction", "none", "1", "none: the solver sees the pair's whole normal velocity jump; linear: only "
-          "what a limited linear reconstruction from the two particles' velocity gradients leaves "
-          "(sphv.dissipation.reconstruction), so a smooth flow is not dissipated", choices=("none", "linear")),
+    RECONSTRUCTION,
 ])
 class Riemann(Dissipation):
     """Low-dissipation acoustic Riemann solver (Zhang, Hu & Adams 2017) with impedance-weighted states."""
@@ -118,15 +117,15 @@ class Riemann(Dissipation):
     def __init__(self, eta=3.0, limiter=True, continuity=False, reconstruction="none"):
         self.eta, self.limiter, self.continuity = float(eta), bool(limiter), bool(continuity)
         self.reconstruction = str(reconstruction)
+        self._Lr = None
 
     def allocate(self, p) -> None:
         if self.continuity:
             p.add("drho_d")
-        if self.reconstruction == "linear":
-            p.add("L_rec", (9,))
+        reconstruction.allocate(p, self.reconstruction)
 
     def prepare(self, p, h: float) -> None:
-        self._Lr = rate_copy(p) if self.reconstruction == "linear" else None
+        self._Lr = reconstruction.rate_copy(p, self.reconstruction)
 
     def continuity_term(self, p, h: float):
         return RiemannContinuity(p["P"], p["cs"]) if self.continuity else None
@@ -134,4 +133,4 @@ class Riemann(Dissipation):
     def term(self, p, h: float, ring=None):
         """(r, z) (``ring``): P* from the physical states (impedances rho c with rho = eta / (2 pi r)),
         its pair force weighted by the ring factor pi (r_a + r_b): a uniform pressure exerts none."""
-        return RiemannAcoustic(self.eta, self.limiter, p["P"], p["cs"], ring, getattr(self, "_Lr", None))
+        return RiemannAcoustic(self.eta, self.limiter, p["P"], p["cs"], ring, self._Lr)

@@ -44,12 +44,46 @@ def _lattice_second_moment(kernel):
     return float(np.sum(gw * y))
 
 
+def longitudinal_wave_speed(mat) -> float:
+    """c_L = sqrt((K + 4 G / 3) / rho) with the linear EOS's bulk modulus K = E G / (3 (3 G - E)), m/s."""
+    G = mat.shear_modulus
+    K = mat.youngs_modulus * G / (3 * (3 * G - mat.youngs_modulus))
+    return float(np.sqrt((K + 4 * G / 3) / mat.density))
+
+
+def first_zero(record) -> float:
+    """The time of the first sign change (+ to -) of a recorded mode amplitude [(t, a), ...], linearly
+    interpolated; inf if it never changes sign."""
+    a = np.asarray(record)
+    neg = np.flatnonzero(a[:, 1] < 0)
+    if not neg.size:
+        return float("inf")
+    i = neg[0]
+    return float(a[i - 1, 0] + (0 - a[i - 1, 1]) / (a[i, 1] - a[i - 1, 1]) * (a[i, 0] - a[i - 1, 0]))
+
+
+def undeformed_length(z, lateral, ref, dx) -> float:
+    """Taylor's undeformed length X of a bar whose free end is up (z its particles' axial coordinates):
+    from the free end down to the first slice one spacing thick whose lateral size ``lateral(slice)``
+    (a function of the slice's boolean mask) exceeds ``ref`` by 1 %; the whole length if none does."""
+    top = z.max() + dx / 2
+    length = float(z.max() - z.min()) + dx
+    for k in range(int(np.ceil(length / dx))):
+        sl = (z <= top - k * dx) & (z > top - (k + 1) * dx)
+        if sl.any() and lateral(sl) > 1.01 * ref:
+            return k * dx
+    return length
+
+
+def taylor_yield(rho, V, L0, Lf, X) -> float:
+    """Taylor's (1948) 1D dynamic yield estimate rho V^2 (L0 - X) / (2 (L0 - L_f) ln(L0 / X)), Pa."""
+    return float(rho * V ** 2 * (L0 - X) / (2 * (L0 - Lf) * np.log(L0 / X)))
+
+
 def standing_wave(kernel, N, integrator, density="continuity", gradient="standard", dissipation=None):
     """``dissipation``: a dissipation spec ({model: ...}); None: the seed preset with alpha = beta = 0."""
     mat, _ = seed_material()
-    G = mat.shear_modulus
-    K = mat.youngs_modulus * G / (3 * (3 * G - mat.youngs_modulus))
-    cL = np.sqrt((K + 4 * G / 3) / mat.density)
+    cL = longitudinal_wave_speed(mat)
     k = 2 * np.pi / WAVELENGTH
     dx = WAVELENGTH / N
     x = lattice([0.0], [WAVELENGTH], dx)
@@ -71,10 +105,7 @@ def standing_wave(kernel, N, integrator, density="continuity", gradient="standar
         def record(sv):
             amp.append((sv.stats.t, 2 * np.mean(sv.p.real("v")[:, 0] * np.sin(k * sv.p.real("x")[:, 0]))))
         s.run(0.6 * 2 * np.pi / (cL * k), callback=record)
-    a = np.array(amp)
-    i = np.flatnonzero(a[:, 1] < 0)[0]
-    t0 = a[i - 1, 0] + (0 - a[i - 1, 1]) / (a[i, 1] - a[i - 1, 1]) * (a[i, 0] - a[i - 1, 0])
-    c_num = (np.pi / 2) / (k * t0)
+    c_num = (np.pi / 2) / (k * first_zero(amp))
     drift = (mech.kinetic_energy(s.p) + float(np.sum(s.p.m * s.p.e)) - E0) / KE0
     return c_num / cL - 1.0, drift, s, tm.s, cL
 
@@ -199,19 +230,16 @@ def case_m5(quick=False):
         floor = abs(bias - 1.0) > 2e-3
         r.checks = [Check("|decay rate / nu k^2 - 1| (finest)", abs(r.levels[-1].errors["rate_err"]), "<=", 0.01,
                           "a second-order operator resolves a 128-particle wave's decay to well under 1 %")]
-        if floor and pair:
+        if floor:
+            # the operator's limit: the pair Laplacian carries the lattice second moment m2 once, the two
+            # gradient passes of the stress form the first moment m1 squared
             for lv in r.levels:
                 lv.errors["rate_err_op"] = abs((1.0 + lv.errors["rate_err"]) / bias - 1.0)
-            r.checks.append(Check("order of the decay-rate error vs m2 nu k^2", r.order("rate_err_op"), ">=", 1.5,
-                                  f"the pair Laplacian scales the rate by the lattice second moment m2 = {m2:.4f}; "
-                                  "with that bias removed the rest is the O((kh)^2) dispersion of a smooth mode"))
-        elif floor:
-            # the operator's limit: two gradient passes scale the viscous term by m1^2
-            for lv in r.levels:
-                lv.errors["rate_err_op"] = abs((1.0 + lv.errors["rate_err"]) / (mom * mom) - 1.0)
-            r.checks.append(Check("order of the decay-rate error vs m1^2 nu k^2", r.order("rate_err_op"), ">=", 1.5,
-                                  f"the mechanism's limit: two gradient passes scale the rate by m1^2 (m1 = {mom:.4f}); "
-                                  "with that bias removed the rest is the O((kh)^2) dispersion of a smooth mode"))
+            what = (f"the pair Laplacian scales the rate by the lattice second moment m2 = {m2:.4f}" if pair else
+                    f"the mechanism's limit: two gradient passes scale the rate by m1^2 (m1 = {mom:.4f})")
+            r.checks.append(Check(f"order of the decay-rate error vs {'m2' if pair else 'm1^2'} nu k^2",
+                                  r.order("rate_err_op"), ">=", 1.5,
+                                  what + "; with that bias removed the rest is the O((kh)^2) dispersion of a smooth mode"))
         else:
             r.checks.append(Check("order L2(v_y)", r.order(), ">=", 1.5, "smooth mode on a lattice: second order expected"))
         if floor and abs(bias - 1.0) >= 0.5 * 0.01:   # declared where the predicted floor takes half the tolerance
@@ -582,15 +610,8 @@ def taylor_bar(N, V=200.0, t_end=80e-6, gradient="standard"):
         s.run(t_end)
     A = s.p.real("x")[bar_a]
     Lf = float(A[:, 1].max() - A[:, 1].min()) + dx            # particle extent: centres +- dx/2
-    # the undeformed length X, read as Taylor read it, off the profile: from the free end down to the
-    # first slice (one spacing thick) whose width exceeds the original width by 1 %
-    top = A[:, 1].max() + dx / 2
-    X = Lf
-    for k in range(int(np.ceil(Lf / dx))):
-        sl = (A[:, 1] <= top - k * dx) & (A[:, 1] > top - (k + 1) * dx)
-        if sl.any() and (A[sl, 0].max() - A[sl, 0].min() + dx) > 1.01 * W:
-            X = k * dx
-            break
+    # the undeformed length X, read as Taylor read it, off the profile (the slice's width against W)
+    X = undeformed_length(A[:, 1], lambda sl: A[sl, 0].max() - A[sl, 0].min() + dx, W, dx)
     width = float(A[:, 0].max() - A[:, 0].min() + dx)
     energy = (mech.kinetic_energy(s.p) + float(np.sum(s.p.m * s.p.e)) - e0) / ke0
     return {"Lf": Lf, "X": X, "width": width, "energy_err": energy, "L0": L0, "W": W,
@@ -608,7 +629,7 @@ def case_m7(quick=False):
                    "Taylor (1948): Y = rho V^2 (L0 - X) / (2 (L0 - L_f) ln(L0 / X))")
         for N in ((40, 60) if quick else (40, 60, 80)):
             m, s, w = taylor_bar(N, V, gradient=grad)
-            Y = mat.density * V ** 2 * (m["L0"] - m["X"]) / (2 * (m["L0"] - m["Lf"]) * np.log(m["L0"] / m["X"]))
+            Y = taylor_yield(mat.density, V, m["L0"], m["Lf"], m["X"])
             r.levels.append(Level(N, m["L0"] / N, {"Y_rel": Y / mat.yield_stress, "Lf_over_L0": m["Lf"] / m["L0"],
                                                    "X_over_L0": m["X"] / m["L0"],
                                                    "mushroom_over_W": m["width"] / m["W"],

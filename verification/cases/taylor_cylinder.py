@@ -9,8 +9,9 @@ x^2 + y^2 < R0^2.  Quintic h = dx, Heun, Monaghan alpha = 1, beta = 2, t = 80 us
 
 Reference: the 3D run.  The (r, z) form must give the same final length L_f / L0 and mushroom (foot)
 diameter within 2 % at equal resolution (the issue's bound; the two discretisations differ in how
-the lattice fills the disc and in the axis's ring weights, not in the physics; the foot is measured against each lattice's own initial
-diameter, outermost particle + dx/2, since a 3D lattice fills the disc in steps).  Also reported:
+the lattice fills the disc and in the axis's ring weights, not in the physics; the foot is measured
+against each lattice's own initial diameter, outermost particle + dx/2, since a 3D lattice fills the
+disc in steps).  Also reported:
 Taylor's (1948) 1D estimate Y = rho V^2 (L0 - X) / (2 (L0 - L_f) ln(L0 / X)) against Y0 (in a
 cylinder the stress state near the foot is closer to uniaxial than M7's plane strain).
 """
@@ -27,6 +28,7 @@ from sphv.solver import Solver
 
 from ..harness import Check, Level, Result, Timer
 from .common import seed_material
+from .mechanics import taylor_yield, undeformed_length
 
 D0, L0 = 7.6e-3, 25.4e-3
 V = 200.0
@@ -37,7 +39,7 @@ QUICK_SIZES = (20, 30)
 
 
 def _bars(geometry, N):
-    """Positions of bar A (z > 0) and its mirror image B, the cell volume (area in (r, z)), dx."""
+    """(positions of bar A (z > 0) then its mirror image B, the number of bar A's particles, dx)."""
     dx = L0 / N
     R0 = D0 / 2
     if geometry == "axisymmetric":
@@ -89,19 +91,12 @@ def taylor_cylinder(geometry, N):
     r = np.abs(A[:, 0]) if axi else np.hypot(A[:, 0], A[:, 1])
     Lf = float(z.max() - z.min()) + dx                  # particle extent: centres +- dx/2
     r0 = float(r[z > z.max() - dx / 2].max()) + dx / 2   # the undeformed radius as the lattice fills it
-    # Taylor's undeformed length X: from the free end down to the first slice one spacing thick
-    # whose radius exceeds the original by 1 %
-    top = z.max() + dx / 2
-    X = Lf
-    for k in range(int(np.ceil(Lf / dx))):
-        sl = (z <= top - k * dx) & (z > top - (k + 1) * dx)
-        if sl.any() and r[sl].max() + dx / 2 > 1.01 * r0:
-            X = k * dx
-            break
+    X = undeformed_length(z, lambda sl: r[sl].max() + dx / 2, r0, dx)      # Taylor's, as M7 reads it
     foot = 2.0 * (float(r.max()) + dx / 2)
     foot_m = _moment_diameter(r, z, s.p.real("m")[bar_a], dx)
-    Y = mat.density * V ** 2 * (L0 - X) / (2 * (L0 - Lf) * np.log(L0 / X))
-    return {"Lf_over_L0": Lf / L0, "foot_over_D0": foot / foot0, "foot_moment_over_D0": foot_m / foot0_m, "X_over_L0": X / L0,
+    Y = taylor_yield(mat.density, V, L0, Lf, X)
+    return {"Lf_over_L0": Lf / L0, "foot_over_D0": foot / foot0, "foot_moment_over_D0": foot_m / foot0_m,
+            "X_over_L0": X / L0,
             "Y_rel": Y / mat.yield_stress, "energy_err": float(s.energy_error()),
             "ke_left": mech.kinetic_energy(s.p) / s.KE0}, s, tm.s
 
