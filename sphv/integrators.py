@@ -42,3 +42,37 @@ class Heun:
             p[y][:nr] = y0[y]
         for (y, r), k in zip(pairs, k1):
             p[y][:nr] += 0.5 * dt * (k + p[r][:nr])
+
+
+@register("integrator", "rk3")
+class SSPRK3:
+    """The three-stage, third-order strong-stability-preserving Runge-Kutta scheme (Shu & Osher 1988,
+    J. Comput. Phys. 77, 439-471; Gottlieb & Shu 1998, Math. Comp. 67, 73-85):
+
+        y1 = y + dt f(y),   y2 = 3/4 y + 1/4 (y1 + dt f(y1)),   y3 = 1/3 y + 2/3 (y2 + dt f(y2)).
+
+    Three evaluations a step.  Its amplification factor R(z) = 1 + z + z^2/2 + z^3/6 has |R(iy)| <= 1
+    for |y| <= sqrt(3): an undamped oscillation (an acoustic mode, an elastic wave) whose frequency
+    times dt stays below sqrt(3) does not grow, where Heun's |R(iy)|^2 = 1 + y^4/4 grows for every y
+    (``tests/test_integrators.py``).  A scheme whose dissipation vanishes faster than quadratically for
+    small jumps (the limited Riemann solver) needs it over long runs: with Heun at the default step
+    the noise grows until the dissipation balances it and the total energy creeps up (README,
+    "Stability")."""
+
+    evaluations = 3
+
+    def step(self, p, pairs, dt, evaluate):
+        nr = p.n_real
+        y0 = {y: p[y][:nr].copy() for y, _ in pairs}
+        for y, r in pairs:                              # y1 = y0 + dt f(y0)
+            p[y][:nr] += dt * p[r][:nr]
+        evaluate(p)
+        for y, r in pairs:                              # y1 + dt f(y1)
+            p[y][:nr] += dt * p[r][:nr]
+        for y, a in y0.items():                         # y2 = 3/4 y0 + 1/4 (y1 + dt f(y1))
+            p[y][:nr] = 0.75 * a + 0.25 * p[y][:nr]
+        evaluate(p)
+        for y, r in pairs:                              # y2 + dt f(y2)
+            p[y][:nr] += dt * p[r][:nr]
+        for y, a in y0.items():                         # y3 = 1/3 y0 + 2/3 (y2 + dt f(y2))
+            p[y][:nr] = a / 3.0 + (2.0 / 3.0) * p[y][:nr]

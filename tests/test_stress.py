@@ -40,7 +40,13 @@ def test_stress_disorder_through_the_cli(tmp_path):
         wave = [r for r in rows if r["operator"].startswith("elastic") and grad in r["operator"]]
         assert [r["jitter_dx"] for r in wave] == [0.0, 0.1, 0.3]
         assert wave[0]["L2_error"] <= 0.02 and wave[-1]["L2_error"] > wave[0]["L2_error"]
+    # S1's Stefan front on the ordered strip meets S1's 1 % and one spacing; disorder moves it further off
+    front = [r for r in rows if r["operator"].startswith("Stefan")]
+    assert [r["jitter_dx"] for r in front] == [0.0, 0.1, 0.3]
+    assert front[0]["L2_error"] <= 0.01 and front[0]["front_max_dx"] <= 1.0
+    assert front[-1]["L2_error"] > front[0]["L2_error"]
     assert "Particle disorder" in (tmp_path / "stress.md").read_text()
+    assert (tmp_path / "stress_disorder.png").stat().st_size > 0
 
 
 def test_unknown_stress_sweep_is_bad_input(tmp_path):

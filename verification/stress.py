@@ -7,12 +7,15 @@ criterion, runs, and returns rows (parameter, outcome, figure) for the report.
                   principle), an elastic block (fails on an energy error above 1 % of its kinetic energy
                   or a guard), the drop impact in (r, z) with each dissipation kind (fails on the seed's
                   4 % energy criterion or a guard)
-    impact_speed  the (r, z) drop (16/D) and the quarter-3D drop (8/D, full run) at 50 to 2000 m/s: the
+    impact_speed  the (r, z) drop (16/D; Riemann with Heun and with SSP-RK3) and the quarter-3D drop (8/D,
+                  full run) at 25 to 2000 m/s: the
                   largest energy error over the impact stage, the
                   smallest time step against the first, the detached fraction; where the 4 % criterion
                   stops holding
     disorder      conduction of a smooth mode on a lattice displaced at random by 0-30 % of the spacing:
                   its error against the analytic decay, and the disorder at which it leaves the verified 1 %;
+                  S1's Stefan front (one-phase solidification, Ste 6.53) in a disordered 2D strip with
+                  the default and the drop study's numerics, against S1's 1 % and one spacing;
                   the elastic wave speed of a standing wave in a 2D strip (standard and corrected
                   gradient) and the disorder at which it leaves M3's verified 2 %
     contrast      two half-spaces in contact with conductivity ratios 1e-3 to 1e3 and density ratios 1 and 10:
@@ -21,7 +24,9 @@ criterion, runs, and returns rows (parameter, outcome, figure) for the report.
                   give a physical answer (criteria in sweep_resolution), and what `sphv explain` says
     long_run      an isolated, insulated elastic disc spinning and ringing for 1e5 steps (quick: 3e3), with
                   the standard and the corrected gradient: the drift of its energy, linear and angular
-                  momentum
+                  momentum; a periodic block ringing with random noise, 2e4 steps (quick: 2e3), for each
+                  dissipation kind with Heun and with SSP-RK3: the energy gained (an integrator that is
+                  unstable for undamped oscillations feeds the modes a weak dissipation leaves alone)
 
 ``run(quick, out)`` writes ``OUT/stress.json``, ``stress.md`` and ``stress_*.png``.
 """
@@ -144,14 +149,14 @@ def sweep_time_step(quick):
         modules.append(("elastic block (linear EOS, monaghan)", _elastic_ok,
                         "acoustic CFL: 1 in units of the module's Courant limit (cfl 0.3 of h / c)"))
     for label, make, theory in modules:
-        for integ in ("euler", "heun"):
+        for integ in ("euler", "heun", "rk3") if label.startswith("elastic") else ("euler", "heun"):
             t0 = time.perf_counter()
             f_ok, f_bad, trials = bisect_stable(make(integ), iters=4 if quick else 6)
             rows.append({"sweep": "time_step", "module": label, "integrator": integ, "largest_stable_factor": f_ok,
                          "smallest_unstable_factor": f_bad, "trials": trials, "theory": theory,
                          "wall_s": time.perf_counter() - t0})
     for diss in (("monaghan",) if quick else ("monaghan", "riemann")):
-        for integ in (("heun",) if quick else ("euler", "heun")):
+        for integ in (("heun",) if quick else ("euler", "heun", "rk3")):
             t0 = time.perf_counter()
             f_ok, f_bad, trials = bisect_stable(_impact_ok(integ, diss), lo=0.1, hi=8.0, iters=3 if quick else 5)
             rows.append({"sweep": "time_step", "module": f"drop impact (r, z) 8/D, {diss}", "integrator": integ,
@@ -163,33 +168,35 @@ def sweep_time_step(quick):
 
 
 def sweep_impact_speed(quick):
-    speeds = (100, 500, 2000) if quick else (50, 100, 200, 500, 1000, 2000)
+    speeds = (100, 500, 2000) if quick else (25, 50, 100, 200, 500, 1000, 2000)
     # (geometry, particles per diameter, dissipation): (r, z) at 16/D with both kinds, and the quarter-3D
     # drop at 8/D with the study's Monaghan term (full run only)
-    runs = [("axisymmetric", 12 if quick else 16, d) for d in (("monaghan",) if quick else ("monaghan", "riemann"))]
+    runs = [("axisymmetric", 12 if quick else 16, d, "heun") for d in (("monaghan",) if quick else ("monaghan", "riemann"))]
     if not quick:
-        runs.append(("quarter", 8, "monaghan"))
+        runs += [("axisymmetric", 16, "riemann", "rk3"), ("quarter", 8, "monaghan", "heun")]
     return impact_rows(runs, speeds)
 
 
 def impact_rows(runs, speeds):
-    """One row per (geometry, particles per diameter, dissipation) of ``runs`` and speed (m/s): the
-    impact stage of the default scene so changed."""
+    """One row per (geometry, particles per diameter, dissipation[, integrator]) of ``runs`` and speed
+    (m/s): the impact stage of the default scene so changed."""
     from sphv.impact import run_scene
     from sphv.scene import load_scene
     import tempfile
     rows = []
-    for geometry, ppd, diss in runs:
+    for geometry, ppd, diss, *integ in runs:
         for V in speeds:
             t0 = time.perf_counter()
             row = {"sweep": "impact_speed", "dissipation": diss, "velocity_m_s": V,
-                   "geometry": f"{geometry}, {ppd}/D"}
+                   "geometry": f"{geometry}, {ppd}/D", "integrator": integ[0] if integ else "heun"}
             with tempfile.TemporaryDirectory() as tmp:
                 try:
                     over = {"geometry": geometry, "drop.particles_per_diameter": ppd, "drop.velocity": f"{V} m/s",
                             "thermal_stage.enabled": False, "output.frame_every": "1 us"}
                     if diss is not None:          # None: the scene's own (Monaghan 1, 2 with the Balsara switch)
                         over["physics.dissipation"] = diss
+                    if integ:
+                        over["physics.integrator"] = integ[0]
                     sc = load_scene(None, overrides=over)
                     s = run_scene(sc, tmp, quiet=True, echo=lambda t: None)
                     hist = json.loads((Path(tmp) / "history.json").read_text())
@@ -267,7 +274,68 @@ def sweep_disorder(quick):
     e0 = rows[0]["L2_error"]
     for r in rows:
         r["error_over_ordered"] = r["L2_error"] / e0 if e0 > 0 else math.inf
-    return rows + _elastic_disorder(quick)
+    return rows + _stefan_disorder(quick) + _elastic_disorder(quick)
+
+
+def stefan_front_error(jitter, seed, N=100, ny=6, kernel="cubic", integrator="euler", samples=16):
+    """One-phase Neumann solidification (S1's Ste 6.53 case: melt at T_m, wall 300 K, t = 1 us) in a 2D
+    strip 20 um long and ``ny`` spacings across (periodic across, Dirichlet walls at both ends), the
+    particles displaced at random by up to ``jitter`` dx; enthalpy model, pairwise conduction.  The
+    front is the solid volume over the strip's width (defined on any particle set, and equal to the
+    front position for a planar front).  Returns (front error at t_end / s, largest front error over
+    the last three quarters / dx, L2 of T - T_exact at t_end over T_m - T_w)."""
+    from sphv.boundaries import Wall
+
+    from .neumann import Neumann, Phase
+    steel, _ = seed_material()
+    Tm, Tw = steel.melting_temperature, 300.0
+    prob = Neumann.one_phase(Phase(steel.conductivity, steel.density, steel.heat_capacity), steel.latent_heat,
+                             Tw, Tm)
+    L = 20e-6
+    dx = L / N
+    W = ny * dx
+    rng = np.random.default_rng(seed)
+    x = lattice([0.0, 0.0], [L, W], dx)
+    x = x + jitter * dx * rng.uniform(-1, 1, x.shape)
+    x[:, 1] = np.mod(x[:, 1], W)
+    p = make_particles(x, dx * dx, [steel], 0, Tm, 2)
+    p["f"] = np.ones(p.n)
+    kern = KERNELS[kernel]
+    s = thermal_solver(p, scheme="pairwise", kernel=kern, h=kern.h_factor * dx,
+                       walls=[Wall(0, 0.0, "lo", "dirichlet", Tw), Wall(0, L, "hi", "dirichlet", Tm)],
+                       domain=Domain.box([0.0, 0.0], [L, W], [False, True]), phase="enthalpy",
+                       integrator=integrator)
+    t_end = 1e-6
+    dev = []
+    for t in np.linspace(t_end / 4, t_end, samples):
+        s.run(t)
+        dev.append(float(np.sum(1.0 - s.p.real("f")) * dx * dx / W) - prob.front(t))
+    T_err = s.p.real("T") - prob.temperature(s.p.real("x")[:, 0], t_end)
+    return (abs(dev[-1]) / prob.front(t_end), float(np.max(np.abs(dev))) / dx,
+            float(np.sqrt(np.mean(T_err ** 2)) / (Tm - Tw)))
+
+
+def _stefan_disorder(quick):
+    """S1's front on a disordered strip, the default numerics (cubic, Euler) and the drop study's
+    (quintic at h = dx, Heun); failure: S1's verified tolerances, the front within 1 % and within one
+    spacing."""
+    rows = []
+    for kernel, integ in (("cubic", "euler"),) if quick else (("cubic", "euler"), ("quintic", "heun")):
+        mine = []
+        for jit in ((0.0, 0.1, 0.3) if quick else (0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3)):
+            got = np.array([stefan_front_error(jit, seed, kernel=kernel, integrator=integ)
+                            for seed in range(1 if quick or jit == 0 else 3)])
+            rel, in_dx, l2 = (float(v) for v in got.mean(axis=0))
+            ok = rel <= 0.01 and in_dx <= 1.0
+            mine.append({"sweep": "disorder",
+                         "operator": f"Stefan front (S1, Ste 6.53, enthalpy, {kernel}/{integ}, 100 along)",
+                         "jitter_dx": jit, "L2_error": rel, "front_max_dx": in_dx, "T_L2": l2, "seeds": len(got),
+                         "outcome": "ok" if ok else ("front error > 1 %" if rel > 0.01 else "front error > 1 dx")})
+        base = mine[0]["L2_error"]
+        for r in mine:
+            r["error_over_ordered"] = r["L2_error"] / base if base > 0 else math.inf
+        rows += mine
+    return rows
 
 
 def elastic_wave_speed(jitter, seed, N=32, ny=8, gradient="standard"):
@@ -364,6 +432,52 @@ def sweep_long_run(quick):
             row.update(outcome=f"stopped: {exc}")
         row["wall_s"] = time.perf_counter() - t0
         rows.append(row)
+    return rows + _ringing_rows(quick)
+
+
+def ringing_energy_gain(integrator, dissipation, steps=2000, n=16, amplitude=1.0, seed=0):
+    """A periodic 2D block of 36NHTU at 1380 K (n x n, quintic h = dx, Mie-Gruneisen, J2 solid below
+    yield) at rest but for random velocities of ``amplitude`` m/s (zero mean): every acoustic mode
+    rings, and nothing in the physics damps it but the pair dissipation.  ``steps`` steps at the
+    solver's own step (cfl 0.3); returns the total-energy change over the initial kinetic energy.  A
+    scheme that is stable for undamped oscillations keeps it at or below zero; Heun's |R(iy)| > 1 feeds
+    the modes, and a dissipation that vanishes faster than quadratically for small jumps (the limited
+    Riemann solver, or none) lets them grow (issue 16's long-run check)."""
+    steel, _ = seed_material()
+    dx = 0.25e-6
+    L = n * dx
+    x = lattice([0.0, 0.0], [L, L], dx)
+    p = make_particles(x, dx * dx, [steel], 0, 1380.0, 2)
+    rng = np.random.default_rng(seed)
+    v = np.zeros((p.n, 3))
+    v[:, :2] = amplitude * rng.standard_normal((p.n, 2))
+    v[:, :2] -= v[:, :2].mean(axis=0)
+    p["v"] = v
+    kern = KERNELS["quintic"]
+    dom = Domain.box([0.0, 0.0], [L, L], [True, True])
+    mech = REGISTRY.get("mechanics", "seed")(kern, dx, 2, dom, [steel], eos="mie-gruneisen",
+                                              dissipation=REGISTRY.from_spec("dissipation", dissipation))
+    s = Solver(p, [mech], kernel=kern, h=dx, domain=dom, integrator=integrator)
+    dt = s.stable_dt()
+    s.run(steps * dt, dt=dt, check_every=max(steps, 1))
+    return s.energy_error()
+
+
+def _ringing_rows(quick):
+    rows = []
+    steps = 2000 if quick else 20_000
+    for diss in ("monaghan", "riemann", "none"):
+        for integ in ("heun", "rk3"):
+            t0 = time.perf_counter()
+            row = {"sweep": "long_run", "body": f"ringing periodic block, 256 particles, {diss}, {integ}",
+                   "steps": steps, "rotation_rad": 0.0, "momentum_drift": None, "angular_momentum_drift": None}
+            try:
+                gain = ringing_energy_gain(integ, diss, steps=steps)
+                row.update(energy_drift=gain, outcome="ok" if gain <= 0.01 else "energy grows (> 1 % of KE0)")
+            except SphvError as exc:
+                row.update(outcome=f"stopped: {exc}")
+            row["wall_s"] = time.perf_counter() - t0
+            rows.append(row)
     return rows
 
 
@@ -433,14 +547,14 @@ TABLES = {
                    ("unstable at", lambda r: f"{r['smallest_unstable_factor']:.3g}"), ("theory", lambda r: r["theory"])]),
     "impact_speed": ("Impact speed (energy criterion 4 %)",
                      [("geometry", lambda r: r.get("geometry", "axisymmetric")),
-                      ("dissipation", lambda r: r["dissipation"]), ("V (m/s)", lambda r: f"{r['velocity_m_s']}"),
+                      ("dissipation", lambda r: r["dissipation"]), ("integrator", lambda r: r.get("integrator", "heun")), ("V (m/s)", lambda r: f"{r['velocity_m_s']}"),
                       ("outcome", lambda r: r["outcome"]),
                       ("max \\|dE\\|/KE0", lambda r: f"{_nan(r, 'energy_error_max'):.2e}"),
                       ("min dt / first", lambda r: f"{_nan(r, 'dt_min_over_first'):.3f}"),
                       ("detached", lambda r: f"{_nan(r, 'detached'):.3f}")]),
     "disorder": ("Particle disorder (random displacement, fraction of dx)",
                  [("operator", lambda r: r["operator"]), ("jitter", lambda r: f"{r['jitter_dx']:.2f}"),
-                  ("error (conduction: L2 of T; wave: abs(c/c_L - 1))", lambda r: f"{r['L2_error']:.2e}"), ("/ ordered", lambda r: f"{r['error_over_ordered']:.1f}"),
+                  ("error (conduction: L2 of T; Stefan: front / s; wave: abs(c/c_L - 1))", lambda r: f"{r['L2_error']:.2e}"), ("/ ordered", lambda r: f"{r['error_over_ordered']:.1f}"),
                   ("outcome", lambda r: r["outcome"])]),
     "contrast": ("Property contrast (two half-spaces in contact, 1D, pairwise conduction)",
                  [("k ratio", lambda r: f"{r['conductivity_ratio']:g}"), ("rho ratio", lambda r: f"{r['density_ratio']:g}"),
@@ -495,6 +609,41 @@ def _figures(rows, out: Path):
         fig.savefig(out / "stress_time_step.png", dpi=130)
         plt.close(fig)
         files.append(out / "stress_time_step.png")
+    tol = {"conduction": 0.01, "Stefan": 0.01, "elastic": 0.02}
+    dis = [r for r in rows if r["sweep"] == "disorder"]
+    if dis:
+        fig, ax = plt.subplots(figsize=(6.5, 4))
+        for k, op in enumerate(dict.fromkeys(r["operator"] for r in dis)):
+            mine = [r for r in dis if r["operator"] == op]
+            t = next(v for key, v in tol.items() if op.startswith(key))
+            ax.plot([r["jitter_dx"] for r in mine], [r["L2_error"] / t for r in mine], "o-", c=f"C{k}", label=op)
+        ax.axhline(1.0, c="0.3", lw=0.8, ls="--")
+        ax.set_yscale("log")
+        ax.set_xlabel("random displacement (fraction of dx)")
+        ax.set_ylabel("error / verified tolerance")
+        ax.legend(fontsize=6)
+        fig.tight_layout()
+        fig.savefig(out / "stress_disorder.png", dpi=130)
+        plt.close(fig)
+        files.append(out / "stress_disorder.png")
+    sp = [r for r in rows if r["sweep"] == "impact_speed" and r.get("energy_error_max") is not None]
+    if sp:
+        fig, ax = plt.subplots(figsize=(6.5, 4))
+        key_of = lambda r: (r.get("geometry", "axisymmetric"), r["dissipation"], r.get("integrator", "heun"))  # noqa: E731
+        for k, key in enumerate(dict.fromkeys(key_of(r) for r in sp)):
+            mine = [r for r in sp if key_of(r) == key]
+            ax.plot([r["velocity_m_s"] for r in mine], [r["energy_error_max"] for r in mine], "o-", c=f"C{k}",
+                    label=", ".join(key))
+        ax.axhline(0.04, c="0.3", lw=0.8, ls="--", label="the seed's 4 %")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("impact speed (m/s)")
+        ax.set_ylabel("max |dE| / KE0 over the impact stage")
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(out / "stress_impact_speed.png", dpi=130)
+        plt.close(fig)
+        files.append(out / "stress_impact_speed.png")
     return files
 
 
