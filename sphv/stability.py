@@ -9,9 +9,17 @@ from __future__ import annotations
 #: --sweep time_step`, 2026-12-15; the forward-Euler scheme is unstable for undamped waves, so its
 #: factor is below 1: the seed's first-order scheme needs a smaller step than the default)
 IMPACT_STABLE_FACTOR = {("heun", "monaghan"): 3.52, ("heun", "riemann"): 2.03,
-                        ("euler", "monaghan"): 0.78, ("euler", "riemann"): 0.198}
+                        ("euler", "monaghan"): 0.78, ("euler", "riemann"): 0.198,
+                        ("rk3", "monaghan"): 6.08, ("rk3", "riemann"): 6.08}
+#: integrators whose |R(i y)| > 1 for every y (an undamped oscillation grows: tests/test_integrators.py)
+UNDAMPED_UNSTABLE = ("heun", "euler")
+#: pair dissipations that do not damp a small oscillation at a linear rate, with what was measured
+#: (`sphv stress`, 2026-12-15)
+WEAK_DISSIPATION = {"riemann": "the (r, z) drop at 25 m/s gained 48 % of its impact energy over 300 ns with heun, "
+                               "1.1e-4 with rk3",
+                    "none": "a ringing elastic block gains several times its noise's energy in 2 000 heun steps"}
 #: impact speeds the energy criterion was checked at ((r, z), `sphv stress --sweep impact_speed`)
-SPEED_RANGE_M_S = (50.0, 2000.0)
+SPEED_RANGE_M_S = (25.0, 2000.0)
 #: resolutions of the converged-study sweeps (sphv sweep, docs/sweeps/): the spread factor still moved
 #: by 4-15 % between the two finest, so below the smallest the answer is coarse
 STUDY_RESOLUTIONS = (16, 48)
@@ -55,4 +63,9 @@ def scene_warnings(sc) -> list[str]:
     elif f is None and cfl > 0.3:
         out.append(f"physics.mechanics.cfl {cfl:g} with {sc.physics.integrator} and {diss}: no stable step "
                    "was mapped above the default 0.3 (sphv stress)")
+    if sc.physics.integrator in UNDAMPED_UNSTABLE and diss in WEAK_DISSIPATION:
+        out.append(f"physics.integrator {sc.physics.integrator} with dissipation {diss}: the integrator amplifies "
+                   f"undamped oscillations and {diss} does not damp small ones, so the energy creeps up on long or "
+                   f"slow runs ({WEAK_DISSIPATION[diss]}); physics.integrator: rk3 is stable for them (sphv stress "
+                   "--sweep long_run)")
     return out

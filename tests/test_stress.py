@@ -66,3 +66,16 @@ def test_explain_warns_outside_the_mapped_region():
     assert len(w) == 1 and "16 % below" in w[0]
     w = explain(load_scene(None, overrides={"drop.particles_per_diameter": 32, "geometry": "axisymmetric"}))["warnings"]
     assert w == []
+
+
+def test_explain_warns_for_an_integrator_that_feeds_undamped_modes():
+    """Heun (or Euler) with a pair dissipation that leaves small oscillations undamped gains energy on
+    long runs (tests/test_integrators.py): explain says so and names rk3; rk3, or Monaghan's term, is quiet."""
+    from sphv.scene import explain, load_scene
+    base = {"drop.particles_per_diameter": 32, "geometry": "axisymmetric"}
+    for diss in ("riemann", "none"):
+        w = explain(load_scene(None, overrides={**base, "physics.dissipation": diss}))["warnings"]
+        assert len(w) == 1 and "rk3" in w[0] and diss in w[0], w
+        w = explain(load_scene(None, overrides={**base, "physics.dissipation": diss, "physics.integrator": "rk3"}))
+        assert w["warnings"] == []
+    assert explain(load_scene(None, overrides={**base, "physics.dissipation": "monaghan"}))["warnings"] == []

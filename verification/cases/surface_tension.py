@@ -111,7 +111,7 @@ def decay_rate(t, q, crossings):
 
 
 def capillary_drop(model, ppd, dim, *, laplace_start=False, mode_amplitude=0.0, dissipation="riemann",
-                   options=None, geometry="cartesian"):
+                   options=None, geometry="cartesian", integrator="heun"):
     """(solver, mechanics, melt) for the drop at ``ppd`` per diameter, at rest with p = 0, or with the
     Laplace pressure inside (``laplace_start``) and the n = 2 potential flow whose displacement
     amplitude is ``mode_amplitude`` R (2D: phi ~ x^2 - y^2; 3D: axisymmetric about z, phi ~ 2z^2 - x^2 - y^2)."""
@@ -148,7 +148,7 @@ def capillary_drop(model, ppd, dim, *, laplace_start=False, mode_amplitude=0.0, 
         eos_model=REGISTRY.plugin("eos", "linear").obj(bulk_modulus=K),
         dissipation=REGISTRY.from_spec("dissipation", dissipation),
         surface_tension=REGISTRY.plugin("surface_tension", model).obj(**(options or {})))
-    return Solver(p, [mech], kernel=kern, h=h, integrator="heun", geometry=geom), mech, melt
+    return Solver(p, [mech], kernel=kern, h=h, integrator=integrator, geometry=geom), mech, melt
 
 
 def laplace(model, ppd, dim, t_settle=2e-6, geometry="cartesian", options=None, dissipation="monaghan"):
@@ -222,10 +222,11 @@ def case_t1(quick=False):
     return out
 
 
-def oscillation(model, ppd, dim, periods=3.0, dissipation="riemann", options=None, geometry="cartesian"):
+def oscillation(model, ppd, dim, periods=3.0, dissipation="riemann", options=None, geometry="cartesian",
+                integrator="heun"):
     """T2/T3 at one level: (errors, solver, mechanics, record (t, quadrupole, KE, E, |net force|), wall s)."""
     s, mech, melt = capillary_drop(model, ppd, dim, laplace_start=True, mode_amplitude=0.05, dissipation=dissipation,
-                                   options=options, geometry=geometry)
+                                   options=options, geometry=geometry, integrator=integrator)
     axi = geometry == "axisymmetric"
     omega = rayleigh_omega(2, 3 if (axi or dim == 3) else 2, melt.surface_tension, melt.density)
     T = 2 * np.pi / omega

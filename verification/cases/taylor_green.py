@@ -58,12 +58,14 @@ def exact(x, t):
     return f * np.c_[-np.cos(X) * np.sin(Y), np.sin(X) * np.cos(Y)]
 
 
-def taylor_green(n, diss, reg="none", t_end=T_END, kernel="quintic", gradient="standard", viscosity="newtonian"):
+def taylor_green(n, diss, reg="none", t_end=T_END, kernel="quintic", gradient="standard", viscosity="newtonian",
+                 integrator="heun"):
     """(errors, solver, wall s) of one run on n x n particles: ``diss``, ``reg`` are plug-in specs as a
     scene gives them (a mapping with ``model``, or a bare name); ``gradient``: the mechanics' kernel
     gradient (standard, or corrected: exact for linear fields, so the velocity gradient that the
     shifting's correction and the melt's viscous stress use is too); ``viscosity``: newtonian (the
-    seed's 2 mu dev D in the stress) or pairwise (its Laplacian as a pair term)."""
+    seed's 2 mu dev D in the stress) or pairwise (its Laplacian as a pair term); ``integrator``: heun
+    or rk3 (sphv.integrators)."""
     mat = material_from_dict(FLUID, "<verification/cases/taylor_green.py>")
     dx = 1.0 / n
     x = lattice([0.0, 0.0], [1.0, 1.0], dx)
@@ -79,7 +81,7 @@ def taylor_green(n, diss, reg="none", t_end=T_END, kernel="quintic", gradient="s
                                               gradient=gradient, viscosity=REGISTRY.from_spec("viscosity", viscosity),
                                               dissipation=REGISTRY.from_spec("dissipation", diss),
                                               regularisation=REGISTRY.from_spec("regularisation", reg))
-    s = Solver(p, [mech], kernel=k, h=h, domain=dom, integrator="heun")
+    s = Solver(p, [mech], kernel=k, h=h, domain=dom, integrator=integrator)
     with Timer() as tm:
         s.run(t_end)
     xs, v = s.p.real("x"), s.p.real("v")[:, :2]
