@@ -22,9 +22,13 @@ COMBOS = {"none": ({"model": "none"}, "none", {}), "monaghan": ({"model": "monag
           "monaghan+shifting": ({"model": "monaghan"}, {"model": "shifting"}, {}),
           "riemann+shifting": ({"model": "riemann"}, {"model": "shifting"}, {}),
           "riemann(U*)+shifting": ({"model": "riemann", "continuity": True}, {"model": "shifting"}, {}),
-          # R2's goal combination: the reconstructed jump, the corrected gradient, the pair Laplacian
           "riemann(reconstructed)+shifting, corrected, pairwise viscosity": (
               {"model": "riemann", "reconstruction": "linear"}, {"model": "shifting"},
+              {"gradient": "corrected", "viscosity": "pairwise"}),
+          # R2's goal combination: the reconstructed jump, the shift without its velocity correction, the
+          # corrected gradient, the pair Laplacian
+          "riemann(reconstructed)+shifting(uncorrected), corrected, pairwise viscosity": (
+              {"model": "riemann", "reconstruction": "linear"}, {"model": "shifting", "correct": False},
               {"gradient": "corrected", "viscosity": "pairwise"})}
 
 

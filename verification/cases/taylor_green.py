@@ -31,10 +31,17 @@ T_END = 2.0
 #: the combination the goal is held to, and the ones beside it that show what each piece does:
 #: name -> (dissipation spec, regularisation spec, resolutions, the mechanics' gradient, the viscosity)
 SHIFTING = {"model": "shifting"}
+#: the shift without its first-order velocity correction v += L dr: that correction adds the energy of
+#: the Taylor series' positive 1/2 |L dr|^2 term without the curvature term that would offset it, which
+#: at 50 x 50 is +1.09e-3 of KE0 over the run, 2.6 % of the final kinetic energy and the whole of the
+#: corrected combination's +2.2 % surplus; the uncorrected shift keeps mass, momentum and energy exactly
+SHIFTING_UNCORRECTED = {"model": "shifting", "correct": False}
 RECONSTRUCTED = {"model": "riemann", "reconstruction": "linear"}
-GOAL = "riemann (reconstructed) + shifting, corrected gradient, pairwise viscosity"
+GOAL = "riemann (reconstructed) + shifting (uncorrected), corrected gradient, pairwise viscosity"
 VARIANTS = {
-    GOAL: (RECONSTRUCTED, SHIFTING, (25, 50, 100, 200), "corrected", "pairwise"),
+    GOAL: (RECONSTRUCTED, SHIFTING_UNCORRECTED, (25, 50, 100, 200), "corrected", "pairwise"),
+    "riemann (reconstructed) + shifting, corrected gradient, pairwise viscosity": (RECONSTRUCTED, SHIFTING, (25, 50),
+                                                                                   "corrected", "pairwise"),
     "riemann + shifting, corrected gradient": ({"model": "riemann"}, SHIFTING, (25, 50, 100), "corrected",
                                                "newtonian"),
     "riemann + shifting, corrected gradient, pairwise viscosity": ({"model": "riemann"}, SHIFTING, (25, 50),
