@@ -169,8 +169,9 @@ def sweep_time_step(quick):
 
 def sweep_impact_speed(quick):
     speeds = (100, 500, 2000) if quick else (25, 50, 100, 200, 500, 1000, 2000)
-    # (geometry, particles per diameter, dissipation): (r, z) at 16/D with both kinds, and the quarter-3D
-    # drop at 8/D with the study's Monaghan term (full run only)
+    # (geometry, particles per diameter, dissipation, integrator): (r, z) at 16/D with both kinds and Heun,
+    # the Riemann solver with SSP-RK3 as well (Heun feeds the modes it leaves undamped: long, slow runs gain
+    # energy), and the quarter-3D drop at 8/D with the study's Monaghan term (full run only)
     runs = [("axisymmetric", 12 if quick else 16, d, "heun") for d in (("monaghan",) if quick else ("monaghan", "riemann"))]
     if not quick:
         runs += [("axisymmetric", 16, "riemann", "rk3"), ("quarter", 8, "monaghan", "heun")]
