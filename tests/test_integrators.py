@@ -46,9 +46,10 @@ def advance(name, w, dt, steps):
 
 @pytest.mark.parametrize("name", sorted(R))
 def test_amplification_factor_is_the_schemes_polynomial(name):
+    q0 = Oscillator(1.0).f["q"]
     for y in (0.1, 0.5, 1.0, 1.5, math.sqrt(3.0)):
-        osc = advance(name, 1.0, y, 1)
-        z = (osc.f["q"][:, 0] + 1j * osc.f["q"][:, 1]) / (Oscillator(1.0).f["q"][:, 0] + 1j * Oscillator(1.0).f["q"][:, 1])
+        q = advance(name, 1.0, y, 1).f["q"]
+        z = (q[:, 0] + 1j * q[:, 1]) / (q0[:, 0] + 1j * q0[:, 1])
         assert np.allclose(z, R[name](1j * y), rtol=0, atol=1e-14), (name, y)
 
 

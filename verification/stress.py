@@ -612,40 +612,42 @@ def _figures(rows, out: Path):
         files.append(out / "stress_time_step.png")
     tol = {"conduction": 0.01, "Stefan": 0.01, "elastic": 0.02}
     dis = [r for r in rows if r["sweep"] == "disorder"]
-    if dis:
-        fig, ax = plt.subplots(figsize=(6.5, 4))
-        for k, op in enumerate(dict.fromkeys(r["operator"] for r in dis)):
-            mine = [r for r in dis if r["operator"] == op]
-            t = next(v for key, v in tol.items() if op.startswith(key))
-            ax.plot([r["jitter_dx"] for r in mine], [r["L2_error"] / t for r in mine], "o-", c=f"C{k}", label=op)
-        ax.axhline(1.0, c="0.3", lw=0.8, ls="--")
-        ax.set_yscale("log")
-        ax.set_xlabel("random displacement (fraction of dx)")
-        ax.set_ylabel("error / verified tolerance")
-        ax.legend(fontsize=6)
-        fig.tight_layout()
-        fig.savefig(out / "stress_disorder.png", dpi=130)
-        plt.close(fig)
-        files.append(out / "stress_disorder.png")
+    series = []
+    for op in dict.fromkeys(r["operator"] for r in dis):
+        mine = [r for r in dis if r["operator"] == op]
+        t = next(v for key, v in tol.items() if op.startswith(key))
+        series.append((op, [r["jitter_dx"] for r in mine], [r["L2_error"] / t for r in mine]))
+    if series:
+        files.append(_series_figure(plt, out / "stress_disorder.png", series, "random displacement (fraction of dx)",
+                                    "error / verified tolerance", (1.0, None), xlog=False, fontsize=6))
     sp = [r for r in rows if r["sweep"] == "impact_speed" and r.get("energy_error_max") is not None]
-    if sp:
-        fig, ax = plt.subplots(figsize=(6.5, 4))
-        key_of = lambda r: (r.get("geometry", "axisymmetric"), r["dissipation"], r.get("integrator", "heun"))  # noqa: E731
-        for k, key in enumerate(dict.fromkeys(key_of(r) for r in sp)):
-            mine = [r for r in sp if key_of(r) == key]
-            ax.plot([r["velocity_m_s"] for r in mine], [r["energy_error_max"] for r in mine], "o-", c=f"C{k}",
-                    label=", ".join(key))
-        ax.axhline(0.04, c="0.3", lw=0.8, ls="--", label="the seed's 4 %")
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel("impact speed (m/s)")
-        ax.set_ylabel("max |dE| / KE0 over the impact stage")
-        ax.legend(fontsize=7)
-        fig.tight_layout()
-        fig.savefig(out / "stress_impact_speed.png", dpi=130)
-        plt.close(fig)
-        files.append(out / "stress_impact_speed.png")
+    key_of = lambda r: (r.get("geometry", "axisymmetric"), r["dissipation"], r.get("integrator", "heun"))  # noqa: E731
+    series = [(", ".join(key), [r["velocity_m_s"] for r in sp if key_of(r) == key],
+               [r["energy_error_max"] for r in sp if key_of(r) == key]) for key in dict.fromkeys(map(key_of, sp))]
+    if series:
+        files.append(_series_figure(plt, out / "stress_impact_speed.png", series, "impact speed (m/s)",
+                                    "max |dE| / KE0 over the impact stage", (0.04, "the seed's 4 %"), xlog=True,
+                                    fontsize=7))
     return files
+
+
+def _series_figure(plt, path: Path, series, xlabel, ylabel, ref, xlog, fontsize):
+    """One log-y plot of (label, x, y) series with a dashed reference line ``ref`` = (value, label);
+    written to ``path``, which it returns."""
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    for k, (label, xs, ys) in enumerate(series):
+        ax.plot(xs, ys, "o-", c=f"C{k}", label=label)
+    ax.axhline(ref[0], c="0.3", lw=0.8, ls="--", label=ref[1])
+    if xlog:
+        ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=fontsize)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return path
 
 
 def run(quick=False, out="reports/stress", only=None, echo=print) -> list[dict]:
