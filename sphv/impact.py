@@ -41,6 +41,28 @@ def _shares(budget, ke0):
     return {k: (_shares(v, ke0) if isinstance(v, dict) else v / ke0) for k, v in budget.items()}
 
 
+def budget_channels(sv) -> dict:
+    """Where the impact energy is now, as fractions of it: the kinetic energy and each channel that
+    takes it irreversibly so far (the pair dissipation's heat, plastic work, the melt's viscous heat,
+    and where the scene has them the regularisation's correction, the surface energy and what an
+    absorbing bottom radiated).  The history keeps one per measure, so the budget is a time series
+    (``energy.png``'s second panel)."""
+    mech, ke0 = sv._mech, sv.KE0
+    if mech is None or not ke0:
+        return {}
+    b = mech.budget
+    out = {"kinetic": mech.kinetic_energy(sv.p) / ke0,
+           "pair_dissipation": b.get(mech.dissipation.budget_key, 0.0) / ke0,
+           "plastic": b.get("plastic_J", 0.0) / ke0, "viscous": b.get("viscous_J", 0.0) / ke0}
+    if "regularisation_J" in b:
+        out["regularisation"] = b["regularisation_J"] / ke0
+    if mech.surface_tension.active:
+        out["surface"] = mech.surface_energy(sv.p) / ke0
+    if "radiated_J" in b:
+        out["radiated"] = b["radiated_J"] / ke0
+    return out
+
+
 def impact_stop_speed(sc) -> float:
     """The speed below which the impact stage ends, m/s: ``stop.max_speed`` (the seed's 50 m/s), or half
     the impact speed if that is lower.  The two agree at the seed's slowest case (100 m/s) and the
@@ -190,7 +212,8 @@ class ImpactRun:
         def measure(sv):
             m, att = measures(sv.p, dim, dx, D, geometry=sv.geometry)
             m.update(t=sv.stats.t, step=sv.stats.steps, dt=sv.stats.dt, energy_error=sv.energy_error(),
-                     ke_over_ke0=sv._mech.kinetic_energy(sv.p) / sv.KE0, stage="impact")
+                     ke_over_ke0=sv._mech.kinetic_energy(sv.p) / sv.KE0, stage="impact",
+                     budget_share=budget_channels(sv))
             self.history.append(m)
             return m, att
 

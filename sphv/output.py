@@ -4,7 +4,8 @@ checkpoints (NumPy .npz with the solver state and the run's metadata as JSON).
 Frame fields (point data, SI): temperature (K), phase (0 solid, 1 mushy, 2 liquid), liquid_fraction,
 velocity (m/s, 3-vector), pressure (Pa), von_mises (Pa, sqrt(3 J2) of the deviatoric stress),
 plastic_strain, density (kg/m^3), material (0 drop, 1 substrate), attached (1: connected to the
-substrate).  Checkpoints are written to a temporary file and renamed, so the last good one
+substrate), pair_dissipation_heat and plastic_work (J/kg since the start: where the budget's pair
+dissipation and plastic work went; sum m q is the budget's entry).  Checkpoints are written to a temporary file and renamed, so the last good one
 survives a crash or Ctrl-C while writing.
 """
 from __future__ import annotations
@@ -32,7 +33,8 @@ def frame_data(p, attached=None) -> dict:
         out["liquid_fraction"] = r("f")
     if "phase" in p:
         out["phase"] = r("phase").astype(np.int32)
-    for key, name in (("P", "pressure"), ("eps_p", "plastic_strain")):
+    for key, name in (("P", "pressure"), ("eps_p", "plastic_strain"), ("q_diss", "pair_dissipation_heat"),
+                      ("w_plastic", "plastic_work")):
         if key in p:
             out[name] = r(key)
     if "S" in p:

@@ -53,6 +53,22 @@ def cross_section(ax, x, mat, f, sc, title="", spread=None):
     ax.set_title(title, fontsize=8)
 
 
+def budget_panel(ax, history):
+    """Each channel of the impact energy (``budget_share`` of the history's measures) against time."""
+    rows = [h for h in history if h.get("budget_share")]
+    if not rows:
+        ax.set_axis_off()
+        return
+    t = np.array([h["t"] for h in rows]) * 1e9
+    for key in rows[-1]["budget_share"]:
+        ax.plot(t, [h["budget_share"].get(key, np.nan) * 100 for h in rows], label=key.replace("_", " "))
+    ax.set_xlabel("t (ns)")
+    ax.set_ylabel("% of the impact energy")
+    ax.set_ylim(bottom=0)
+    ax.legend(fontsize=8)
+    ax.set_title("where the impact energy goes (cumulative)", fontsize=9)
+
+
 def run_figures(p, sc, history, out: Path):
     plt = _plt()
     out = Path(out)
@@ -70,7 +86,7 @@ def run_figures(p, sc, history, out: Path):
     fig.savefig(out / "cross_section.png", dpi=130)
     plt.close(fig)
     t = np.array([h["t"] for h in imp]) * 1e9
-    fig, ax = plt.subplots(figsize=(6, 3.5))
+    fig, (ax, axb) = plt.subplots(1, 2, figsize=(11, 3.5))
     ax.plot(t, [h["energy_error"] * 100 for h in imp], label="(E - E0) / KE0")
     ax.plot(t, [h["ke_over_ke0"] * 100 for h in imp], label="KE / KE0")
     ax.axhline(4, ls=":", c="k", lw=0.8)
@@ -79,6 +95,7 @@ def run_figures(p, sc, history, out: Path):
     ax.set_ylabel("%")
     ax.legend(fontsize=8)
     ax.set_title("energy during the impact stage", fontsize=9)
+    budget_panel(axb, imp)
     fig.tight_layout()
     fig.savefig(out / "energy.png", dpi=130)
     plt.close(fig)

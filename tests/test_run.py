@@ -260,3 +260,26 @@ def test_impact_stage_ends_only_after_the_impact(tmp_path, speed):
     hist = [h for h in json.loads((tmp_path / "history.json").read_text()) if h.get("stage") == "impact"]
     assert hist[-1]["ke_over_ke0"] <= 0.25
     assert hist[-1]["max_speed_attached"] < 0.5 * speed
+
+
+def test_budget_maps_and_time_series(tmp_path):
+    """The per-particle maps of where the impact energy went add up to the budget's entries, particle
+    sums against the running totals (the same increments summed in another order: round-off), and the
+    history's budget series ends at the summary's budget.  A map that missed a particle, or booked a
+    step twice, would be off by a whole step's share."""
+    sc = _tiny(**{"thermal_stage.enabled": False})
+    summ = run_scene(sc, tmp_path, quiet=True)
+    state, meta = load_checkpoint(tmp_path / "checkpoint.npz")
+    f = state["fields"]
+    nr = len(f["x"])                     # the checkpoint keeps the real particles only
+    budget, ke0 = summ["energy_budget_J"], summ["impact_energy_J"]
+    heat = float(np.sum(f["m"][:nr] * f["q_diss"][:nr]))
+    work = float(np.sum(f["m"][:nr] * f["w_plastic"][:nr]))
+    assert budget["artificial_viscosity_J"] > 0.05 * ke0 and budget["plastic_J"] > 0.01 * ke0   # both channels act
+    assert heat == pytest.approx(budget["artificial_viscosity_J"], rel=1e-12)
+    assert work == pytest.approx(budget["plastic_J"], rel=1e-12)
+    assert np.all(f["q_diss"][:nr] >= 0) and np.all(f["w_plastic"][:nr] >= 0)
+    last = json.loads((tmp_path / "history.json").read_text())[-1]["budget_share"]
+    assert last["pair_dissipation"] == pytest.approx(budget["artificial_viscosity_J"] / ke0, rel=1e-12)
+    assert last["plastic"] == pytest.approx(budget["plastic_J"] / ke0, rel=1e-12)
+    assert last["kinetic"] == pytest.approx(budget["kinetic_J"] / ke0, rel=1e-12)

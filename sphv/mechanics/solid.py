@@ -278,6 +278,11 @@ class Mechanics(Module):
         for name in ("P", "cs", "drhodt", "dedt_mech", "de_av", "eps_p", *(("de_visc",) if self.viscosity.pairwise
                                                                           else ())):
             p.add(name)
+        # where the impact energy went, particle by particle (J/kg since the start): the pair
+        # dissipation's heat (sum m q_diss is the budget's pair-dissipation entry) and the plastic work
+        # (sum m w_plastic is plastic_J); written to the frames, so a budget can be mapped
+        p.add("q_diss")
+        p.add("w_plastic")
         self.dissipation.allocate(p)
         self.regularisation.allocate(p)
         if self.surface_tension.active:
@@ -496,6 +501,7 @@ class Mechanics(Module):
             self._p_abs = now
         heat = p.m[:nr] * p["de_av"][:nr]
         b[self.dissipation.budget_key] += dt * float(np.sum(heat))
+        p["q_diss"][:nr] += dt * p["de_av"][:nr]
         # the pair dissipation's heat by material and phase state (melt / solid), J
         melt = (p["phase"][:nr] == 2) if self.has("f") else np.zeros(nr, bool)
         by = np.bincount(2 * p.mat[:nr] + (~melt), weights=heat, minlength=2 * len(self.names))
@@ -521,7 +527,9 @@ class Mechanics(Module):
             plastic_return(p["S"], p.mat, p["phase"], self.G, Y, nr, self.has("f"), p["eps_p"])
             dep = p["eps_p"][:nr] - before
             yielded = dep > 0
-            b["plastic_J"] += float(np.sum(V[yielded] * Y[yielded] * dep[yielded]))
+            w = V[yielded] * Y[yielded] * dep[yielded]
+            b["plastic_J"] += float(np.sum(w))
+            p["w_plastic"][:nr][yielded] += w / p.m[:nr][yielded]
         if self.regularisation.active and self._nl is not None:
             b["regularisation_J"] += self.regularisation.apply(p, self._nl, self, dt)
 
