@@ -60,7 +60,9 @@ def budget_panel(ax, history):
         ax.set_axis_off()
         return
     t = np.array([h["t"] for h in rows]) * 1e9
-    for key in rows[-1]["budget_share"]:
+    for key, val in rows[-1]["budget_share"].items():
+        if isinstance(val, dict):
+            continue
         ax.plot(t, [h["budget_share"].get(key, np.nan) * 100 for h in rows], label=key.replace("_", " "))
     ax.set_xlabel("t (ns)")
     ax.set_ylabel("% of the impact energy")
