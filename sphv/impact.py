@@ -60,10 +60,10 @@ def budget_channels(sv) -> dict:
         out["surface"] = mech.surface_energy(sv.p) / ke0
     if "radiated_J" in b:
         out["radiated"] = b["radiated_J"] / ke0
-    p, nr = sv.p, sv.p.n_real          # the two maps' split by material (drop, substrate)
+    p, nr = sv.p, sv.p.n_real          # the two maps' split by material (the scene's 0: drop, 1: substrate)
     out["by_material"] = {name: {"pair_dissipation": float(np.sum((p.m[:nr] * p["q_diss"][:nr])[p.mat[:nr] == k])) / ke0,
                                  "plastic": float(np.sum((p.m[:nr] * p["w_plastic"][:nr])[p.mat[:nr] == k])) / ke0}
-                          for k, name in enumerate(mech.names)}
+                          for k, name in enumerate(("drop", "substrate")[:len(mech.names)])}
     return out
 
 

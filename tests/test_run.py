@@ -284,5 +284,6 @@ def test_budget_maps_and_time_series(tmp_path):
     assert last["plastic"] == pytest.approx(budget["plastic_J"] / ke0, rel=1e-12)
     assert last["kinetic"] == pytest.approx(budget["kinetic_J"] / ke0, rel=1e-12)
     split = last["by_material"]
+    assert set(split) == {"drop", "substrate"}
     assert sum(v["plastic"] for v in split.values()) == pytest.approx(last["plastic"], rel=1e-12)
     assert sum(v["pair_dissipation"] for v in split.values()) == pytest.approx(last["pair_dissipation"], rel=1e-12)
