@@ -348,6 +348,8 @@ class ImpactRun:
             "crystallized_fraction_end_of_impact": e.get("impact_summary", {}).get("crystallized_fraction"),
             "spread_factor_max": max(h["spread_factor"] for h in imp),
             "spread_factor_end": fin["spread_factor"], "splat_thickness_m": fin["splat_thickness_m"],
+            "spread_factor_rms_max": max(h.get("spread_factor_rms", 0.0) for h in imp),
+            "spread_factor_rms_end": fin["spread_factor_rms"],
             "energy_error_max": max(abs(h["energy_error"]) for h in imp),
             "impact_time_s": e.get("impact_time_s"), "impact_stop": e.get("impact_stop"),
             "impact_steps": e.get("impact_steps"), "thermal_time_s": e.get("thermal_time_s"),

@@ -9,6 +9,13 @@ criterion, max |v| < 50 m/s, is taken over the attached particles.
 * detached fraction: mass of drop particles not attached / drop mass;
 * spread factor D / D0: twice the largest distance of an attached drop particle from the impact
   axis (plus dx, the particle's own extent), over the drop diameter; in 2D the full width;
+* equivalent-disc spread factor (``spread_factor_rms``): the diameter of the uniform flat disc (in 2D
+  the strip) with the attached drop mass's second radial moment <r^2>, 2 sqrt((d + 2) <r^2> / d) with
+  d the footprint's dimension (2 in 3D and (r, z), 1 in 2D), over the drop diameter.  A sum over
+  every attached drop particle, not one particle's position: it moves by O(1/N) when one particle at
+  the lamella's tip moves, where the largest distance jumps by the particle's whole excursion.  It
+  equals the spread factor for a flat disc of uniform thickness and lies below it for a splat that is
+  thicker at its centre (a measure of its own, not an estimate of the other);
 * splat thickness: the height of the attached drop above the substrate surface (z = 0) at the
   axis (the drop particles within 1 dx of the axis), plus dx/2.
 """
@@ -46,6 +53,9 @@ def measures(p, dim, dx, drop_diameter, attached=None, geometry=None) -> dict:
     ad = attached & is_drop
     r = geometry.radius(x)
     spread = (2 * r[ad].max() + dx) / drop_diameter if ad.any() else 0.0
+    d = 2 if (getattr(geometry, "name", "") == "axisymmetric" or dim == 3) else dim - 1
+    r2 = float(np.sum(m[ad] * r[ad] ** 2) / np.sum(m[ad])) if ad.any() and d > 0 else 0.0
+    spread_rms = 2.0 * np.sqrt((d + 2) * r2 / d) / drop_diameter if d > 0 else 0.0
     axis = ad & (r < dx)
     thick = float(x[axis, dim - 1].max() + 0.5 * dx) if axis.any() else 0.0
     v = p.fields["v"][:nr]
@@ -53,6 +63,6 @@ def measures(p, dim, dx, drop_diameter, attached=None, geometry=None) -> dict:
     return {"crystallized_fraction": float(np.sum(m[ad] * (1 - f[ad])) / drop_mass),
             "melt_on_substrate_fraction": float(np.sum(m[ad] * f[ad]) / drop_mass),
             "detached_fraction": float(m[is_drop & ~attached].sum() / drop_mass),
-            "spread_factor": float(spread), "splat_thickness_m": thick,
+            "spread_factor": float(spread), "spread_factor_rms": float(spread_rms), "splat_thickness_m": thick,
             "max_speed_attached": float(speed[attached].max()) if attached.any() else 0.0,
             "max_speed_all": float(speed.max())}, attached

@@ -1,0 +1,118 @@
+"""The splat measures (sphv.splat) on splats whose answers are known in closed form: flat discs and
+strips of particles on a substrate, in 3D, (r, z) and 2D, a detached fragment, and a tip particle that
+moves.  Every figure of the drop study passes through these functions."""
+import numpy as np
+import pytest
+
+from sphv.geometry import Axisymmetric, Cartesian
+from sphv.particles import Particles, lattice
+from sphv.splat import measures
+
+DX = 1.0
+
+
+def _scene(drop_x, drop_m, sub_x, sub_m, dim, f=None):
+    x = np.vstack([drop_x, sub_x])
+    n = len(x)
+    fields = {"x": np.zeros((n, 3)), "m": np.r_[drop_m, sub_m], "mat": np.r_[np.zeros(len(drop_x), np.int64),
+                                                                               np.ones(len(sub_x), np.int64)],
+              "v": np.zeros((n, 3)), "f": np.r_[np.ones(len(drop_x)) if f is None else f, np.zeros(len(sub_x))]}
+    fields["x"][:, :dim] = x
+    return Particles(dim, fields, n)
+
+
+def _disc_3d(R, layers=1):
+    """A lattice layer (or several) of drop particles cut to r < R, on a substrate slab below z = 0."""
+    pts = lattice([-R - 1, -R - 1, 0.0], [R + 1, R + 1, layers * DX], DX)
+    drop = pts[np.hypot(pts[:, 0], pts[:, 1]) < R]
+    sub = lattice([-R - 3, -R - 3, -3 * DX], [R + 3, R + 3, 0.0], DX)
+    return drop, sub
+
+
+def test_flat_disc_3d():
+    """A flat disc of radius R: both spread factors give its diameter 2R.  The largest distance is the
+    outermost particle centre plus dx (within dx / D0 of 2R: the lattice cut to a circle); the
+    equivalent disc is a sum over a lattice disc, within the staircase's O(dx / R) of 2R."""
+    R, D0 = 16.0, 10.0
+    drop, sub = _disc_3d(R)
+    p = _scene(drop, np.ones(len(drop)), sub, np.ones(len(sub)), 3)
+    m, att = measures(p, 3, DX, D0)
+    assert att[:len(drop)].all()
+    assert abs(m["spread_factor"] - 2 * R / D0) <= DX / D0
+    assert m["spread_factor_rms"] == pytest.approx(2 * R / D0, rel=0.02)
+    assert m["melt_on_substrate_fraction"] == 1.0 and m["detached_fraction"] == 0.0
+
+
+@pytest.mark.parametrize("N", [8, 32])
+def test_ring_disc_axisymmetric(N):
+    """(r, z): a disc of N rings at r_i = (i + 1/2) dx with ring masses m ~ r_i.  <r^2> is the midpoint
+    rule's sum (i + 1/2)^3 / sum (i + 1/2) dx^2 = (R^2 / 2)(1 - 1 / (2 N^2)) exactly (R = N dx), so the
+    equivalent disc is 2R sqrt(1 - 1 / (2 N^2)); the largest distance gives 2R exactly."""
+    R, D0 = N * DX, 10.0
+    r = (np.arange(N) + 0.5) * DX
+    drop = np.c_[r, np.full(N, 0.5 * DX)]
+    sub = lattice([0.0, -3 * DX], [R + 3, 0.0], DX)
+    ring = lambda x: 2 * np.pi * x[:, 0]             # noqa: E731  (ring masses, rho dA = 1)
+    p = _scene(drop, ring(drop), sub, ring(sub), 2)
+    m, _ = measures(p, 2, DX, D0, geometry=Axisymmetric())
+    assert m["spread_factor"] == pytest.approx(2 * R / D0, rel=1e-14)
+    assert m["spread_factor_rms"] == pytest.approx(2 * R / D0 * np.sqrt(1 - 0.5 / N ** 2), rel=1e-13)
+
+
+def test_strip_2d():
+    """2D: a strip of half-width a, centres at (i + 1/2) dx on both sides: <x^2> = (a^2 / 3)(1 - 1 / (4
+    N^2)), the equivalent strip is 2 a sqrt(1 - 1 / (4 N^2)); the full width is 2a."""
+    N, D0 = 20, 10.0
+    a = N * DX
+    xs = (np.arange(N) + 0.5) * DX
+    drop = np.c_[np.r_[-xs, xs], np.full(2 * N, 0.5 * DX)]
+    sub = lattice([-a - 3, -3 * DX], [a + 3, 0.0], DX)
+    p = _scene(drop, np.ones(len(drop)), sub, np.ones(len(sub)), 2)
+    m, _ = measures(p, 2, DX, D0, geometry=Cartesian(2))
+    assert m["spread_factor"] == pytest.approx(2 * a / D0, rel=1e-14)
+    assert m["spread_factor_rms"] == pytest.approx(2 * a / D0 * np.sqrt(1 - 0.25 / N ** 2), rel=1e-13)
+
+
+def test_fragment_and_phase_fractions():
+    """A fragment 10 dx above the disc is detached; crystallized + melt + detached = 1 with the liquid
+    fractions given; the detached fragment enters no spread."""
+    R, D0 = 8.0, 10.0
+    drop, sub = _disc_3d(R)
+    frag = np.array([[0.5, 0.5, 10.0], [1.5, 0.5, 10.0]])
+    drop_all = np.vstack([drop, frag])
+    f = np.r_[np.where(drop[:, 0] > 0, 0.0, 1.0), [1.0, 1.0]]      # half the disc crystallized
+    p = _scene(drop_all, np.ones(len(drop_all)), sub, np.ones(len(sub)), 3, f=f)
+    m, att = measures(p, 3, DX, D0)
+    n = len(drop_all)
+    assert m["detached_fraction"] == pytest.approx(2 / n, rel=1e-14)
+    assert m["crystallized_fraction"] == pytest.approx(np.sum(drop[:, 0] > 0) / n, rel=1e-14)
+    assert m["crystallized_fraction"] + m["melt_on_substrate_fraction"] + m["detached_fraction"] == pytest.approx(1.0)
+    assert not att[len(drop):n].any()
+    assert abs(m["spread_factor"] - 2 * R / D0) <= DX / D0
+
+
+def test_one_tip_particle_moves_the_largest_distance_not_the_equivalent_disc():
+    """One particle of a 1 000-particle (r, z) splat pulled 5 dx out along the substrate (still attached
+    through a chain of its neighbours): the largest distance jumps by 2 x 5 dx / D0, the equivalent
+    disc by the particle's share of <r^2>, below 1 % here."""
+    N, layers, D0 = 40, 25, 10.0
+    r = (np.arange(N) + 0.5) * DX
+    drop = np.array([[ri, (k + 0.5) * DX] for k in range(layers) for ri in r])
+    sub = lattice([0.0, -3 * DX], [N + 12, 0.0], DX)
+    ring = lambda x: 2 * np.pi * x[:, 0]             # noqa: E731
+    p0 = _scene(drop, ring(drop), sub, ring(sub), 2)
+    m0, _ = measures(p0, 2, DX, D0, geometry=Axisymmetric())
+    tip = N - 1                                       # the outermost ring of the bottom layer
+    moved = drop.copy()
+    chain = np.c_[r[-1] + DX * np.arange(1, 5), np.full(4, 0.5 * DX)]      # its link to the splat
+    moved[tip, 0] += 5 * DX
+    moved = np.vstack([moved, chain])
+    p1 = _scene(moved, ring(moved), sub, ring(sub), 2)
+    m1, att = measures(p1, 2, DX, D0, geometry=Axisymmetric())
+    assert att[tip]
+    jump = m1["spread_factor"] - m0["spread_factor"]
+    assert jump == pytest.approx(2 * 5 * DX / D0, rel=1e-12)
+    # the equivalent disc moves by the chain's and the tip's mass share (ring masses ~ r), a few per cent
+    # of the largest distance's jump relative to the spread
+    assert abs(m1["spread_factor_rms"] / m0["spread_factor_rms"] - 1) < 0.01
+    assert abs(m1["spread_factor_rms"] / m0["spread_factor_rms"] - 1) < 0.1 * jump / m0["spread_factor"]
