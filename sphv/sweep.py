@@ -52,12 +52,14 @@ from .errors import InputError, SphvError
 
 #: the summary figures a sweep's table carries for every point (summary.json keys)
 MEASURES = ("crystallized_fraction_end_of_impact", "crystallized_fraction", "detached_fraction",
-            "melt_on_substrate_fraction", "spread_factor_max", "spread_factor_end", "splat_thickness_m",
+            "melt_on_substrate_fraction", "spread_factor_max", "spread_factor_end", "spread_factor_rms_max",
+            "splat_thickness_m",
             "energy_error_max", "impact_time_s", "thermal_time_s")
 #: the measures the study figures extrapolate in resolution
 STUDY_MEASURES = {"crystallized_fraction_end_of_impact": "crystallized, end of impact",
                   "crystallized_fraction": "crystallized, end of run", "detached_fraction": "detached",
-                  "spread_factor_max": "spread factor D_max / D0"}
+                  "spread_factor_max": "spread factor D_max / D0",
+                  "spread_factor_rms_max": "equivalent-disc spread factor D_rms / D0"}
 
 
 class SweepSpec(BaseModel):
@@ -467,8 +469,8 @@ def study(table: list[dict], group_keys=None) -> list[dict]:
         row = {**dict(zip(group_keys, key)), "velocity_m_s": rr[0]["velocity_m_s"], "resolutions": ns,
                "wall_s": [r["wall_s"] for r in rr]}
         for m in STUDY_MEASURES:
-            row[m] = extrapolate(ns, [r[m] for r in rr])
-            row[m]["values"] = [r[m] for r in rr]
+            row[m] = extrapolate(ns, [r.get(m) for r in rr])       # None: a point summarised before m existed
+            row[m]["values"] = [r.get(m) for r in rr]
         out.append(row)
     return out
 
@@ -506,7 +508,8 @@ def figures(table: list[dict], out: Path) -> list[Path]:
     confs = sorted({tuple((k, v) for k, v in e.items() if k not in skip) for e in ex})
     names = _conf_names(confs)
     allns = sorted({n for e in ex for n in e["resolutions"]})
-    fig, axs = plt.subplots(2, 2, figsize=(10.5, 8.0))
+    fig, axs = plt.subplots(2, 3, figsize=(15.0, 8.0))
+    axs.ravel()[-1].set_axis_off()
     files = []
     for ax, (m, title) in zip(axs.ravel(), STUDY_MEASURES.items()):
         lo, hi = math.inf, -math.inf
@@ -526,7 +529,8 @@ def figures(table: list[dict], out: Path) -> list[Path]:
                             mec="k", capsize=3, lw=0.8)
                 lo, hi = min(lo, *(q[1] for q in xe)), max(hi, *(q[1] for q in xe))
         pad = 0.15 * (hi - lo) if hi > lo else 0.1
-        ax.set_ylim(lo - pad, hi + pad)
+        if math.isfinite(lo):                  # (no values: points summarised before the measure existed)
+            ax.set_ylim(lo - pad, hi + pad)
         if m.startswith("crystallized"):
             ax.axhline(0.2, c="0.5", lw=0.8, ls=":")
             ax.axvline(150.0, c="0.5", lw=0.8, ls="--")
