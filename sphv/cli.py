@@ -283,7 +283,7 @@ def _summary_table(con, rows, quiet):
     from rich.table import Table
     con = _console(150)
     tab = Table(title="sphv run: drop impact")
-    cols = ("V m/s", "n/D", "particles", "crystal-\nlized", "detached", "melt\nleft", "D_max\n/D0", "splat\nh um",
+    cols = ("V m/s", "n/D", "particles", "crystal-\nlized", "detached", "melt\nleft", "D_max\n/D0", "D_rms\n/D0", "splat\nh um",
             "max\n|dE|", "impact\nns", "thermal\nns", "wall s", "particle-\nsteps/s")
     for c in cols:
         tab.add_column(c, no_wrap=True)
@@ -291,6 +291,7 @@ def _summary_table(con, rows, quiet):
         tab.add_row(f"{r['velocity_m_s']:g}", str(r["particles_per_diameter"]), str(r["particles"]),
                     f"{r['crystallized_fraction']:.3f}", f"{r['detached_fraction']:.3f}",
                     f"{r['melt_on_substrate_fraction']:.3f}", f"{r['spread_factor_max']:.2f}",
+                    f"{r['spread_factor_rms_max']:.2f}" if r.get("spread_factor_rms_max") is not None else "",
                     f"{r['splat_thickness_m'] * 1e6:.2f}", f"{r['energy_error_max']:.1e}",
                     f"{r['impact_time_s'] * 1e9:.1f}", f"{(r['thermal_time_s'] or 0) * 1e9:.0f}",
                     f"{sum(r['wall_s'].values()):.1f}", f"{r['impact_particle_steps_per_s']:.3g}")

@@ -124,7 +124,8 @@ def run_figures(p, sc, history, out: Path):
 
 def study_figure(rows, out: Path, finals=()):
     """Crystallized (at the end of the impact stage and at the end of the run) and detached
-    fractions, and the maximum spread factor, against impact velocity (one line per resolution),
+    fractions, and the maximum spread factor (the largest distance and, dashed, the equivalent disc),
+    against impact velocity (one line per resolution),
     beside the splat correlations of REFERENCES.md section 4; and the end-of-impact cross-sections
     (rows: velocity, columns: resolution)."""
     plt = _plt()
@@ -139,6 +140,9 @@ def study_figure(rows, out: Path, finals=()):
         axs[0].plot(V, [r["crystallized_fraction"] for r in rr], "^:", c=c, label=f"crystallized at end of run, {ppd}/D")
         axs[0].plot(V, [r["detached_fraction"] for r in rr], "x--", c=c, label=f"detached, {ppd}/D")
         axs[1].plot(V, [r["spread_factor_max"] for r in rr], "o-", c=c, label=f"SPH, {ppd}/D")
+        if all(r.get("spread_factor_rms_max") is not None for r in rr):
+            axs[1].plot(V, [r["spread_factor_rms_max"] for r in rr], "s--", c=c, mfc="none", ms=4,
+                        label=f"SPH, equivalent disc, {ppd}/D")
     Vs = np.linspace(min(r["velocity_m_s"] for r in rows), max(r["velocity_m_s"] for r in rows), 50)
     if rows and rows[0].get("reynolds_per_velocity"):
         Re = rows[0]["reynolds_per_velocity"] * Vs
@@ -153,7 +157,7 @@ def study_figure(rows, out: Path, finals=()):
     axs[0].set_ylim(-0.02, 1.02)
     axs[0].legend(fontsize=6, ncol=1)
     axs[1].set_xlabel("impact velocity (m/s)")
-    axs[1].set_ylabel("D_max / D0")
+    axs[1].set_ylabel("D / D0")
     axs[1].legend(fontsize=6)
     fig.tight_layout()
     fig.savefig(Path(out) / "study.png", dpi=130)
