@@ -29,7 +29,7 @@ from .output import FrameWriter, load_checkpoint, save_checkpoint
 from .particles import Particles
 from .scene import Scene, build, explain, scene_from_dict, scene_to_dict
 from .solver import Solver
-from .splat import attached_mask, measures
+from .splat import attached_mask, measures, particle_scale_kinetic
 
 MEASURE_EVERY = 10          # steps between splat measures (connectivity, stop criterion) in the impact stage
 
@@ -45,7 +45,9 @@ def budget_channels(sv) -> dict:
     """Where the impact energy is now, as fractions of it: the kinetic energy and each channel that
     takes it irreversibly so far (the pair dissipation's heat, plastic work, the melt's viscous heat,
     and where the scene has them the regularisation's correction, the surface energy and what an
-    absorbing bottom radiated).  The history keeps one per measure, so the budget is a time series
+    absorbing bottom radiated); besides, the part of the drop's kinetic energy at the particle scale
+    (``kinetic_particle_scale_drop``: sphv.splat.particle_scale_kinetic), the motion a dissipation
+    term damps.  The history keeps one per measure, so the budget is a time series
     (``energy.png``'s second panel)."""
     mech, ke0 = sv._mech, sv.KE0
     if mech is None or not ke0:
@@ -60,7 +62,12 @@ def budget_channels(sv) -> dict:
         out["surface"] = mech.surface_energy(sv.p) / ke0
     if "radiated_J" in b:
         out["radiated"] = b["radiated_J"] / ke0
-    p, nr = sv.p, sv.p.n_real          # the two maps' split by material (the scene's 0: drop, 1: substrate)
+    p, nr = sv.p, sv.p.n_real
+    nl = getattr(mech, "_nl", None)
+    if nl is not None:               # the drop's particle-scale kinetic energy (within 2 h; sphv.splat)
+        e = particle_scale_kinetic(p.x[:, :sv.geometry.dim], p["v"], p.m, p.mat, nl.off, nl.nbr, nr, 2.0 * sv.h)
+        out["kinetic_particle_scale_drop"] = float(np.sum(e[p.mat[:nr] == 0])) / ke0
+    # the two maps' split by material (the scene's 0: drop, 1: substrate)
     out["by_material"] = {name: {"pair_dissipation": float(np.sum((p.m[:nr] * p["q_diss"][:nr])[p.mat[:nr] == k])) / ke0,
                                  "plastic": float(np.sum((p.m[:nr] * p["w_plastic"][:nr])[p.mat[:nr] == k])) / ke0}
                           for k, name in enumerate(("drop", "substrate")[:len(mech.names)])}

@@ -29,7 +29,7 @@ _BASE_FIELDS = {        # sphv.particles.make_particles, sphv.scene.build, Solve
 _PHASE_FIELDS = {"f": 8, "phase": 1, "kirchhoff": 8}  # sphv.phase._PhaseBase._fields ('enthalpy', 'apparent')
 _MECH_FIELDS = {        # sphv.mechanics.solid.Mechanics.allocate
     "S": 48, "sig": 48, "L": 72, "dvdt": 24, "dSdt": 48, "R_art": 48,
-    "P": 8, "cs": 8, "drhodt": 8, "dedt_mech": 8, "de_av": 8, "eps_p": 8, "f_av": 8, "e0": 8, "phase": 1,
+    "P": 8, "cs": 8, "drhodt": 8, "dedt_mech": 8, "de_av": 8, "eps_p": 8, "q_diss": 8, "w_plastic": 8, "f_av": 8, "e0": 8, "phase": 1,
 }
 _THERMAL_FIELDS = {"pairwise": {"M_lap": 8, "dedt": 8}, "seed": {"q": 24, "dedt": 8}}
 _SURFACE_FIELDS = {     # sphv.surface_tension: the model's allocate, and the mechanics' e_st, dedt_st

@@ -22,9 +22,50 @@ criterion, max |v| < 50 m/s, is taken over the attached particles.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit, prange
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
+
+
+@njit(parallel=True, cache=True)
+def _particle_scale(x, v, m, mat, off, nbr, n, r2max, out):
+    for i in prange(n):
+        s0 = m[i] * v[i, 0]
+        s1 = m[i] * v[i, 1]
+        s2 = m[i] * v[i, 2]
+        ms = m[i]
+        for k in range(off[i], off[i + 1]):
+            j = nbr[k]
+            if mat[j] != mat[i]:
+                continue
+            d0 = x[i, 0] - x[j, 0]
+            d1 = x[i, 1] - x[j, 1]
+            d2 = x[i, 2] - x[j, 2]
+            if d0 * d0 + d1 * d1 + d2 * d2 < r2max:
+                s0 += m[j] * v[j, 0]
+                s1 += m[j] * v[j, 1]
+                s2 += m[j] * v[j, 2]
+                ms += m[j]
+        u0 = v[i, 0] - s0 / ms
+        u1 = v[i, 1] - s1 / ms
+        u2 = v[i, 2] - s2 / ms
+        out[i] = 0.5 * m[i] * (u0 * u0 + u1 * u1 + u2 * u2)
+
+
+def particle_scale_kinetic(x, v, m, mat, off, nbr, n_real, radius) -> np.ndarray:
+    """Each real particle's kinetic energy relative to the mass-weighted mean velocity of itself and its
+    same-material neighbours closer than ``radius`` (J; per unit length in 2D): the particle-scale
+    ("noise") part of the kinetic energy, which a dissipation term damps and a resolved flow does not
+    carry.  Zero for any uniform motion; for a velocity field linear in x it is O((radius |grad v|)^2)
+    per unit mass.  ``off``, ``nbr``: neighbour lists covering ``radius`` (ghosts may be listed: their
+    velocities are the mirrored ones).  Each particle writes only its own entry."""
+    x3 = np.zeros((len(x), 3))
+    x3[:, :x.shape[1]] = x
+    out = np.zeros(n_real)
+    _particle_scale(x3, np.ascontiguousarray(v, dtype=np.float64), np.ascontiguousarray(m, dtype=np.float64),
+                    np.ascontiguousarray(mat), off, nbr, n_real, float(radius) ** 2, out)
+    return out
 
 
 def attached_mask(x, is_drop, link):

@@ -40,7 +40,7 @@ def test_default_scene_bytes_per_particle():
     held twice at a rebuild and at the switch to the thermal stage."""
     sc = load_scene(None, material=MAT, overrides={"drop.particles_per_diameter": 40})
     est = scene_memory(sc)
-    assert est["field_bytes_per_particle"] == 486          # 478 + the Kirchhoff potential (8 B)
+    assert est["field_bytes_per_particle"] == 502          # 478 + the Kirchhoff potential (8 B) + the budget maps (16 B)
     assert est["neighbour_candidates"] == pytest.approx(195.4, abs=0.1)
     assert 3500 < est["bytes_per_particle"] < 5000
     assert scene_memory(sc, 80)["peak_bytes"] > 7 * est["peak_bytes"]       # ~ (n/D)^3

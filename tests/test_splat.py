@@ -116,3 +116,48 @@ def test_one_tip_particle_moves_the_largest_distance_not_the_equivalent_disc():
     # of the largest distance's jump relative to the spread
     assert abs(m1["spread_factor_rms"] / m0["spread_factor_rms"] - 1) < 0.01
     assert abs(m1["spread_factor_rms"] / m0["spread_factor_rms"] - 1) < 0.1 * jump / m0["spread_factor"]
+
+
+def _lists(x, radius):
+    from sphv.neighbours import build
+    nl = build(x, radius)
+    return nl.off, nl.nbr
+
+
+def test_particle_scale_kinetic_checkerboard():
+    """A checkerboard of +-a on a uniform flow over a square lattice, radius 2 dx: an interior particle's
+    neighbourhood (itself, 4 edge neighbours of the other sign, 4 diagonal ones of its own; (2, 0) is at
+    r = 2 dx, outside) has the mean a s / 9, so its particle-scale energy is m (8 a / 9)^2 / 2 exactly; and
+    adding any uniform velocity changes nothing (Galilean invariance)."""
+    from sphv.splat import particle_scale_kinetic
+    n, a = 12, 3.0
+    x = lattice([0.0, 0.0], [n, n], DX)
+    ij = np.rint(x / DX - 0.5).astype(int)
+    sign = np.where((ij[:, 0] + ij[:, 1]) % 2 == 0, 1.0, -1.0)
+    v = np.zeros((len(x), 3))
+    v[:, 0] = 50.0 + a * sign
+    m = np.full(len(x), 2.0)
+    mat = np.zeros(len(x), np.int64)
+    off, nbr = _lists(x, 2.0 * DX)
+    e = particle_scale_kinetic(x, v, m, mat, off, nbr, len(x), 2.0 * DX)
+    inner = np.all((ij >= 1) & (ij <= n - 2), axis=1)
+    assert np.allclose(e[inner], 0.5 * 2.0 * (8 * a / 9) ** 2, rtol=1e-12)
+    v2 = v + np.array([-7.0, 123.0, 4.0])
+    e2 = particle_scale_kinetic(x, v2, m, mat, off, nbr, len(x), 2.0 * DX)
+    assert np.allclose(e2, e, rtol=1e-9, atol=1e-12)
+
+
+def test_particle_scale_kinetic_uniform_and_materials():
+    """Any uniform motion has no particle-scale energy (to round-off) on a random cloud; a second
+    material moving the other way does not enter the first one's mean."""
+    from sphv.splat import particle_scale_kinetic
+    rng = np.random.default_rng(3)
+    x = rng.uniform(0, 10, (400, 3))
+    m = rng.uniform(0.5, 2.0, 400)
+    mat = (x[:, 2] > 5).astype(np.int64)
+    v = np.where(mat[:, None] == 0, [[150.0, -20.0, 3.0]], [[-150.0, 20.0, -3.0]])
+    off, nbr = _lists(x, 1.5)
+    e = particle_scale_kinetic(x, v, m, mat, off, nbr, len(x), 1.5)
+    assert np.max(e) <= 1e-24 * np.max(0.5 * m * np.sum(v ** 2, axis=1))
+    mixed = particle_scale_kinetic(x, v, m, np.zeros(400, np.int64), off, nbr, len(x), 1.5)
+    assert np.max(mixed) > 1.0          # the same cloud with one material sees the counter-flow
