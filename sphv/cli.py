@@ -283,8 +283,8 @@ def _summary_table(con, rows, quiet):
     from rich.table import Table
     con = _console(150)
     tab = Table(title="sphv run: drop impact")
-    cols = ("V m/s", "n/D", "particles", "crystal-\nlized", "detached", "melt\nleft", "D_max\n/D0", "D_rms\n/D0", "splat\nh um",
-            "max\n|dE|", "impact\nns", "thermal\nns", "wall s", "particle-\nsteps/s")
+    cols = ("V m/s", "n/D", "particles", "crystal-\nlized", "detached", "melt\nleft", "D_max\n/D0", "D_rms\n/D0",
+            "splat\nh um", "max\n|dE|", "impact\nns", "thermal\nns", "wall s", "particle-\nsteps/s")
     for c in cols:
         tab.add_column(c, no_wrap=True)
     for r in rows:

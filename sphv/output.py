@@ -5,8 +5,8 @@ Frame fields (point data, SI): temperature (K), phase (0 solid, 1 mushy, 2 liqui
 velocity (m/s, 3-vector), pressure (Pa), von_mises (Pa, sqrt(3 J2) of the deviatoric stress),
 plastic_strain, density (kg/m^3), material (0 drop, 1 substrate), attached (1: connected to the
 substrate), pair_dissipation_heat and plastic_work (J/kg since the start: where the budget's pair
-dissipation and plastic work went; sum m q is the budget's entry).  Checkpoints are written to a temporary file and renamed, so the last good one
-survives a crash or Ctrl-C while writing.
+dissipation and plastic work went; sum m q is the budget's entry).  Checkpoints are written to a
+temporary file and renamed, so the last good one survives a crash or Ctrl-C while writing.
 """
 from __future__ import annotations
 
