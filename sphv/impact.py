@@ -68,8 +68,9 @@ def budget_channels(sv) -> dict:
         e = particle_scale_kinetic(p.x[:, :sv.geometry.dim], p["v"], p.m, p.mat, nl.off, nl.nbr, nr, 2.0 * sv.h)
         out["kinetic_particle_scale_drop"] = float(np.sum(e[p.mat[:nr] == 0])) / ke0
     # the two maps' split by material (the scene's 0: drop, 1: substrate)
-    out["by_material"] = {name: {"pair_dissipation": float(np.sum((p.m[:nr] * p["q_diss"][:nr])[p.mat[:nr] == k])) / ke0,
-                                 "plastic": float(np.sum((p.m[:nr] * p["w_plastic"][:nr])[p.mat[:nr] == k])) / ke0}
+    heat, work = (np.bincount(p.mat[:nr], weights=p.m[:nr] * p[key][:nr], minlength=len(mech.names))
+                  for key in ("q_diss", "w_plastic"))
+    out["by_material"] = {name: {"pair_dissipation": float(heat[k]) / ke0, "plastic": float(work[k]) / ke0}
                           for k, name in enumerate(("drop", "substrate")[:len(mech.names)])}
     return out
 

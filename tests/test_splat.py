@@ -112,10 +112,9 @@ def test_one_tip_particle_moves_the_largest_distance_not_the_equivalent_disc():
     assert att[tip]
     jump = m1["spread_factor"] - m0["spread_factor"]
     assert jump == pytest.approx(2 * 5 * DX / D0, rel=1e-12)
-    # the equivalent disc moves by the chain's and the tip's mass share (ring masses ~ r), a few per cent
-    # of the largest distance's jump relative to the spread
+    # the equivalent disc moves by the tip's and the chain's share of sum m r^2 (5 of 1 004 rings, each
+    # ring's mass ~ r): well below the 12 % the largest distance moves by (jump / spread)
     assert abs(m1["spread_factor_rms"] / m0["spread_factor_rms"] - 1) < 0.01
-    assert abs(m1["spread_factor_rms"] / m0["spread_factor_rms"] - 1) < 0.1 * jump / m0["spread_factor"]
 
 
 def _lists(x, radius):
