@@ -283,13 +283,16 @@ def _summary_table(con, rows, quiet):
     from rich.table import Table
     con = _console(150)
     tab = Table(title="sphv run: drop impact")
-    cols = ("V m/s", "n/D", "particles", "crystal-\nlized", "detached", "melt\nleft", "D_max\n/D0", "D_rms\n/D0",
+    cols = ("V m/s", "n/D", "particles", "crystal-\nlized", "crystal-\nlized at\nD0/V", "detached",
+            "melt\nleft", "D_max\n/D0", "D_rms\n/D0",
             "splat\nh um", "max\n|dE|", "impact\nns", "thermal\nns", "wall s", "particle-\nsteps/s")
     for c in cols:
         tab.add_column(c, no_wrap=True)
     for r in rows:
         tab.add_row(f"{r['velocity_m_s']:g}", str(r["particles_per_diameter"]), str(r["particles"]),
-                    f"{r['crystallized_fraction']:.3f}", f"{r['detached_fraction']:.3f}",
+                    f"{r['crystallized_fraction']:.3f}",
+                    "" if r.get("crystallized_fraction_at_tau") is None else f"{r['crystallized_fraction_at_tau']:.3f}",
+                    f"{r['detached_fraction']:.3f}",
                     f"{r['melt_on_substrate_fraction']:.3f}", f"{r['spread_factor_max']:.2f}",
                     f"{r['spread_factor_rms_max']:.2f}" if r.get("spread_factor_rms_max") is not None else "",
                     f"{r['splat_thickness_m'] * 1e6:.2f}", f"{r['energy_error_max']:.1e}",

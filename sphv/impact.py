@@ -75,6 +75,25 @@ def budget_channels(sv) -> dict:
     return out
 
 
+def at_time(history, key, t):
+    """``key``'s value in the run's history at time ``t`` (s), interpolated linearly between the two
+    measures around it; None where the history does not reach ``t`` (a run stopped earlier) or the
+    key is missing."""
+    rows = [(h["t"], h[key]) for h in history if h.get(key) is not None]
+    if not rows or t < rows[0][0] or t > rows[-1][0]:
+        return None
+    ts, vs = np.array(rows, dtype=float).T
+    return float(np.interp(t, ts, vs))
+
+
+def impact_time_scale(sc) -> float:
+    """tau = D0 / V, s, the impact's own time scale, and the time of first contact, gap / V, s.
+    A measure taken at contact + tau compares the same physical moment at every resolution, where the
+    end of the impact stage (a speed criterion) moves with it."""
+    V = float(sc.drop.velocity)
+    return float(sc.drop.diameter) / V, float(sc.drop.gap) / V
+
+
 def impact_stop_speed(sc) -> float:
     """The speed below which the impact stage ends, m/s: ``stop.max_speed`` (the seed's 50 m/s), or half
     the impact speed if that is lower.  The two agree at the seed's slowest case (100 m/s) and the
@@ -348,6 +367,7 @@ class ImpactRun:
         imp = [h for h in self.history if h["stage"] == "impact"]
         fin, _ = measures(final.p, sc.dim, sc.dx, sc.drop.diameter, geometry=final.geometry)
         e = self.meta_extra
+        tau, t_c = impact_time_scale(sc)
         summ = {
             "name": sc.name, "velocity_m_s": sc.drop.velocity, "particles_per_diameter": sc.drop.particles_per_diameter,
             "geometry": sc.geometry, "particles": int(final.p.n_real),
@@ -358,6 +378,10 @@ class ImpactRun:
             "spread_factor_end": fin["spread_factor"], "splat_thickness_m": fin["splat_thickness_m"],
             "spread_factor_rms_max": max(h.get("spread_factor_rms", 0.0) for h in imp),
             "spread_factor_rms_end": fin["spread_factor_rms"],
+            # the crystallized fraction at a fixed physical moment, contact + D0/V (at_time; None where
+            # the run ends before it): unlike the end of the impact stage, it does not move with resolution
+            "tau_s": tau, "crystallized_fraction_at_tau": at_time(self.history, "crystallized_fraction", t_c + tau),
+            "crystallized_fraction_at_2tau": at_time(self.history, "crystallized_fraction", t_c + 2.0 * tau),
             "energy_error_max": max(abs(h["energy_error"]) for h in imp),
             "impact_time_s": e.get("impact_time_s"), "impact_stop": e.get("impact_stop"),
             "impact_steps": e.get("impact_steps"), "thermal_time_s": e.get("thermal_time_s"),

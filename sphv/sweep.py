@@ -51,12 +51,14 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from .errors import InputError, SphvError
 
 #: the summary figures a sweep's table carries for every point (summary.json keys)
-MEASURES = ("crystallized_fraction_end_of_impact", "crystallized_fraction", "detached_fraction",
+MEASURES = ("crystallized_fraction_end_of_impact", "crystallized_fraction_at_tau", "crystallized_fraction_at_2tau",
+            "crystallized_fraction", "detached_fraction",
             "melt_on_substrate_fraction", "spread_factor_max", "spread_factor_end", "spread_factor_rms_max",
             "splat_thickness_m",
             "energy_error_max", "impact_time_s", "thermal_time_s")
 #: the measures the study figures extrapolate in resolution
 STUDY_MEASURES = {"crystallized_fraction_end_of_impact": "crystallized, end of impact",
+                  "crystallized_fraction_at_tau": "crystallized at contact + D0/V",
                   "crystallized_fraction": "crystallized, end of run", "detached_fraction": "detached",
                   "spread_factor_max": "spread factor D_max / D0",
                   "spread_factor_rms_max": "equivalent-disc spread factor D_rms / D0"}
@@ -509,7 +511,6 @@ def figures(table: list[dict], out: Path) -> list[Path]:
     names = _conf_names(confs)
     allns = sorted({n for e in ex for n in e["resolutions"]})
     fig, axs = plt.subplots(2, 3, figsize=(15.0, 8.0))
-    axs.ravel()[-1].set_axis_off()
     files = []
     for ax, (m, title) in zip(axs.ravel(), STUDY_MEASURES.items()):
         lo, hi = math.inf, -math.inf
@@ -583,14 +584,15 @@ def print_table(con, table: list[dict]):
     from rich.table import Table
     varied = [k for k in table[0] if "." in k or k == "geometry"] if table else []
     tab = Table(title="sphv sweep")
-    for c in ("hash", *[v.split(".")[-1] for v in varied], "status", "crystal-\nlized\nimpact", "crystal-\nlized",
-              "detached", "D_max\n/D0", "K", "max\n|dE|", "wall s"):
+    for c in ("hash", *[v.split(".")[-1] for v in varied], "status", "crystal-\nlized\nimpact", "crystal-\nlized\nat D0/V",
+              "crystal-\nlized", "detached", "D_max\n/D0", "D_rms\n/D0", "K", "max\n|dE|", "wall s"):
         tab.add_column(c, no_wrap=True)
     for r in table:
         f = (lambda k, fmt: "" if r.get(k) is None else format(r[k], fmt))
         tab.add_row(r["hash"][:8], *[str(r.get(v)) for v in varied], r["status"],
-                    f("crystallized_fraction_end_of_impact", ".3f"), f("crystallized_fraction", ".3f"),
-                    f("detached_fraction", ".3f"), f("spread_factor_max", ".3f"), f("splash_K", ".0f"),
+                    f("crystallized_fraction_end_of_impact", ".3f"), f("crystallized_fraction_at_tau", ".3f"),
+                    f("crystallized_fraction", ".3f"), f("detached_fraction", ".3f"), f("spread_factor_max", ".3f"),
+                    f("spread_factor_rms_max", ".3f"), f("splash_K", ".0f"),
                     f("energy_error_max", ".1e"), f("wall_s", ".1f"))
     con.print(tab)
     for r in table:

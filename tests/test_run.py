@@ -287,3 +287,28 @@ def test_budget_maps_and_time_series(tmp_path):
     assert set(split) == {"drop", "substrate"}
     assert sum(v["plastic"] for v in split.values()) == pytest.approx(last["plastic"], rel=1e-12)
     assert sum(v["pair_dissipation"] for v in split.values()) == pytest.approx(last["pair_dissipation"], rel=1e-12)
+
+
+def test_measure_at_a_fixed_physical_time(tmp_path):
+    """The crystallized fraction at contact + D0/V is the history's value there: interpolated between
+    the measures around it, and None where the run stopped before it.  Checked on a run's own history
+    against a linear interpolation written out here, and on made-up histories for the edges."""
+    from sphv.impact import at_time, impact_time_scale
+    hist = [{"t": 0.0, "c": 0.0}, {"t": 1.0, "c": 0.2}, {"t": 3.0, "c": 0.6}, {"t": 4.0, "c": None}]
+    assert at_time(hist, "c", 2.0) == pytest.approx(0.4, abs=1e-15)
+    assert at_time(hist, "c", 1.0) == pytest.approx(0.2, abs=1e-15)
+    assert at_time(hist, "c", 3.5) is None          # past the last measure that has the key
+    assert at_time(hist, "c", -1.0) is None and at_time(hist, "missing", 1.0) is None
+    sc = _tiny(**{"drop.gap": "0.4 um"})           # the thermal stage carries the history past contact + tau
+    tau, t_c = impact_time_scale(sc)
+    assert tau == pytest.approx(8e-6 / 150.0) and t_c == pytest.approx(0.4e-6 / 150.0)
+    summ = run_scene(sc, tmp_path, quiet=True)
+    h = json.loads((tmp_path / "history.json").read_text())
+    ts = [r["t"] for r in h]
+    assert summ["tau_s"] == pytest.approx(tau)
+    assert ts[0] < t_c + tau < ts[-1]
+    k = next(i for i, t in enumerate(ts) if t >= t_c + tau)
+    w = (t_c + tau - ts[k - 1]) / (ts[k] - ts[k - 1])
+    want = (1 - w) * h[k - 1]["crystallized_fraction"] + w * h[k]["crystallized_fraction"]
+    assert summ["crystallized_fraction_at_tau"] == pytest.approx(want, rel=1e-12, abs=1e-15)
+    assert (summ["crystallized_fraction_at_2tau"] is None) == (ts[-1] < t_c + 2 * tau)
