@@ -106,3 +106,15 @@ def test_corrected_gradient(quick):
     assert _get(res, "M1", "anisotropic stress, corrected gradient").status == "PASS"
     r = _get(res, "M3", "heun/cubic/corrected-gradient")
     assert r.status == "PASS" and abs(r.levels[-1].errors["speed_err"]) <= 0.02 and r.order() >= 1.5
+
+
+def test_freezing_on_the_substrate(quick):
+    """S5: the study's contact (melt on iron) against the three-region Neumann solution; the layer's
+    relative error falls as the layer gains particles (the figure the drop study's resolution reads)."""
+    res, _ = quick
+    for variant in ("pairwise/enthalpy", "pairwise-quintic-heun/enthalpy"):
+        r = _get(res, "S5", variant)
+        assert r.passed and len(r.levels) >= 3
+        assert r.levels[-1].errors["front_rel"] <= 1e-2 and r.order() >= 0.8
+        band = r.metrics["front_rel_max_at_layer_dx"]
+        assert band["8-16"] < band["2-4"] < band["1-2"]

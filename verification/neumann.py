@@ -76,3 +76,65 @@ class Neumann:
             r = np.sqrt(ag / ao)
             To = self.T_0 - (self.T_0 - self.T_m) * erfc(x / (2 * np.sqrt(ao * t))) / erfc(self.lam * r)
         return np.where(x < s, Tg, To)
+
+
+def _interface_temperature(e_s, e_b, T_m, T_b, lam):
+    """The contact temperature of the solidifying layer on the substrate: flux continuity at x = 0,
+    e_b (T_i - T_b) = e_s (T_m - T_i) / erf(lambda), with e = k / sqrt(alpha) the effusivity."""
+    a = e_s / erf(lam)
+    return (e_b * T_b + a * T_m) / (e_b + a)
+
+
+def lambda_on_substrate(solid: Phase, liquid: Phase, sub: Phase, L: float, T_m: float, T_0: float,
+                        T_b: float) -> float:
+    """Three-region Neumann problem: a melt at T_0 > T_m meets a semi-infinite substrate at T_b < T_m
+    at x = 0, t = 0 (perfect contact); a solid layer 0 < x < s(t) = 2 lambda sqrt(alpha_s t) grows
+    between them (Carslaw & Jaeger 1959 §11.2, with the wall replaced by a conducting half-space).
+    Every field is self-similar, so the contact temperature T_i is constant; lambda solves the
+    two-phase Stefan condition with T_w = T_i(lambda)."""
+    e_s = solid.k / np.sqrt(solid.alpha)
+    e_b = sub.k / np.sqrt(sub.alpha)
+    nu = np.sqrt(solid.alpha / liquid.alpha)
+    coef = (liquid.k * np.sqrt(solid.alpha)) / (solid.k * np.sqrt(liquid.alpha)) * solid.c * (T_0 - T_m) / L
+
+    def g(l):
+        T_i = _interface_temperature(e_s, e_b, T_m, T_b, l)
+        return (solid.c * (T_m - T_i) / L * np.exp(-l * l) / erf(l)
+                - coef * np.exp(-l * l * nu * nu) / erfc(l * nu) - l * np.sqrt(np.pi))
+    return brentq(g, 1e-9, 5.0, xtol=1e-15, rtol=1e-15)
+
+
+@dataclass(frozen=True)
+class NeumannOnSubstrate:
+    """T(x, t) (substrate x < 0, solid 0 < x < s, melt x > s) and s(t) of the three-region problem."""
+
+    solid: Phase
+    liquid: Phase
+    sub: Phase
+    L: float
+    T_m: float
+    T_0: float
+    T_b: float
+
+    @property
+    def lam(self) -> float:
+        return lambda_on_substrate(self.solid, self.liquid, self.sub, self.L, self.T_m, self.T_0, self.T_b)
+
+    @property
+    def T_i(self) -> float:
+        e_s = self.solid.k / np.sqrt(self.solid.alpha)
+        e_b = self.sub.k / np.sqrt(self.sub.alpha)
+        return float(_interface_temperature(e_s, e_b, self.T_m, self.T_b, self.lam))
+
+    def front(self, t):
+        return 2.0 * self.lam * np.sqrt(self.solid.alpha * np.asarray(t, float))
+
+    def temperature(self, x, t):
+        x = np.asarray(x, float)
+        lam, T_i = self.lam, self.T_i
+        a_s, a_l, a_b = self.solid.alpha, self.liquid.alpha, self.sub.alpha
+        nu = np.sqrt(a_s / a_l)
+        Tb = self.T_b + (T_i - self.T_b) * erfc(-x / (2.0 * np.sqrt(a_b * t)))
+        Ts = T_i + (self.T_m - T_i) * erf(x / (2.0 * np.sqrt(a_s * t))) / erf(lam)
+        Tl = self.T_0 - (self.T_0 - self.T_m) * erfc(x / (2.0 * np.sqrt(a_l * t))) / erfc(lam * nu)
+        return np.where(x < 0.0, Tb, np.where(x < self.front(t), Ts, Tl))

@@ -310,3 +310,112 @@ def energy_results(quick):
                           ">=", 1, "the test must exercise phase change: the solid half next to the melt melts")]
         out.append(r)
     return out
+
+
+# ------------------------------------------------------------------------------------------------------
+# S5: the melt freezing on the substrate (the drop study's contact, in 1D, with its exact solution)
+
+S5_HALF = 20e-6        # each half-space, m: 5.9 sqrt(alpha t) of the iron at t_end (its far end is not felt)
+S5_T_END = 0.5e-6
+S5_T_MELT, S5_T_SUB = 1380.0, 300.0
+
+
+def substrate_problem():
+    from ..neumann import NeumannOnSubstrate
+    steel, iron = seed_material()
+    ph = Phase(steel.conductivity, steel.density, steel.heat_capacity)
+    sub = Phase(iron.conductivity, iron.density, iron.heat_capacity)
+    return NeumannOnSubstrate(ph, ph, sub, steel.latent_heat, steel.melting_temperature, S5_T_MELT, S5_T_SUB)
+
+
+def run_on_substrate(prob, N, scheme, sopts, phase, popts, kernel="cubic", integrator="euler", samples=60):
+    """The study's two materials in 1D: iron on [-S5_HALF, 0] at 300 K, the 36NHTU melt on
+    [0, S5_HALF] at 1380 K, far ends held at their initial temperatures.  Returns (solver, rows of
+    (t, front, mean square of T - T_exact)); samples geometric in time, so the layer's first few
+    particles are seen."""
+    steel, iron = seed_material()
+    dx = S5_HALF / N
+    x = lattice([-S5_HALF], [S5_HALF], dx)
+    mat = (x[:, 0] < 0).astype(np.int32)                  # 0: the drop's steel, 1: iron
+    p = make_particles(x, dx, [steel, iron], mat, np.where(mat == 0, S5_T_MELT, S5_T_SUB), 1)
+    p["f"] = np.where(mat == 0, 1.0, 0.0)
+    walls = box_walls(1, [-S5_HALF], [S5_HALF], ["dirichlet"], [(S5_T_SUB, S5_T_MELT)])
+    kern = KERNELS[kernel]
+    rows = []
+    with Timer() as tm:
+        s = thermal_solver(p, scheme=scheme, options=sopts, kernel=kern, h=kern.h_factor * dx, walls=walls,
+                           phase=phase, phase_options=popts, integrator=integrator)
+        xs = s.p.real("x")[:, 0]
+        drop = xs > 0
+        for t in np.geomspace(S5_T_END / 400, S5_T_END, samples):
+            s.run(t)
+            T = s.p.real("T")
+            ms = float(np.mean((T - prob.temperature(xs, t)) ** 2))
+            rows.append((t, front_position(xs[drop], s.p.real("f")[drop], False), ms))
+    return s, np.array(rows), tm.s
+
+
+#: layer thicknesses (in particle spacings, k to 2k) over which S5 reports the front's largest relative
+#: error: the drop study's frozen layer D0/(2V) after contact (150 m/s) is 0.63 um, 1.3 / 2.5 / 5 / 10 dx at
+#: 16-128 per diameter
+S5_LAYERS_DX = (1.0, 2.0, 4.0, 8.0, 16.0)
+
+
+@register("case", "S5", doc="Melt freezing on a conducting substrate (three-region Neumann solution), the study's contact")
+def case_s5(quick=False):
+    prob = substrate_problem()
+    dT = S5_T_MELT - S5_T_SUB
+    Ns = (50, 100, 200) if quick else (50, 100, 200, 400)
+    out = []
+    for label, scheme, sopts, phase, popts in stefan_variants(quick, study=True):
+        if quick and phase != "enthalpy":
+            continue
+        r = Result("S5", label, "36NHTU melt at 1380 K meets iron at 300 K: a solid layer grows between them, "
+                   f"t = {S5_T_END * 1e6:g} us",
+                   f"three-region Neumann solution, lambda = {prob.lam:.8f}, contact T_i = {prob.T_i:.2f} K "
+                   "(brentq; verification/neumann.py)")
+        pooled = []
+        for N in Ns:
+            s, fr, w = run_on_substrate(prob, N, scheme, sopts, phase, popts, **numerics(label))
+            dx = S5_HALF / N
+            xs = s.p.real("x")[:, 0]
+            T = s.p.real("T")
+            exact_s = prob.front(fr[:, 0])
+            dev = fr[:, 1] - exact_s
+            late = fr[:, 0] >= S5_T_END / 2
+            errs = norms(T, prob.temperature(xs, S5_T_END), 1.0, dT)
+            errs["L2"] = float(np.sqrt(np.mean(fr[late, 2])) / dT)     # space-time, second half (S1, S2)
+            errs["front_rel"] = float(abs(dev[-1]) / exact_s[-1])
+            established = exact_s >= 2.0 * dx                         # a layer of two particles or more
+            errs["front_max_dx"] = float(np.max(np.abs(dev[established])) / dx)
+            errs["front_rms_rel"] = float(np.sqrt(np.mean((dev[late] / exact_s[late]) ** 2)))
+            # contact temperature: each side's profile extrapolated linearly to x = 0, averaged (C2's)
+            i = int(np.argmin(np.abs(xs + dx / 2)))
+            tl = T[i] + (T[i] - T[i - 1]) / 2
+            tr = T[i + 1] - (T[i + 2] - T[i + 1]) / 2
+            errs["T_i_err"] = float(abs(0.5 * (tl + tr) - prob.T_i) / dT)
+            r.levels.append(level(N, dx, errs, s, w))
+            pooled += [(si / dx, d / si) for si, d in zip(exact_s, dev)]
+        pooled = np.array(pooled)
+        # the largest relative error of the layer's thickness while it is k to 2k particles thick (all levels)
+        r.metrics["front_rel_max_at_layer_dx"] = {
+            f"{k:g}-{2 * k:g}": float(np.max(np.abs(pooled[(pooled[:, 0] >= k) & (pooled[:, 0] < 2 * k), 1])))
+            for k in S5_LAYERS_DX if np.any((pooled[:, 0] >= k) & (pooled[:, 0] < 2 * k))}
+        r.metrics["lambda"], r.metrics["T_i_K"] = prob.lam, prob.T_i
+        r.metrics["front_order"] = r.order("front_rms_rel")
+        r.profile = {"x": xs, "sph": T, "ref": prob.temperature(xs, S5_T_END), "xlabel": "x (m)"}
+        r.checks = [
+            Check("front error / s (finest)", r.levels[-1].errors["front_rel"], "<=", 1e-2,
+                  "as S1/S2: a layer of tens of particles (54 dx at the end of the finest level) within 1 %"),
+            Check("front error / dx, layer of 2 dx or more (every level)",
+                  max(lv.errors["front_max_dx"] for lv in r.levels), "<=", 1.0,
+                  "the enthalpy method moves the front one particle at a time: within one spacing once the "
+                  "layer holds two"),
+            Check("contact temperature error (of T_melt - T_sub, finest)", r.levels[-1].errors["T_i_err"], "<=", 1e-2,
+                  "C2's bound: the harmonic-mean flux keeps the contact temperature; 1 % (11 K)"),
+            Check("order L2(T) (space-time, second half of the run)", r.order(), ">=", 0.8,
+                  "a discontinuous start (C2: first order, 0.8 pre-asymptotic) with the front's staircase "
+                  "(S1/S2: at least first order)"),
+        ]
+        out.append(r)          # (the apparent model's O(dT) floor, S1/S2's expected failure, is below
+    return out                 # this case's errors: it passes every check here, order 1.36)
