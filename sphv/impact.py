@@ -86,7 +86,7 @@ def at_time(history, key, t):
     return float(np.interp(t, ts, vs))
 
 
-def impact_time_scale(sc) -> float:
+def impact_time_scale(sc) -> tuple[float, float]:
     """tau = D0 / V, s, the impact's own time scale, and the time of first contact, gap / V, s.
     A measure taken at contact + tau compares the same physical moment at every resolution, where the
     end of the impact stage (a speed criterion) moves with it."""
