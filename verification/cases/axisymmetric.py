@@ -478,12 +478,20 @@ def case_a6(quick=False):
                    "crystallized": abs(a["crystallized_fraction_end_of_impact"] - q["crystallized_fraction_end_of_impact"]),
                    "spread_3d": q["spread_factor_max"], "spread_rz": a["spread_factor_max"],
                    "cryst_3d": q["crystallized_fraction_end_of_impact"],
-                   "cryst_rz": a["crystallized_fraction_end_of_impact"]}
+                   "cryst_rz": a["crystallized_fraction_end_of_impact"],
+                   # the equivalent disc (sphv.splat): a mass moment, not the one particle at the lamella's tip
+                   "spread_rms": abs(a["spread_factor_rms_max"] / q["spread_factor_rms_max"] - 1),
+                   "spread_rms_3d": q["spread_factor_rms_max"], "spread_rms_rz": a["spread_factor_rms_max"]}
             r.levels.append(Level(ppd, 8e-6 / ppd, err, q["wall_s"]["impact"] + a["wall_s"]["impact"],
                                   q["particles"] + a["particles"], q["impact_steps"] + a["impact_steps"]))
         r.checks = [Check("max |spread_rz / spread_3d - 1|", max(lv.errors["spread"] for lv in r.levels), "<=", 0.03,
                           "the issue's bound: the same axisymmetric flow at the same resolution, until the 3D flow "
                           "breaks the symmetry"),
+                    Check("max |spread_rms_rz / spread_rms_3d - 1| (equivalent disc)",
+                          max(lv.errors["spread_rms"] for lv in r.levels), "<=", 0.03,
+                          "the issue's bound on the splat's diameter measured as the equivalent disc, which "
+                          "scatters 0.9 % (s.d.) under a few per cent change of the time step where the largest "
+                          "distance scatters 2.6 % (README, 'The spread measured two ways')"),
                     Check("max |crystallized_rz - crystallized_3d|", max(lv.errors["crystallized"] for lv in r.levels),
                           "<=", 0.03, "the issue's bound")]
         out.append(r)
