@@ -7,6 +7,7 @@ s(t) = 2 lambda sqrt(alpha_g t) with alpha_g the diffusivity of the growing phas
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from scipy.optimize import brentq
@@ -23,23 +24,32 @@ class Phase:
     def alpha(self) -> float:
         return self.k / (self.rho * self.c)
 
+    @property
+    def effusivity(self) -> float:
+        """k / sqrt(alpha) = sqrt(k rho c): what sets a contact temperature."""
+        return self.k / np.sqrt(self.alpha)
+
 
 def lambda_one_phase(ste: float) -> float:
     """lambda e^(lambda^2) erf(lambda) = Ste / sqrt(pi)."""
     return brentq(lambda l: l * np.exp(l * l) * erf(l) - ste / np.sqrt(np.pi), 1e-12, 10.0, xtol=1e-15, rtol=1e-15)
 
 
+def _stefan_residual(grow: Phase, other: Phase, L: float, dT_w: float, dT_0: float, l: float) -> float:
+    """The two-phase Stefan condition at the front s = 2 l sqrt(alpha_grow t), divided through:
+    zero at the similarity solution.  dT_w = |T_m - T_w| drives the growing phase, dT_0 = |T_0 - T_m|
+    the other phase's superheat (or subcooling)."""
+    ratio = np.sqrt(grow.alpha / other.alpha)
+    coef = (other.k * np.sqrt(grow.alpha)) / (grow.k * np.sqrt(other.alpha)) * grow.c * dT_0 / L
+    return (grow.c * dT_w / L * np.exp(-l * l) / erf(l) - coef * np.exp(-l * l * ratio ** 2) / erfc(l * ratio)
+            - l * np.sqrt(np.pi))
+
+
 def lambda_two_phase(grow: Phase, other: Phase, L: float, T_w: float, T_m: float, T_0: float) -> float:
     """Two-phase Neumann: the phase next to the wall (``grow``) grows into ``other`` initially at T_0.
     Works for solidification (T_w < T_m < T_0) and melting (T_w > T_m > T_0)."""
-    ste_g = grow.c * abs(T_m - T_w) / L
-    ratio = np.sqrt(grow.alpha / other.alpha)
-    coef = (other.k * np.sqrt(grow.alpha)) / (grow.k * np.sqrt(other.alpha)) * grow.c * abs(T_0 - T_m) / L
-
-    def g(l):
-        return (ste_g * np.exp(-l * l) / erf(l) - coef * np.exp(-l * l * ratio ** 2) / erfc(l * ratio)
-                - l * np.sqrt(np.pi))
-    return brentq(g, 1e-9, 5.0, xtol=1e-15, rtol=1e-15)
+    return brentq(lambda l: _stefan_residual(grow, other, L, abs(T_m - T_w), abs(T_0 - T_m), l), 1e-9, 5.0,
+                  xtol=1e-15, rtol=1e-15)
 
 
 @dataclass(frozen=True)
@@ -80,7 +90,7 @@ class Neumann:
 
 def _interface_temperature(e_s, e_b, T_m, T_b, lam):
     """The contact temperature of the solidifying layer on the substrate: flux continuity at x = 0,
-    e_b (T_i - T_b) = e_s (T_m - T_i) / erf(lambda), with e = k / sqrt(alpha) the effusivity."""
+    e_b (T_i - T_b) = e_s (T_m - T_i) / erf(lambda), with e the effusivity."""
     a = e_s / erf(lam)
     return (e_b * T_b + a * T_m) / (e_b + a)
 
@@ -92,15 +102,9 @@ def lambda_on_substrate(solid: Phase, liquid: Phase, sub: Phase, L: float, T_m: 
     between them (Carslaw & Jaeger 1959 §11.2, with the wall replaced by a conducting half-space).
     Every field is self-similar, so the contact temperature T_i is constant; lambda solves the
     two-phase Stefan condition with T_w = T_i(lambda)."""
-    e_s = solid.k / np.sqrt(solid.alpha)
-    e_b = sub.k / np.sqrt(sub.alpha)
-    nu = np.sqrt(solid.alpha / liquid.alpha)
-    coef = (liquid.k * np.sqrt(solid.alpha)) / (solid.k * np.sqrt(liquid.alpha)) * solid.c * (T_0 - T_m) / L
-
     def g(l):
-        T_i = _interface_temperature(e_s, e_b, T_m, T_b, l)
-        return (solid.c * (T_m - T_i) / L * np.exp(-l * l) / erf(l)
-                - coef * np.exp(-l * l * nu * nu) / erfc(l * nu) - l * np.sqrt(np.pi))
+        T_i = _interface_temperature(solid.effusivity, sub.effusivity, T_m, T_b, l)
+        return _stefan_residual(solid, liquid, L, T_m - T_i, T_0 - T_m, l)
     return brentq(g, 1e-9, 5.0, xtol=1e-15, rtol=1e-15)
 
 
@@ -116,15 +120,13 @@ class NeumannOnSubstrate:
     T_0: float
     T_b: float
 
-    @property
+    @cached_property
     def lam(self) -> float:
         return lambda_on_substrate(self.solid, self.liquid, self.sub, self.L, self.T_m, self.T_0, self.T_b)
 
-    @property
+    @cached_property
     def T_i(self) -> float:
-        e_s = self.solid.k / np.sqrt(self.solid.alpha)
-        e_b = self.sub.k / np.sqrt(self.sub.alpha)
-        return float(_interface_temperature(e_s, e_b, self.T_m, self.T_b, self.lam))
+        return float(_interface_temperature(self.solid.effusivity, self.sub.effusivity, self.T_m, self.T_b, self.lam))
 
     def front(self, t):
         return 2.0 * self.lam * np.sqrt(self.solid.alpha * np.asarray(t, float))

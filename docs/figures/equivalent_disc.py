@@ -3,7 +3,7 @@
     python3 docs/figures/equivalent_disc.py RUNS_DIR [OUT.png]
 
 RUNS_DIR holds one folder per run named v{V}_{n} (V in m/s, n particles per diameter), each with the
-``history.json`` and ``summary.json`` that ``sphv run`` (or a point of ``sphv sweep
+``history.json`` and ``scene.json`` that ``sphv run`` (or a point of ``sphv sweep
 docs/sweeps/equivalent_disc.yaml``) writes.  Plots the equivalent-disc spread and the crystallized
 fraction at contact + D0/(2V) and + D0/V against the resolution, with the Richardson values and GCI
 bars of ``sphv.sweep.extrapolate``."""
@@ -24,13 +24,13 @@ def load(runs: Path):
     for d in sorted(runs.glob("v*_*")):
         V, n = (float(s) for s in d.name[1:].split("_"))
         hist = json.loads((d / "history.json").read_text())
-        summ = json.loads((d / "summary.json").read_text())
-        tau = summ.get("tau_s") or 8e-6 / V
+        drop = json.loads((d / "scene.json").read_text())["scene"]["drop"]        # SI values
+        tau, t_c = drop["diameter"] / drop["velocity"], drop["gap"] / drop["velocity"]   # impact_time_scale
         imp = [h for h in hist if h["stage"] == "impact"]
         out.setdefault(V, {})[int(n)] = {
             "spread_factor_rms_max": max(h.get("spread_factor_rms") or 0.0 for h in imp),
-            "c_half": at_time(hist, "crystallized_fraction", 0.5 * tau),
-            "c_tau": at_time(hist, "crystallized_fraction", tau)}
+            "c_half": at_time(hist, "crystallized_fraction", t_c + 0.5 * tau),
+            "c_tau": at_time(hist, "crystallized_fraction", t_c + tau)}
     return out
 
 

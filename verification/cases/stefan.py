@@ -82,17 +82,24 @@ def run_neumann(prob: Neumann, N, t_end, scheme, sopts, phase, popts, kernel="cu
     p = make_particles(x, dx, [steel], 0, prob.T_0, 1)
     p["f"] = np.full(p.n, 0.0 if melting else 1.0)    # the other phase, also where T_0 = T_m
     walls = box_walls(1, [0.0], [L_DOM], ["dirichlet"], [(prob.T_w, prob.T_0)])
+    return sampled_run(p, dx, walls, prob, np.linspace(t_end / samples, t_end, samples),
+                       lambda x, f: front_position(x, f, melting), scheme, sopts, phase, popts, kernel, integrator)
+
+
+def sampled_run(p, dx, walls, prob, times, front_of, scheme, sopts, phase, popts, kernel, integrator):
+    """Run a 1D thermal solver on particles ``p`` through ``times``; at each, the row (t, front_of(x, f),
+    mean square of T - prob.temperature over the particles).  Returns (solver, rows, wall_s)."""
     kern = KERNELS[kernel]
-    fronts = []
+    rows = []
     with Timer() as tm:
         s = thermal_solver(p, scheme=scheme, options=sopts, kernel=kern, h=kern.h_factor * dx, walls=walls,
                            phase=phase, phase_options=popts, integrator=integrator)
         x = s.p.real("x")[:, 0]
-        for t in np.linspace(t_end / samples, t_end, samples):
+        for t in times:
             s.run(t)
             ms = float(np.mean((s.p.real("T") - prob.temperature(x, t)) ** 2))
-            fronts.append((t, front_position(x, s.p.real("f"), melting), ms))
-    return s, np.array(fronts), tm.s
+            rows.append((t, front_of(x, s.p.real("f")), ms))
+    return s, np.array(rows), tm.s
 
 
 #: front tolerances (relative at the finest level, in dx at every level): the equal-property cases
@@ -340,19 +347,9 @@ def run_on_substrate(prob, N, scheme, sopts, phase, popts, kernel="cubic", integ
     p = make_particles(x, dx, [steel, iron], mat, np.where(mat == 0, S5_T_MELT, S5_T_SUB), 1)
     p["f"] = np.where(mat == 0, 1.0, 0.0)
     walls = box_walls(1, [-S5_HALF], [S5_HALF], ["dirichlet"], [(S5_T_SUB, S5_T_MELT)])
-    kern = KERNELS[kernel]
-    rows = []
-    with Timer() as tm:
-        s = thermal_solver(p, scheme=scheme, options=sopts, kernel=kern, h=kern.h_factor * dx, walls=walls,
-                           phase=phase, phase_options=popts, integrator=integrator)
-        xs = s.p.real("x")[:, 0]
-        drop = xs > 0
-        for t in np.geomspace(S5_T_END / 400, S5_T_END, samples):
-            s.run(t)
-            T = s.p.real("T")
-            ms = float(np.mean((T - prob.temperature(xs, t)) ** 2))
-            rows.append((t, front_position(xs[drop], s.p.real("f")[drop], False), ms))
-    return s, np.array(rows), tm.s
+    return sampled_run(p, dx, walls, prob, np.geomspace(S5_T_END / 400, S5_T_END, samples),
+                       lambda x, f: front_position(x[x > 0], f[x > 0], False),     # in the drop's steel
+                       scheme, sopts, phase, popts, kernel, integrator)
 
 
 #: layer thicknesses (in particle spacings, k to 2k) over which S5 reports the front's largest relative
