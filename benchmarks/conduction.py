@@ -40,9 +40,9 @@ def _ceiling():
     return None, None
 
 
-def ceiling_rate(ceil, x_unit, repeats, seed=0):
-    """particle-loops/s of the ceiling's sweep on positions ``x_unit`` (lattice spacing 1, h = 1.3),
-    timed now, in this process and with the current thread count."""
+def ceiling_sweep(ceil, x_unit, seed=0):
+    """The ceiling's sweep on positions ``x_unit`` (lattice spacing 1, h = 1.3) as a zero-argument
+    callable, its neighbour list built and the sweep run once (compiled, caches warm)."""
     rng = np.random.default_rng(seed)
     x = np.ascontiguousarray(x_unit, dtype=np.float64)
     n = x.shape[0]
@@ -52,8 +52,35 @@ def ceiling_rate(ceil, x_unit, repeats, seed=0):
     q = rng.random((n, 3))
     acc = np.zeros((n, 3))
     de = np.zeros(n)
-    ceil.sweep(x, m, m, sig, q, off, nbr, 1.3, acc, de)
-    return n / _median_time(lambda: ceil.sweep(x, m, m, sig, q, off, nbr, 1.3, acc, de), repeats)
+
+    def run():
+        ceil.sweep(x, m, m, sig, q, off, nbr, 1.3, acc, de)
+    run()
+    return run
+
+
+def ceiling_rate(ceil, x_unit, repeats, seed=0):
+    """particle-loops/s of the ceiling's sweep on positions ``x_unit`` (lattice spacing 1, h = 1.3),
+    timed now, in this process and with the current thread count."""
+    return len(x_unit) / _median_time(ceiling_sweep(ceil, x_unit, seed), repeats)
+
+
+def interleaved(ceiling_fn, fn, repeats):
+    """(median of t_ceiling / t_fn, median t_fn, median t_ceiling) over ``repeats`` pairs of calls, the
+    ceiling's sweep and ``fn`` timed back to back: on a shared machine whose speed drifts by tens of per
+    cent within a minute (measured: the ceiling's single-thread rate 1.29e6-1.82e6 loops/s in three runs
+    of one benchmark), each ratio compares two calls made within a second of each other."""
+    ratios, tf, tc = [], [], []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        ceiling_fn()
+        t1 = time.perf_counter()
+        fn()
+        t2 = time.perf_counter()
+        tc.append(t1 - t0)
+        tf.append(t2 - t1)
+        ratios.append((t1 - t0) / (t2 - t1))
+    return float(np.median(ratios)), float(np.median(tf)), float(np.median(tc))
 
 
 def _median_time(fn, repeats):

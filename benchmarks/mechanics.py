@@ -11,8 +11,9 @@ Step time, particle-steps per second, with 1 and 2 threads, for scenes that swit
     solid-riemann     the solid with the riemann pair dissipation instead of Monaghan's (cost ratio)
     solid-half, thermo-mechanics-half   the same with each pair evaluated once (pair_loop: half)
 
-as a ratio to ../shared/bench/pairloop_ceiling.py's sweep timed in the same process (target for the
-full thermo-mechanical step: >= 0.25), and the memory per particle (particle arrays plus the
+as a ratio to ../shared/bench/pairloop_ceiling.py's sweep timed in the same process, each step right
+after a ceiling sweep (the median of the pairs' ratios: ``interleaved``; target for the full
+thermo-mechanical step: >= 0.3 with 2 threads), and the memory per particle (particle arrays plus the
 neighbour list) in bytes.  Results: ``OUT/mechanics.json``.
 """
 from __future__ import annotations
@@ -25,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from .common import echo, save, threads
-from .conduction import _ceiling, _median_time, ceiling_rate
+from .conduction import _ceiling, _median_time, ceiling_sweep, interleaved
 
 
 #: the scenes timed; "-half": the same with each pair evaluated once (pair_loop: half)
@@ -84,16 +85,21 @@ def run(nside=47, repeats=5):
     for count in sorted({1, min(2, numba.get_num_threads())}):
         with threads(count) as used:
             row = {"threads": used}
-            if ceil is not None:
-                row["ceiling_loops_per_s"] = ceiling_rate(ceil, x / dx, repeats)
+            cfn = ceiling_sweep(ceil, x / dx) if ceil is not None else None
+            tcs = []
             for kind, s in solvers.items():
                 dt = 1e-16
                 s.step(dt)                       # warm (compiled, caches filled)
-                ts = _median_time(lambda: s.step(dt), repeats)
+                if cfn is None:
+                    ts = _median_time(lambda: s.step(dt), repeats)
+                else:                            # each step timed right after a ceiling sweep (interleaved)
+                    ratio, ts, tc = interleaved(cfn, lambda: s.step(dt), repeats)
+                    row[f"{kind}_ratio"] = ratio
+                    tcs.append(tc)
                 row[f"{kind}_step_s"] = ts
                 row[f"{kind}_steps_per_s"] = n / ts
-                if "ceiling_loops_per_s" in row:
-                    row[f"{kind}_ratio"] = row[f"{kind}_steps_per_s"] / row["ceiling_loops_per_s"]
+            if tcs:
+                row["ceiling_loops_per_s"] = n / float(np.median(tcs))
             out["runs"].append(row)
     return out
 

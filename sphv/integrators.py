@@ -8,7 +8,39 @@ applies its post-step corrections (the plastic return) and evaluates again.
 """
 from __future__ import annotations
 
+from numba import njit, prange
+
 from .registry import register
+
+
+@njit(parallel=True, cache=True)
+def _axpy(y, a, x):
+    for i in prange(y.size):
+        y[i] += a * x[i]
+
+
+@njit(parallel=True, cache=True)
+def _trapezoid(y, y0, a, k, r):
+    for i in prange(y.size):
+        y[i] = y0[i] + a * (k[i] + r[i])
+
+
+def axpy(y, a, x) -> None:
+    """y += a x in place, elementwise (the same bits as NumPy's y += a * x, whatever the thread count),
+    without NumPy's temporary: the integrators' updates of every evolved field cost 4 % of a 3D step."""
+    if y.flags.c_contiguous and x.flags.c_contiguous:
+        _axpy(y.reshape(-1), a, x.reshape(-1))
+    else:
+        y += a * x
+
+
+def trapezoid(y, y0, a, k, r) -> None:
+    """y = y0 + a (k + r) in place (Heun's corrector; the same bits as NumPy's)."""
+    if all(z.flags.c_contiguous for z in (y, y0, k, r)):
+        _trapezoid(y.reshape(-1), y0.reshape(-1), a, k.reshape(-1), r.reshape(-1))
+    else:
+        y[...] = y0
+        y += a * (k + r)
 
 
 @register("integrator", "euler")
@@ -21,7 +53,7 @@ class Euler:
     def step(self, p, pairs, dt, evaluate):
         nr = p.n_real
         for y, r in pairs:
-            p[y][:nr] += dt * p[r][:nr]
+            axpy(p[y][:nr], dt, p[r][:nr])
 
 
 @register("integrator", "heun")
@@ -36,12 +68,15 @@ class Heun:
         y0 = {y: p[y][:nr].copy() for y, _ in pairs}
         k1 = [p[r][:nr].copy() for _, r in pairs]
         for y, r in pairs:
-            p[y][:nr] += dt * p[r][:nr]
+            axpy(p[y][:nr], dt, p[r][:nr])
         evaluate(p)
-        for y in y0:
-            p[y][:nr] = y0[y]
-        for (y, r), k in zip(pairs, k1):
-            p[y][:nr] += 0.5 * dt * (k + p[r][:nr])
+        first = {}
+        for (y, r), k in zip(pairs, k1):    # a field with several rates: y0 once, then each rate's trapezoid
+            if y not in first:
+                first[y] = True
+                trapezoid(p[y][:nr], y0[y], 0.5 * dt, k, p[r][:nr])
+            else:
+                p[y][:nr] += 0.5 * dt * (k + p[r][:nr])
 
 
 @register("integrator", "rk3")
@@ -65,14 +100,14 @@ class SSPRK3:
         nr = p.n_real
         y0 = {y: p[y][:nr].copy() for y, _ in pairs}
         for y, r in pairs:                              # y1 = y0 + dt f(y0)
-            p[y][:nr] += dt * p[r][:nr]
+            axpy(p[y][:nr], dt, p[r][:nr])
         evaluate(p)
         for y, r in pairs:                              # y1 + dt f(y1)
-            p[y][:nr] += dt * p[r][:nr]
+            axpy(p[y][:nr], dt, p[r][:nr])
         for y, a in y0.items():                         # y2 = 3/4 y0 + 1/4 (y1 + dt f(y1))
             p[y][:nr] = 0.75 * a + 0.25 * p[y][:nr]
         evaluate(p)
         for y, r in pairs:                              # y2 + dt f(y2)
-            p[y][:nr] += dt * p[r][:nr]
+            axpy(p[y][:nr], dt, p[r][:nr])
         for y, a in y0.items():                         # y3 = 1/3 y0 + 2/3 (y2 + dt f(y2))
             p[y][:nr] = a / 3.0 + (2.0 / 3.0) * p[y][:nr]

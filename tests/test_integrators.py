@@ -90,3 +90,24 @@ def test_ringing_block_gains_energy_only_with_heun_and_weak_dissipation():
     assert ringing_energy_gain("heun", "monaghan") <= 0.01
     assert ringing_energy_gain("heun", "riemann") > 1.0
     assert ringing_energy_gain("heun", "none") > 1.0
+
+
+def test_in_place_updates_match_numpy_bit_for_bit():
+    """The integrators' in-place kernels (sphv.integrators.axpy, trapezoid) give NumPy's bits for contiguous
+    fields of any shape, and fall back to NumPy for a strided view (whose reshape would be a copy)."""
+    from sphv.integrators import axpy, trapezoid
+    rng = np.random.default_rng(3)
+    for shape in ((17,), (17, 3), (17, 6)):
+        y, x, y0, k = (rng.normal(size=shape) for _ in range(4))
+        a = 0.37e-9
+        want = y + a * x
+        axpy(y, a, x)
+        assert np.array_equal(y, want)
+        want = y0 + a * (k + x)
+        trapezoid(y, y0, a, k, x)
+        assert np.array_equal(y, want)
+    big = rng.normal(size=(17, 6))
+    view, x = big[:, ::2], rng.normal(size=(17, 3))
+    want = view + 0.5 * x
+    axpy(view, 0.5, x)
+    assert np.array_equal(big[:, ::2], want)

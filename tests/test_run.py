@@ -89,7 +89,10 @@ def test_frames_read_with_vtk(smoke):
     # with Euler as well (no evaluation inside its step: the lists must come from the restart's rebuild)
     ("impact", 50, {"physics.dissipation": "riemann", "physics.regularisation": "shifting"}),
     ("impact", 50, {"physics.dissipation": "riemann", "physics.regularisation": "shifting",
-                    "physics.integrator": "euler"})])
+                    "physics.integrator": "euler"}),
+    # the half-pair sweep's summation order comes from its slabs, made once per neighbour build from the
+    # build's positions, which the restart rebuilds at
+    ("impact", 50, {"physics.mechanics.pair_loop": "half"})])
 def test_restart_matches_uninterrupted(tmp_path, stage, step, physics):
     sc = _tiny(**physics)
     full = run_scene(sc, tmp_path / "full", quiet=True)

@@ -134,3 +134,26 @@ def test_pair_viscosity_conserves_momentum_and_only_heats(seed, n, dim):
     assert np.all(ev >= 0.0)
     scale = np.abs(m[:, None] * v * dvdt).sum() + np.abs(m * ev).sum() + 1e-300
     assert abs(np.sum(m[:, None] * v * dvdt) + np.sum(m * ev)) <= 1e-12 * scale
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2 ** 31), n=st.integers(1, 60), pairwise=st.booleans())
+def test_viscous_power_is_two_mu_deviatoric_strain_rate_squared(seed, n, pairwise):
+    """The melt's viscous dissipation rate booked each step (sphv.mechanics.solid.viscous_power) against
+    the 3 x 3 matrix form: sum V 2 mu D':D' over the melt, D' = sym(L) - tr(L) I / 3, or the pairwise
+    viscosity's (mu / 3) (tr L)^2 (its pair term books the rest)."""
+    from sphv.mechanics.solid import viscous_power
+    rng = np.random.default_rng(seed)
+    L = rng.normal(0, 1e6, (n + 3, 9))              # rows beyond n (ghosts) must not count
+    V = rng.uniform(0.5, 2.0, n + 3) * 1e-18
+    mu = rng.uniform(1e-3, 1e-2, n + 3)
+    liquid = rng.random(n + 3) < 0.7
+    M = L[:n].reshape(-1, 3, 3)
+    D = 0.5 * (M + M.transpose(0, 2, 1))
+    tr = np.trace(M, axis1=1, axis2=2)
+    Dd = D - tr[:, None, None] / 3 * np.eye(3)
+    per = (mu[:n] / 3 * tr ** 2) if pairwise else (2 * mu[:n] * np.sum(Dd * Dd, axis=(1, 2)))
+    want = float(np.sum((V[:n] * per)[liquid[:n]]))
+    got = viscous_power(L, V, mu, liquid, n, pairwise)
+    assert got >= 0.0
+    assert abs(got - want) <= 1e-12 * abs(want) + 1e-300

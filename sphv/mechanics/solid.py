@@ -124,6 +124,32 @@ def plastic_return(S, mat, phase, G, Y, n, has_phase, eps_p):
             eps_p[i] += (q - y) / (3.0 * G[mat[i]])
 
 
+@njit(cache=True)
+def viscous_power(L, V, mu, liquid, n, pairwise):
+    """The melt's viscous dissipation rate, W: sum over the ``liquid`` real particles of V 2 mu D':D'
+    (D' the deviatoric strain rate from the velocity gradient L, row-major 3 x 3 in 9 columns), or, for
+    the pairwise viscosity (whose pair term books its own heat), of V (mu / 3) (tr L)^2, its (mu/3) div v
+    stress.  A serial loop in particle order: the same sum whatever the thread count (it replaced a NumPy
+    expression that cost 24 ms a step, 10-15 % of the 3D benchmark's step, in temporaries)."""
+    acc = 0.0
+    for i in range(n):
+        if not liquid[i]:
+            continue
+        tr = L[i, 0] + L[i, 4] + L[i, 8]
+        if pairwise:
+            acc += V[i] * mu[i] / 3.0 * tr * tr
+            continue
+        t = tr / 3.0
+        d0 = L[i, 0] - t
+        d1 = L[i, 4] - t
+        d2 = L[i, 8] - t
+        d01 = 0.5 * (L[i, 1] + L[i, 3])
+        d02 = 0.5 * (L[i, 2] + L[i, 6])
+        d12 = 0.5 * (L[i, 5] + L[i, 7])
+        acc += V[i] * 2.0 * mu[i] * (d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * (d01 * d01 + d02 * d02 + d12 * d12))
+    return acc
+
+
 @register("mechanics", "seed", params=[
     Param("eos", "linear", "1", "equation of state by name (sphv list eos)"),
     Param("strength", True, "1", "elastic-plastic deviatoric stress in the solid (False: a fluid)"),
@@ -302,6 +328,15 @@ class Mechanics(Module):
     def prepare(self, p, nl):
         self._nl = nl          # the lists of this build (a restart rebuilds them before any evaluation)
         self._rows = self._dormant = None
+        self._slabs = None
+        if self.pair_loop == "half":
+            # the half-pair sweep's slabs, once per build from the build's positions (a restart rebuilds at
+            # them): a pair of any list cut from this build's (sphv.neighbours.within) was no longer than the
+            # build's reach then, so with slabs that wide (10 % margin) it spans at most adjacent slabs for as
+            # long as the lists last, and the order of every sum is fixed by the build's positions.  Made at
+            # each evaluation instead they cost 10 ms of a 135 ms step (3D benchmark, 2 threads: a sort).
+            from .halfpair import slabs
+            self._slabs = slabs(p.x, p.n_real, 1.1 * nl.radius, self.dim)
         # the clamped particles with only clamped neighbours in this build's lists (which cover every
         # pair that can come within reach before the next build) skip the momentum sweep (not with a
         # continuity term: compute)
@@ -411,12 +446,12 @@ class Mechanics(Module):
     def _half(self, p, nl, rho_s, sig_s, B, heat, art, xsph, ring=None, visc=None) -> bool:
         """The half-pair sweep (sphv.mechanics.halfpair) into the gather sweep's outputs; False when a listed
         pair is longer than the slabs are wide (the caller then runs the gather sweep)."""
-        from ..neighbours import CUT_SKIN
         from .halfpair import momentum_sweep_half, slabs
         nr = p.n_real
-        # no listed pair is longer than the cut radius plus the inner skin (sphv.neighbours.CUT_SKIN); 10 % margin
-        width = 1.1 * nl.radius * (1.0 + CUT_SKIN)
-        slab, order, start = slabs(p.x, nr, width, self.dim)
+        if self._slabs is None:          # switched to the half sweep after the build: slabs from the positions now
+            self._slabs = slabs(p.x, nr, 1.1 * max(nl.radius, self._nl.radius if self._nl is not None else 0.0),
+                                self.dim)
+        slab, order, start = self._slabs
         ok = momentum_sweep_half(self.box, p.x, p["v"], p.m, rho_s, sig_s, B, nr, nl.off, nl.nbr, self.kernel.kid,
                                  self.h, self.s, self.dissipation.term(p, self.h, ring), art, heat, xsph, p["dvdt"],
                                  p["L"], p["de_av"], None if heat is None else p.add("dedt"),
@@ -513,14 +548,8 @@ class Mechanics(Module):
         liquid = (mu > 0) & ((not self.strength) | (self.has("f") & (p["phase"][:nr] == 2)))
         if self.viscosity.pairwise:       # the pair term's heating (>= 0 pair by pair) and the (mu/3) div v stress's
             b["viscous_J"] += dt * float(np.sum(p.m[:nr] * p["de_visc"][:nr]))
-            if liquid.any():
-                tr = p["L"][:nr][liquid][:, [0, 4, 8]].sum(axis=1)
-                b["viscous_J"] += dt * float(np.sum(V[liquid] * mu[liquid] / 3.0 * tr * tr))
-        elif liquid.any():
-            L = p["L"][:nr][liquid]
-            D = 0.5 * (L.reshape(-1, 3, 3) + L.reshape(-1, 3, 3).transpose(0, 2, 1))
-            Dd = D - np.trace(D, axis1=1, axis2=2)[:, None, None] / 3 * np.eye(3)
-            b["viscous_J"] += dt * float(np.sum(V[liquid] * 2 * mu[liquid] * np.sum(Dd * Dd, axis=(1, 2))))
+        if liquid.any():
+            b["viscous_J"] += dt * viscous_power(p["L"], V, mu, liquid, nr, self.viscosity.pairwise)
         if self.strength:
             before = p["eps_p"][:nr].copy()
             Y = self.constitutive.yield_stress(p, self, nr)
