@@ -24,21 +24,28 @@ def main(quick=False, out=Path("reports/bench")):
     sc = load_scene(None, material=Path(__file__).resolve().parents[1] / "materials" / "36NHTU.yaml",
                     overrides={"drop.particles_per_diameter": ppd})
     ex = explain(sc)
+    # the ceiling on a lattice of about the run's particle count, timed just before and just after the run
+    # (the shared machine's speed drifts over a minute; the ratio takes the mean of the two)
+    from sphv.scene import build
+    n_est = build(sc)[0].n_real
+    side = int(round(n_est ** (1 / 3)))
+    ceil, _ = _ceiling()
+    xc = lattice([0, 0, 0], [side] * 3, 1.0)
+    rate_before = ceiling_rate(ceil, xc, 5)
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
         summ = run_scene(sc, Path(tmp) / "run", quiet=True)
         total = time.perf_counter() - t0
     n = summ["particles"]
-    side = int(round(n ** (1 / 3)))
-    ceil, _ = _ceiling()
-    rate_ceiling = ceiling_rate(ceil, lattice([0, 0, 0], [side] * 3, 1.0), 5)
+    rate_after = ceiling_rate(ceil, xc, 5)
+    rate_ceiling = 0.5 * (rate_before + rate_after)
     evals = 2 * summ["impact_steps"]                     # Heun: two evaluations a step
     res = {"particles_per_diameter": ppd, "particles": n, "impact_steps": summ["impact_steps"],
            "impact_simulated_ns": summ["impact_time_s"] * 1e9, "thermal_simulated_ns": (summ["thermal_time_s"] or 0) * 1e9,
            "wall_impact_s": summ["wall_s"]["impact"], "wall_thermal_s": summ["wall_s"]["thermal"],
            "wall_total_s": total, "impact_particle_steps_per_s": summ["impact_particle_steps_per_s"],
            "impact_particle_evaluations_per_s": n * evals / summ["wall_s"]["impact"],
-           "ceiling_particle_sweeps_per_s": rate_ceiling,
+           "ceiling_particle_sweeps_per_s": rate_ceiling, "ceiling_before_after": [rate_before, rate_after],
            "ratio_evaluations_to_ceiling": n * evals / summ["wall_s"]["impact"] / rate_ceiling,
            "estimate_s": ex["cost_estimate_s"], "energy_error_max": summ["energy_error_max"]}
     (out / "impact.json").write_text(json.dumps(res, indent=1))

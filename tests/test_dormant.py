@@ -29,8 +29,12 @@ def _run(geometry, physics, skip, monkeypatch, steps=25):
     return s
 
 
-@pytest.mark.parametrize("geometry,physics", [("quarter", {}), ("axisymmetric", {"physics.dissipation": "riemann"}),
-                                              ("2d", {"physics.mechanics": {"xsph": 0.3}})])
+# the dormant rows run in the gather sweep (the half-pair sweep, the default, refuses a dormant zone), so the
+# reference sweeps every row with gather too
+@pytest.mark.parametrize("geometry,physics", [
+    ("quarter", {"physics.mechanics.pair_loop": "gather"}),
+    ("axisymmetric", {"physics.dissipation": "riemann", "physics.mechanics.pair_loop": "gather"}),
+    ("2d", {"physics.mechanics": {"xsph": 0.3, "pair_loop": "gather"}})])
 def test_dormant_rows_change_nothing(geometry, physics, monkeypatch):
     ref = _run(geometry, physics, False, monkeypatch)
     got = _run(geometry, physics, True, monkeypatch)

@@ -186,10 +186,11 @@ def viscous_power(L, V, mu, liquid, n, pairwise):
     Param("gradient", "standard", "1", "standard (the seed's kernel gradient) or corrected (Randles & Libersky 1996, "
           "Bonet & Lok 1999: the inverse moment matrix, exact for linear velocity fields; in the stress term too, so "
           "momentum, angular momentum and energy stay exact)", choices=("standard", "corrected")),
-    Param("pair_loop", "gather", "1", "gather (each particle visits its neighbours and writes to itself: every pair "
-          "twice) or half (each real pair once, written to both by the pair terms' symmetry, in slabs run two-coloured "
-          "so the result does not depend on the thread count; equal to gather to round-off; sphv.mechanics.halfpair; "
-          "not with the Riemann continuity term or a dormant zone, where gather runs)",
+    Param("pair_loop", "half", "1", "half (each real pair once, written to both by the pair terms' symmetry, in slabs "
+          "run two-coloured so the result does not depend on the thread count; equal to gather to round-off; "
+          "sphv.mechanics.halfpair; not with the Riemann continuity term or a dormant zone, where gather runs) or "
+          "gather (each particle visits its neighbours and writes to itself: every pair twice).  half is the default "
+          "since 2026-12-16: 1.3-1.7x faster on one thread, 1.0-1.5x on two (README, Performance)",
           choices=("gather", "half")),
 ])
 class Mechanics(Module):
@@ -206,7 +207,7 @@ class Mechanics(Module):
                  cfl=0.3, artificial_stress=0.0, artificial_stress_exponent=4.0, melt_min_pressure=None, xsph=0.0,
                  accel_factor=0.25, balsara=False, fuse_conduction=True, density="continuity", gradient="standard",
                  dissipation=None, density_model=None, constitutive=None, viscosity=None, eos_model=None,
-                 regularisation=None, surface_tension=None, pair_loop="gather"):
+                 regularisation=None, surface_tension=None, pair_loop="half"):
         """The seed preset: its options build one plug-in of each kind (sphv.mechanics.kinds),
         unless the plug-in object is given: ``dissipation`` (default Monaghan with ``alpha``,
         ``beta``, ``balsara``), ``density_model`` (from ``density``), ``constitutive`` (elastic-plastic
