@@ -36,7 +36,8 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
       thermal: pairwise
       phase: enthalpy
       mechanics: {eos: mie-gruneisen, balsara: true}   # options of the 'seed' mechanics module
-                                       # (sphv list mechanics); Balsara: no artificial viscosity in shear
+                                       # (sphv list mechanics); Balsara: no artificial viscosity in shear;
+                                       # a scene's mapping adds to these two and overrides what it names
       # dissipation: {model: monaghan, alpha: 1.0, beta: 2.0, balsara: true}
                                        # a plug-in by kind (sphv list dissipation), or its bare name
                                        # (dissipation: riemann): eos, dissipation, density,
@@ -160,13 +161,17 @@ class SubstrateSpec(_Strict):
         return v
 
 
+#: the seed preset's options of the 'seed' mechanics module, kept unless a scene gives them
+PRESET_MECHANICS = {"eos": "mie-gruneisen", "balsara": True}
+
+
 class PhysicsSpec(_Strict):
     kernel: str = "quintic"
     integrator: str = "heun"
     thermal: str | None = "pairwise"
     thermal_options: dict[str, Any] = Field(default_factory=dict)
     phase: str = "enthalpy"
-    mechanics: dict[str, Any] = Field(default_factory=lambda: {"eos": "mie-gruneisen", "balsara": True})
+    mechanics: dict[str, Any] = Field(default_factory=lambda: dict(PRESET_MECHANICS))
     eos: dict[str, Any] | str | None = None
     dissipation: dict[str, Any] | str | None = None
     density: dict[str, Any] | str | None = None
@@ -177,11 +182,16 @@ class PhysicsSpec(_Strict):
 
     @model_validator(mode="after")
     def _default_mechanics(self):
-        """A plug-in given by kind with the default mechanics options: the default's options of that
-        kind (eos, balsara) belong to the preset's own plug-in, which the named one replaces."""
-        if "mechanics" not in self.model_fields_set:
-            drop = {k for kind, keys in PRESET_OPTIONS.items() if getattr(self, kind) is not None for k in keys}
-            self.mechanics = {k: v for k, v in self.mechanics.items() if k not in drop}
+        """The preset's mechanics options (eos: mie-gruneisen, balsara: true) stay unless the scene gives
+        them: a ``mechanics`` mapping adds to them and overrides the ones it names, as the dotted form
+        (``physics.mechanics.alpha``) does; an option of a kind named by itself (physics.eos,
+        physics.dissipation) belongs to the preset's own plug-in, which the named one replaces.  (Until
+        2026-12-16 a mapping replaced the preset whole: ``mechanics: {alpha: 0.5}`` silently ran the
+        linear EOS without Balsara's switch, where ``physics.mechanics.alpha: 0.5`` kept both.)"""
+        drop = {k for kind, keys in PRESET_OPTIONS.items() if getattr(self, kind) is not None for k in keys}
+        given = self.mechanics if "mechanics" in self.model_fields_set else {}
+        preset = {k: v for k, v in PRESET_MECHANICS.items() if k not in drop and k not in given}
+        self.mechanics = {**preset, **given}
         return self
 
 
@@ -359,7 +369,6 @@ def apply_overrides(data: dict, overrides: dict) -> dict:
     mapping that the scene does not give (``physics.mechanics``) keeps the preset's other defaults
     (eos, balsara), less those of a kind the scene names by itself; a kind given by its bare name
     (``dissipation: riemann``) becomes ``{model: riemann}`` before an option of it is set."""
-    filled = False
     for key, val in overrides.items():
         parts = key.split(".")
         node = data
@@ -368,20 +377,13 @@ def apply_overrides(data: dict, overrides: dict) -> dict:
             if isinstance(nxt, str) and depth == 1 and parts[0] == "physics":
                 nxt = {"model": nxt}
             elif not isinstance(nxt, dict):
-                filled |= parts[:2] == ["physics", "mechanics"] and depth == 1
                 nxt = {}
             else:
                 nxt = dict(nxt)
             node[name] = nxt
             node = nxt
         node[parts[-1]] = val
-    if filled:                       # physics.mechanics.X on a scene without its own mechanics mapping
-        ph = data["physics"]
-        named = {k for kind, keys in PRESET_OPTIONS.items() if ph.get(kind) is not None for k in keys}
-        for k, v in PhysicsSpec().mechanics.items():
-            if k not in named:
-                ph["mechanics"].setdefault(k, v)
-    return data
+    return data      # the preset's other mechanics options are added by PhysicsSpec (_default_mechanics)
 
 
 def resolve_material(sc: Scene, which: str):

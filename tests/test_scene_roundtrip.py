@@ -92,3 +92,34 @@ def test_bad_partial_melt_input(spec, key):
         sc = load_scene(None, overrides={"geometry": "axisymmetric", "drop.particles_per_diameter": 16, **spec})
         build(sc)
     assert e.value.key == key, str(e.value)
+
+
+def _preset_spellings(opt, val, named):
+    """PhysicsSpec.mechanics from a scene mapping ``mechanics: {opt: val}`` and from the dotted override
+    ``physics.mechanics.opt``, with the plug-in kinds ``named`` given by themselves."""
+    extra = {kind: "riemann" if kind == "dissipation" else "mie-gruneisen" for kind in named}
+    mapping = scene_from_dict({"physics": {"mechanics": {opt: val}, **extra}}).physics.mechanics
+    dotted = load_scene(None, overrides={f"physics.mechanics.{opt}": val,
+                                         **{f"physics.{k}": v for k, v in extra.items()}}).physics.mechanics
+    return mapping, dotted
+
+
+@pytest.mark.parametrize("named", [(), ("dissipation",), ("eos",)])
+def test_a_mechanics_mapping_keeps_the_preset_as_the_dotted_form_does(named):
+    """The defect found outside the harness (2026-12-16): ``mechanics: {alpha: 0.5}`` in a scene replaced
+    the preset's mechanics options whole, so the run silently took the linear EOS and no Balsara switch,
+    where ``physics.mechanics.alpha: 0.5`` kept both.  The general check: for every option of the seed
+    mechanics, the two spellings give the same options, and the preset's keys not given (nor owned by a
+    kind the scene names by itself) are kept."""
+    from sphv.registry import REGISTRY
+    owned = {k for kind in named for k in S.PRESET_OPTIONS[kind]}
+    for prm in REGISTRY.plugin("mechanics", "seed").params:
+        if prm.name in owned:
+            continue
+        mapping, dotted = _preset_spellings(prm.name, prm.default, named)
+        assert mapping == dotted, prm.name
+        for k, v in S.PRESET_MECHANICS.items():
+            if k != prm.name and k not in owned:
+                assert mapping[k] == v, (prm.name, k)
+            if k in owned:
+                assert k not in mapping, (prm.name, k)
