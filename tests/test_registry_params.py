@@ -142,10 +142,12 @@ def test_every_kind_in_a_scene_builds_the_preset_bit_for_bit(tmp_path):
     from sphv.scene import build, load_scene
     from sphv.solver import Solver
     base = "drop: {particles_per_diameter: 8}\nphysics:\n  thermal: null\n"
-    pre = base + "  mechanics: {eos: tait, density: summation, strength: false, alpha: 0.5, beta: 1.0}\n"
+    # balsara given on both sides: a mechanics mapping keeps the scene preset's balsara: true unless it says
+    # otherwise, where the monaghan plug-in's own default is false
+    pre = base + "  mechanics: {eos: tait, density: summation, strength: false, alpha: 0.5, beta: 1.0, balsara: false}\n"
     kinds = base + ("  mechanics: {}\n  eos: {model: tait, gamma: 7.0}\n  density: {model: summation}\n"
                     "  constitutive: {model: none}\n  viscosity: {model: newtonian}\n"
-                    "  dissipation: {model: monaghan, alpha: 0.5, beta: 1.0}\n")
+                    "  dissipation: {model: monaghan, alpha: 0.5, beta: 1.0, balsara: false}\n")
     out = []
     for text in (pre, kinds):
         f = tmp_path / "s.yaml"
