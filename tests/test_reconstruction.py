@@ -54,7 +54,10 @@ def test_linear_field_with_its_gradient_is_not_dissipated(seed, n, dim):
     x, _, m, rho, cs, P, h = _cloud(seed, n, dim, False, uniform_state=True)
     rng = np.random.default_rng(seed + 3)
     G = np.zeros((3, 3))
-    G[:dim, :dim] = rng.normal(0.0, 1e8, (dim, dim)) - 2e8 * np.eye(dim)     # compressive on the whole
+    A = rng.normal(0.0, 1e8, (dim, dim))
+    # compressive on the whole: the symmetric part negative definite, so every pair approaches (a plain
+    # shift by -2e8 left seed 0, n 20, 1D expanding: no pair to dissipate; found by hypothesis 2026-12-16)
+    G[:dim, :dim] = A - (max(0.0, np.linalg.eigvalsh(0.5 * (A + A.T)).max()) + 2e8) * np.eye(dim)
     v = rng.normal(0.0, 50.0, 3) + x @ G.T
     Lr = np.tile(G.reshape(9), (n, 1))
     for plain, rec in zip(_models(P, cs, h, n, None), _models(P, cs, h, n, Lr)):
