@@ -26,9 +26,7 @@ def main(quick=False, out=Path("reports/bench")):
     ex = explain(sc)
     # the ceiling on a lattice of about the run's particle count, timed just before and just after the run
     # (the shared machine's speed drifts over a minute; the ratio takes the mean of the two)
-    from sphv.scene import build
-    n_est = build(sc)[0].n_real
-    side = int(round(n_est ** (1 / 3)))
+    side = int(round(ex["particles"] ** (1 / 3)))
     ceil, _ = _ceiling()
     xc = lattice([0, 0, 0], [side] * 3, 1.0)
     rate_before = ceiling_rate(ceil, xc, 5)

@@ -70,10 +70,10 @@ class Heun:
         for y, r in pairs:
             axpy(p[y][:nr], dt, p[r][:nr])
         evaluate(p)
-        first = {}
+        done = set()
         for (y, r), k in zip(pairs, k1):    # a field with several rates: y0 once, then each rate's trapezoid
-            if y not in first:
-                first[y] = True
+            if y not in done:
+                done.add(y)
                 trapezoid(p[y][:nr], y0[y], 0.5 * dt, k, p[r][:nr])
             else:
                 p[y][:nr] += 0.5 * dt * (k + p[r][:nr])

@@ -336,8 +336,7 @@ class Mechanics(Module):
             # build's reach then, so with slabs that wide (10 % margin) it spans at most adjacent slabs for as
             # long as the lists last, and the order of every sum is fixed by the build's positions.  Made at
             # each evaluation instead they cost 10 ms of a 135 ms step (3D benchmark, 2 threads: a sort).
-            from .halfpair import slabs
-            self._slabs = slabs(p.x, p.n_real, 1.1 * nl.radius, self.dim)
+            self._slabs = self._make_slabs(p)
         # the clamped particles with only clamped neighbours in this build's lists (which cover every
         # pair that can come within reach before the next build) skip the momentum sweep (not with a
         # continuity term: compute)
@@ -444,14 +443,18 @@ class Mechanics(Module):
             if self.xsph > 0:
                 p["xdot"][:nr][fx] = 0.0
 
+    def _make_slabs(self, p):
+        """The half-pair sweep's slabs from the positions now, 1.1 x this build's reach wide."""
+        from .halfpair import slabs
+        return slabs(p.x, p.n_real, 1.1 * self._nl.radius, self.dim)
+
     def _half(self, p, nl, rho_s, sig_s, B, heat, art, xsph, ring=None, visc=None) -> bool:
         """The half-pair sweep (sphv.mechanics.halfpair) into the gather sweep's outputs; False when a listed
         pair is longer than the slabs are wide (the caller then runs the gather sweep)."""
-        from .halfpair import momentum_sweep_half, slabs
+        from .halfpair import momentum_sweep_half
         nr = p.n_real
         if self._slabs is None:          # switched to the half sweep after the build: slabs from the positions now
-            self._slabs = slabs(p.x, nr, 1.1 * max(nl.radius, self._nl.radius if self._nl is not None else 0.0),
-                                self.dim)
+            self._slabs = self._make_slabs(p)
         slab, order, start = self._slabs
         ok = momentum_sweep_half(self.box, p.x, p["v"], p.m, rho_s, sig_s, B, nr, nl.off, nl.nbr, self.kernel.kid,
                                  self.h, self.s, self.dissipation.term(p, self.h, ring), art, heat, xsph, p["dvdt"],
