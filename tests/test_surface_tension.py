@@ -354,6 +354,52 @@ def test_balanced_csf_keeps_an_rz_drop_quiet_under_the_riemann_solver():
     assert np.linalg.norm(s.p.real("v"), axis=1).max() / u_cap <= 0.05
 
 
+def test_balanced_csf_keeps_a_static_rz_drop_at_rest_under_a_weak_viscosity():
+    """The general check behind T2's damping: a drop at rest, with its Laplace pressure, must stay at rest
+    when the dissipation is weak (Monaghan alpha = 0.01, the melt's viscosity; (r, z), 20 per diameter,
+    1.5 us ~ 1.3 periods): its fastest particle below 5e-3 of the capillary speed.  Measured 5.8e-4 with
+    the carried curvature; 3.0e-2 (and growing) when the curvature faded to zero a few spacings inside the
+    surface: the force then did steady work on a parasitic circulation there, which read as a mode-2
+    anti-damping of ~0.8 Lamb rates (README, T2)."""
+    from verification.cases.surface_tension import R_DROP, capillary_drop
+    s, mech, melt = capillary_drop("balanced_csf", 20, 2, laplace_start=True, geometry="axisymmetric",
+                                   dissipation={"model": "monaghan", "alpha": 0.01, "beta": 0.02})
+    s.run(1.5e-6)
+    u_cap = np.sqrt(melt.surface_tension / (melt.density * R_DROP))
+    assert np.linalg.norm(s.p.real("v"), axis=1).max() / u_cap <= 5e-3
+
+
+@pytest.mark.parametrize("geometry", ["cartesian", "axisymmetric"])
+def test_carried_curvature_is_uniform_inside_a_drop_and_zero_off_the_melt(geometry):
+    """The balanced CSF's carried curvature on a fresh static drop of shells (20 per diameter): a weighted
+    mean, with positive weights, of the reliable particles' curvature and of its melt neighbours' carried
+    values, so every particle's lies within the reliable particles' range (to round-off), and inside the
+    body, where it is a Shepard mean, it is smoother than on the surface: deeper than four spacings it
+    departs from the reliable mean by at most a quarter of the reliable particles' own largest departure
+    (measured 0.05 in 2D, where that is 1.3e-3; the centre 7e-8).  A particle marked solid carries none (and feels no force)."""
+    from verification.cases.surface_tension import R_DROP, capillary_drop
+    s, mech, melt = capillary_drop("balanced_csf", 20, 2, laplace_start=True, geometry=geometry,
+                                   dissipation={"model": "monaghan", "alpha": 0.01, "beta": 0.02})
+    s.run(1e-30)
+    k, kb = s.p.real("kappa"), s.p.real("st_kbar")
+    rel = k[k != 0]
+    assert rel.min() * (1 - 1e-12) <= kb.min() and kb.max() <= rel.max() * (1 + 1e-12)
+    x = s.p.x[:s.p.n_real, :2]
+    c = np.average(x, axis=0, weights=s.p.real("m"))
+    if geometry == "axisymmetric":
+        c[0] = 0.0
+    inner = np.linalg.norm(x - c, axis=1) < R_DROP - 4 * 2 * R_DROP / 20
+    spread = np.abs(rel / rel.mean() - 1).max()
+    assert np.abs(kb[inner] / rel.mean() - 1).max() <= 0.25 * spread
+    st_model = mech.surface_tension
+    liquid = np.ones(s.p.n, np.int8)
+    deep = np.argmin(np.linalg.norm(x - c, axis=1))
+    liquid[deep] = 0
+    s.p["st_kbar"][:] = 0.0
+    st_model.apply(s.p, s.nl, mech, liquid)
+    assert s.p["st_kbar"][deep] == 0.0 and s.p["a_st"][deep].tolist() == [0.0, 0.0, 0.0]
+
+
 def _mean_curvature_ratio(geometry, ppd, where):
     """The mean curvature that the reliable particles of a static drop of shells carry, over the sphere's
     (r, z) or the circle's (2D) exact 2 / R or 1 / R."""

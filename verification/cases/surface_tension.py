@@ -111,7 +111,7 @@ def decay_rate(t, q, crossings):
 
 
 def capillary_drop(model, ppd, dim, *, laplace_start=False, mode_amplitude=0.0, dissipation="riemann",
-                   options=None, geometry="cartesian", integrator="heun"):
+                   options=None, geometry="cartesian", integrator="heun", mechanics_options=None):
     """(solver, mechanics, melt) for the drop at ``ppd`` per diameter, at rest with p = 0, or with the
     Laplace pressure inside (``laplace_start``) and the n = 2 potential flow whose displacement
     amplitude is ``mode_amplitude`` R (2D: phi ~ x^2 - y^2; 3D: axisymmetric about z, phi ~ 2z^2 - x^2 - y^2)."""
@@ -147,7 +147,7 @@ def capillary_drop(model, ppd, dim, *, laplace_start=False, mode_amplitude=0.0, 
         kern, h, dim, Domain.open(), [melt], strength=False,
         eos_model=REGISTRY.plugin("eos", "linear").obj(bulk_modulus=K),
         dissipation=REGISTRY.from_spec("dissipation", dissipation),
-        surface_tension=REGISTRY.plugin("surface_tension", model).obj(**(options or {})))
+        surface_tension=REGISTRY.plugin("surface_tension", model).obj(**(options or {})), **(mechanics_options or {}))
     return Solver(p, [mech], kernel=kern, h=h, integrator=integrator, geometry=geom), mech, melt
 
 
@@ -182,13 +182,17 @@ CONFIGS_FULL = (("2d", 2, "cartesian", (20, 30, 40)), ("rz", 2, "axisymmetric", 
 #: expansion, and in compression only in proportion to the jump) lets the capillary forces' noise grow
 #: in (r, z) and 3D: the oscillating drop's kinetic energy ran to 10^3-10^4 of the mode's within three
 #: periods (csf and balanced_csf at 20 / 40 per diameter in (r, z), 12 / 16 in 3D; the static (r, z)
-#: drop under csf too), where the 2D drop stays clean.  A tenth of the study's Monaghan viscosity keeps
-#: both geometries stable; its own damping is part of what T2's damping check measures.  Less does not
-#: hold at every resolution (2026-12-16, balanced_csf in (r, z), damping / Lamb at 20 / 30 / 40 / 60 / 80
-#: per diameter: alpha 0.1: 1.48 / 1.47 / 1.52 / - / -; 0.03: 0.52 / 0.65 / 0.79 / 1.01 / -3.1, the mode
-#: growing at 80; 0.01: 0.22 / 0.51 / 0.71 / blew up; csf blew up at 0.03 after 2.2 periods at 20).
-T2_DISSIPATION = {"2d": "riemann", "rz": {"model": "monaghan", "alpha": 0.1, "beta": 0.2},
-                  "3d": {"model": "monaghan", "alpha": 0.1, "beta": 0.2}}
+#: drop under csf too; balanced_csf with the carried curvature still at 40 in (r, z), 2026-12-16), where
+#: the 2D drop stays clean.  A weak Monaghan viscosity (alpha = 0.03, beta = 0.06: 3 % of the study's)
+#: holds both geometries; its own damping is part of what T2's damping check measures, and the case
+#: reports it apart (``dissipation_ratio``: the viscosity's and the pair term's booked heat as a decay
+#: rate).  Before the balanced CSF carried its curvature into the body (it faded to zero 2-3 spacings
+#: in), a weaker viscosity did not give Lamb's rate at any fixed alpha: the force fed the mode (damping /
+#: Lamb in (r, z) at 20 / 30 / 40 / 60 / 80 per diameter: alpha 0.1: 1.48 / 1.47 / 1.52 / - / -; 0.03:
+#: 0.52 / 0.65 / 0.79 / 1.01 / -3.1; 0.01: 0.22 / 0.51 / 0.71 / blew up); now 0.03: 1.13 / 1.07 / 1.04
+#: at 20 / 30 / 40, 0.01: 0.81 / 0.84 / 0.93, the decay within 0.1 Lamb rates of the booked heat's.
+T2_DISSIPATION = {"2d": "riemann", "rz": {"model": "monaghan", "alpha": 0.03, "beta": 0.06},
+                  "3d": {"model": "monaghan", "alpha": 0.03, "beta": 0.06}}
 
 
 def _configs(model, quick):
@@ -227,7 +231,7 @@ def case_t1(quick=False):
 
 def oscillation(model, ppd, dim, periods=3.0, dissipation="riemann", options=None, geometry="cartesian",
                 integrator="heun"):
-    """T2/T3 at one level: (errors, solver, mechanics, record (t, quadrupole, KE, E, |net force|), wall s)."""
+    """T2/T3 at one level: (errors, solver, mechanics, record (t, quadrupole, KE, E, |net force|, dissipated heat J), wall s)."""
     s, mech, melt = capillary_drop(model, ppd, dim, laplace_start=True, mode_amplitude=0.05, dissipation=dissipation,
                                    options=options, geometry=geometry, integrator=integrator)
     axi = geometry == "axisymmetric"
@@ -247,7 +251,9 @@ def oscillation(model, ppd, dim, periods=3.0, dissipation="riemann", options=Non
             q = (np.sum(m * (xc[:, 0] ** 2 - xc[:, 1] ** 2)) if dim == 2
                  else np.sum(m * (2 * xc[:, 2] ** 2 - xc[:, 0] ** 2 - xc[:, 1] ** 2)))
             F = np.abs(np.sum(m[:, None] * a, 0)).max()
-        rec.append((sv.stats.t, q, mech.kinetic_energy(sv.p), sv.total_energy(), F))
+        b = mech.budget
+        rec.append((sv.stats.t, q, mech.kinetic_energy(sv.p), sv.total_energy(), F,
+                    b["viscous_J"] + b[mech.dissipation.budget_key]))
     blew_up = None
     with Timer() as tm:
         s.run(1e-30)                 # one evaluation: the capillary forces of the start
@@ -265,12 +271,21 @@ def oscillation(model, ppd, dim, periods=3.0, dissipation="riemann", options=Non
     nu = melt.viscosity / melt.density
     beta_lamb = lamb_damping(2, 3 if (axi or dim == 3) else 2, nu)
     KE0 = a[0, 2]
+    # the rate at which the dissipation (the melt's viscosity and the pair dissipation, as booked) takes the
+    # mode's energy, over whole half-cycles: heat / (2 x mean mode energy x time), the mode's energy twice its
+    # mean kinetic energy.  A mode whose amplitude decays more slowly than that is being fed by a force that
+    # is not conservative (the unexplained rate below)
+    heat_rate = np.nan
+    if z.size >= 3:
+        i0, i1 = z[0], z[-1]
+        heat_rate = float((a[i1, 5] - a[i0, 5]) / (4 * np.mean(a[i0:i1, 2]) * (a[i1, 0] - a[i0, 0])))
     force_scale = np.sum(s.p.real("m") * np.linalg.norm(s.p.real("a_st"), axis=1))
     err = {"period": abs(period / T - 1), "period_ratio": period / T,
            "energy": float(np.max(np.abs(a[:, 3] - a[0, 3])) / KE0),
            "net_force": float(a[:, 4].max() / max(force_scale, 1e-300)),
            "damping_ratio": beta / beta_lamb if beta_lamb > 0 else float("nan"),
-           "damping": abs(beta / beta_lamb - 1) if beta_lamb > 0 else float("nan"), "decay_rate": beta}
+           "damping": abs(beta / beta_lamb - 1) if beta_lamb > 0 else float("nan"), "decay_rate": beta,
+           "dissipation_ratio": heat_rate / beta_lamb, "unexplained": abs(heat_rate - beta) / beta_lamb}
     if blew_up is not None:
         err = {k: float("nan") for k in err} | {"blew_up_at_periods": float(a[-1, 0] / T)}
     return err, s, mech, a, tm.s
@@ -301,10 +316,17 @@ def case_t2(quick=False):
                       "stays in the internal energy, so what is left is the CSF's non-conservation and the integrator's "
                       "error; 5 % of the oscillation's energy"),
             ]
+            r.metrics["dissipation_ratio"] = [lv.errors["dissipation_ratio"] for lv in r.levels]
             if dim == 3 or geometry == "axisymmetric":
                 r.checks.append(Check("|damping rate / Lamb's - 1| (finest)", fin["damping"], "<=", 0.15,
                                       "the issue's bound: the melt's viscosity (Lamb's 5 nu / R^2, 0.25 per period) "
                                       "against it plus the scheme's own dissipation"))
+            if model != "pairwise":
+                r.checks.append(Check("|decay rate - booked heat's rate| / Lamb's (finest)", fin["unexplained"], "<=",
+                                      0.2, "a mode decays at the rate its energy is dissipated; a slower decay is work "
+                                      "done on it by a force that is not conservative (balanced_csf in (r, z): 0.4-1.0 "
+                                      "Lamb rates when its curvature faded inside the surface, -0.04-0.13 now; 0.2 "
+                                      "leaves room for the 3-half-cycle fit's scatter)"))
             if model == "pairwise":
                 r.checks.append(Check("max |sum m a_st| / sum m |a_st| (every level)",
                                       max(lv.errors["net_force"] for lv in r.levels), "<=", 1e-10,
