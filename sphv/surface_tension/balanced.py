@@ -12,11 +12,11 @@ force is
     a_a = -sigma kappa_a D_a        (sigma kappa_a the Laplace pressure at a's part of the surface)
 
 on every melt particle, kappa_a carried from the reliable particles into the whole melt body (their N V
-W-weighted mean blended with the melt neighbours' previous values: :func:`spread_curvature_sweep`), so that
-it varies smoothly from particle to particle and is uniform inside a drop at rest.  A uniform pressure sigma kappa then balances it particle by
-particle, on any arrangement of the particles and in any geometry, so a static drop's interior sits at
-Laplace's pressure with no calibration constant (the CSF's S) and the force follows every layer's
-spacing as the pressure's does.  For a constant kappa the net force is zero to round-off in Cartesian
+W-weighted mean blended with the melt neighbours' previous values: :func:`spread_curvature_sweep`), so
+that it varies smoothly from particle to particle and is uniform inside a drop at rest.  A uniform
+pressure sigma kappa then balances it particle by particle, on any arrangement of the particles and in
+any geometry, so a static drop's interior sits at Laplace's pressure with no calibration constant (the
+CSF's S) and the force follows every layer's spacing as the pressure's does.  For a constant kappa the net force is zero to round-off in Cartesian
 scenes (the pressure operator's pair antisymmetry), where the CSF's is zero only by symmetry.
 
 The price: one more stress sweep per evaluation (the unit pressure's), paid only by scenes with it.
