@@ -65,11 +65,21 @@ if "conduction" in cases:
     for _ in range(40):
         s.step(dt)
     res.update({"conduction/T": s.p.real("T"), "conduction/e": s.p.real("e"), "conduction/f": s.p.real("f")})
+if "capillary" in cases:
+    # the balanced CSF on an oscillating (r, z) drop (its carried curvature is state, swept from a copy of the
+    # previous values; the fresh start's sweeps to convergence), weak Monaghan viscosity, 40 steps
+    from verification.cases.surface_tension import capillary_drop
+    s, mech, melt = capillary_drop("balanced_csf", 16, 2, laplace_start=True, mode_amplitude=0.05,
+                                   geometry="axisymmetric", dissipation={"model": "monaghan", "alpha": 0.03, "beta": 0.06})
+    for _ in range(40):
+        s.step(s.stable_dt())
+    for k in ("x", "v", "st_kbar", "a_st"):
+        res["capillary/" + k] = s.p.real(k)
 np.savez(out, **res)
 '''
 
 
-CASES = ("momentum", "impact", "conduction")
+CASES = ("momentum", "impact", "conduction", "capillary")
 
 
 def _run(threads, case, tmp_path):
@@ -85,7 +95,7 @@ def _run(threads, case, tmp_path):
 
 
 def test_one_and_two_threads_agree_bit_for_bit(tmp_path):
-    """One interpreter per thread count runs all three cases (one compile, not three)."""
+    """One interpreter per thread count runs all the cases (one compile, not one each)."""
     one = _run(1, ",".join(CASES), tmp_path)          # cold cache: compiled here
     two = _run(2, ",".join(CASES), tmp_path)          # warm cache: loaded
     assert one.keys() == two.keys()
