@@ -59,10 +59,16 @@ def field_bytes(sc) -> dict[str, int]:
         out["B_corr"] = 48                  # the inverse moment matrices
     if sc.physics.thermal:
         out.update(_THERMAL_FIELDS.get(sc.physics.thermal, {"dedt": 8}))
-    st = sc.physics.surface_tension
-    st = st.get("model") if isinstance(st, dict) else st
+    spec = sc.physics.surface_tension
+    st = spec.get("model") if isinstance(spec, dict) else spec
     if st and st != "none":
         out.update(_SURFACE_FIELDS.get(st, {"a_st": 24, "e_st": 8, "dedt_st": 8}))
+        if st in ("csf", "balanced_csf"):     # the curvature read on the surface keeps the concentration
+            from .registry import REGISTRY
+            opts = REGISTRY.plugin("surface_tension", st).options({k: v for k, v in spec.items() if k != "model"}
+                                                                 if isinstance(spec, dict) else {})
+            if opts.get("curvature_at") == "surface":
+                out["st_C"] = 8
     return out
 
 

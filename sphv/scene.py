@@ -48,7 +48,9 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
                                        # constitutive, viscosity, regularisation (shifting), surface_tension
                                        # (csf, pairwise: sphv list surface_tension) may each be named so;
                                        # without them the seed preset's options (eos, alpha/beta/balsara,
-                                       # density, strength) choose, and there is no surface tension
+                                       # density, strength) choose
+      surface_tension: balanced_csf    # the melt's surface tension (sigma from the drop's material file;
+                                       # sphv list surface_tension); null: none, as in the seed
     stop:
       max_speed: 50 m/s                # the seed's criterion, over the particles attached to the substrate
                                        # (or half the impact speed, if lower: sphv.impact.impact_stop_speed)
@@ -177,6 +179,11 @@ class SubstrateSpec(_Strict):
 PRESET_MECHANICS = {"eos": "mie-gruneisen", "balsara": True}
 
 
+#: the drop study's surface tension (README, "Surface tension and its verification": the model that passes
+#: T1-T4 in 2D, (r, z) and 3D); a scene turns it off with ``physics: {surface_tension: null}``
+DEFAULT_SURFACE_TENSION = "balanced_csf"
+
+
 class PhysicsSpec(_Strict):
     kernel: str = "quintic"
     integrator: str = "heun"
@@ -190,7 +197,9 @@ class PhysicsSpec(_Strict):
     constitutive: dict[str, Any] | str | None = None
     viscosity: dict[str, Any] | str | None = None
     regularisation: dict[str, Any] | str | None = None
-    surface_tension: dict[str, Any] | str | None = None
+    # the melt's surface tension (sphv list surface_tension; README, "Surface tension and its verification"):
+    # on by default since 2026-12-16, the model that passes T1-T4; null turns it off (the seed's runs)
+    surface_tension: dict[str, Any] | str | None = DEFAULT_SURFACE_TENSION
 
     @model_validator(mode="after")
     def _default_mechanics(self):
@@ -504,12 +513,23 @@ def scene_eos(sc: Scene):
     return REGISTRY.plugin("eos", sc.physics.mechanics.get("eos", "linear")).obj()
 
 
+def _check_sigma(sc: Scene, steel):
+    """A scene with surface tension needs the drop material's sigma: without it the force would be zero
+    and the run would go on silently without surface tension."""
+    if sc.physics.surface_tension is not None and not getattr(steel, "surface_tension", None):
+        raise InputError("the scene's surface tension needs the melt's surface tension, and the drop's material "
+                         "file gives none", file=steel.source, key="surface_tension",
+                         expected="the melt's sigma (e.g. 1.8 N/m), or physics.surface_tension: null in the scene",
+                         unit="N/m")
+
+
 def build(sc: Scene):
     """Particles, modules and solver keyword arguments for a scene (nothing is run)."""
     from .neighbours import Domain
     from .particles import make_particles
     from .registry import REGISTRY
     steel, sub = resolve_material(sc, "drop"), resolve_material(sc, "substrate")
+    _check_sigma(sc, steel)
     if sub.melting_temperature is not None and sc.substrate.temperature >= sub.melting_temperature:
         raise InputError(f"{sc.substrate.temperature:g} K is at or above the substrate's melting temperature "
                          f"{sub.melting_temperature:g} K", file=sc.source, key="substrate.temperature", unit="K")
@@ -567,6 +587,7 @@ def explain(sc: Scene) -> dict:
     """The resolved scene in SI plus estimates: particle counts, time step, impact time, cost."""
     from .registry import REGISTRY
     steel, sub = resolve_material(sc, "drop"), resolve_material(sc, "substrate")
+    _check_sigma(sc, steel)
     x, is_drop, _ = positions(sc)
     kern = REGISTRY.get("kernel", sc.physics.kernel)
     h = kern.h_factor * sc.dx

@@ -456,3 +456,76 @@ def test_depth_scale_reads_the_outer_layer_of_a_flat_surface_at_half_a_spacing()
     assert np.allclose(d, 0.5 * dx, rtol=1e-9), d / dx
     deep = x[:, 1] < -4 * dx
     assert np.allclose(conc[deep & (x[:, 1] > -8 * dx)], 1.0, atol=2e-3)       # the bulk: C = 1 (lattice sum)
+
+
+# --- the drop study's default: surface tension on, the model verified by T1-T4 --------------------------------
+
+def test_the_default_scene_has_the_verified_surface_tension():
+    """The built-in scene (what ``sphv run materials/36NHTU.yaml`` runs) carries the melt's surface tension
+    with the default model, sigma from the material file; ``null`` turns it off."""
+    from sphv.scene import DEFAULT_SURFACE_TENSION, build, load_scene
+    on = build(load_scene(None, overrides={"geometry": "2d", "drop.particles_per_diameter": 8}))
+    st = on[1][0].surface_tension
+    assert st.active and st.name == DEFAULT_SURFACE_TENSION == "balanced_csf"
+    assert st.describe()["curvature_at"] == "particle"
+    assert st.sigma[0] == pytest.approx(1.8)
+    off = build(load_scene(None, overrides={"geometry": "2d", "drop.particles_per_diameter": 8,
+                                            "physics.surface_tension": None}))
+    assert not off[1][0].surface_tension.active
+
+
+def test_a_drop_material_without_a_surface_tension_is_refused(tmp_path):
+    """Surface tension on with a melt that has no sigma would run without it silently: exit 2 naming the
+    material file and its key, and the scene's way out; with surface tension off the same material runs."""
+    import contextlib
+    import io
+
+    import yaml
+
+    from sphv.cli import main
+    from sphv.scene import MATERIALS_DIR, build, load_scene
+    mat = yaml.safe_load((MATERIALS_DIR / "36NHTU.yaml").read_text())
+    mat.pop("surface_tension")
+    mat["references"].pop("surface_tension")
+    f = tmp_path / "nosigma.yaml"
+    f.write_text(yaml.safe_dump(mat))
+    with pytest.raises(InputError) as e:
+        build(load_scene(None, material=f, overrides={"geometry": "2d", "drop.particles_per_diameter": 8}))
+    assert e.value.key == "surface_tension" and e.value.file == str(f) and e.value.unit == "N/m"
+    assert "physics.surface_tension: null" in str(e.value)
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        assert main(["run", str(f), "--geometry", "2d", "--resolution", "8", "--explain"]) == 2
+    assert "Traceback" not in err.getvalue() and "surface_tension" in err.getvalue()
+    build(load_scene(None, material=f, overrides={"geometry": "2d", "drop.particles_per_diameter": 8,
+                                                  "physics.surface_tension": None}))
+
+
+@pytest.mark.parametrize("geometry,model", [("quarter", "balanced_csf"), ("axisymmetric", "balanced_csf"),
+                                            ("2d", "csf"), ("quarter", "csf")])
+def test_the_curvature_sweeps_over_the_melt_halo_change_nothing(monkeypatch, geometry, model):
+    """The CSF models sweep only the melt, its neighbours and one support further (melt_halo), so the
+    substrate under a drop costs nothing; every particle's state after a few steps of the drop scene
+    (melt on a solid block, mirror planes in quarter 3D, the axis in (r, z)) is bit for bit that of the
+    sweeps over every particle."""
+    import sphv.surface_tension.csf as csf_mod
+    from sphv.scene import build, load_scene
+    from sphv.solver import Solver
+
+    def run():
+        p, mods, kw, _ = build(load_scene(None, overrides={"geometry": geometry, "drop.particles_per_diameter": 8,
+                                                           "physics.surface_tension": model}))
+        s = Solver(p, mods, **kw)
+        dt = 0.5 * s.stable_dt()
+        for _ in range(3):
+            s.step(dt)
+        return s.p
+    halo = run()
+    full_rows = lambda liquid, nr, off, nbr, src: (np.flatnonzero(np.asarray(liquid[:nr]) != 0),) + (np.arange(nr),) * 2
+    monkeypatch.setattr(csf_mod, "melt_halo", full_rows)
+    full = run()
+    melt = halo.real("phase") == 2
+    assert melt.any() and (~melt).any()
+    for f in ("x", "v", "rho", "e", "S", "a_st", "e_st") + (("st_kbar",) if model == "balanced_csf" else ()):
+        assert np.array_equal(halo.real(f), full.real(f)), f
+    assert np.array_equal(halo.real("kappa")[melt], full.real("kappa")[melt])

@@ -126,7 +126,7 @@ def _impact_ok(integrator, dissipation, t_end=15e-9, ppd=8, velocity=150.0):
     from sphv.scene import build, load_scene
     sc = load_scene(None, overrides={"geometry": "axisymmetric", "drop.particles_per_diameter": ppd,
                                      "drop.velocity": f"{velocity} m/s", "physics.integrator": integrator,
-                                     "physics.dissipation": dissipation})
+                                     "physics.dissipation": dissipation, "physics.surface_tension": None})
 
     def ok(f):
         p, modules, kw, _ = build(sc)
@@ -193,7 +193,8 @@ def impact_rows(runs, speeds):
             with tempfile.TemporaryDirectory() as tmp:
                 try:
                     over = {"geometry": geometry, "drop.particles_per_diameter": ppd, "drop.velocity": f"{V} m/s",
-                            "thermal_stage.enabled": False, "output.frame_every": "1 us"}
+                            "thermal_stage.enabled": False, "output.frame_every": "1 us",
+                            "physics.surface_tension": None}     # the map was measured without it
                     if diss is not None:          # None: the scene's own (Monaghan 1, 2 with the Balsara switch)
                         over["physics.dissipation"] = diss
                     if integ:

@@ -3,3 +3,5 @@
 #   sphv run materials/36NHTU.yaml --scene docs/scenes/monaghan.yaml --resolution 12,16 --out runs/monaghan
 thermal_stage:
   enabled: false
+physics:
+  surface_tension: null             # as run (2026-12-14..16): without surface tension (on by default since)

@@ -367,7 +367,7 @@ class Mechanics(Module):
                 raise InputError(f"a thermal-only substrate (mechanical_interface: absorbing) does not support "
                                  f"{', '.join(bad)} yet", key="substrate.mechanical_interface",
                                  expected="clamped, or the standard gradient, continuity density, no shifting "
-                                          "and no surface tension")
+                                          "and no surface tension (physics.surface_tension: null)")
         if self.axisymmetric:
             self._check_axisymmetric()
             p.add("axis_q", (2,))
@@ -549,13 +549,14 @@ class Mechanics(Module):
             self.half_fallbacks += 1
         return bool(ok)
 
-    def pressure_defect(self, p, nl) -> np.ndarray:
+    def pressure_defect(self, p, nl, rows=None) -> np.ndarray:
         """D (n_real, 3): the acceleration that a uniform unit pressure exerts on each real particle under
         this mechanics' own stress operator (its kernel, corrected gradient and geometry: in (r, z) the
         ring weights, the signed r-row behind the axis and the hoop stress).  Zero in the bulk of a
         regular lattice; at a free surface the missing neighbours leave ~ -2 grad C / rho (Cartesian),
         the discrete delta function of the surface (sphv.surface_tension.balanced).  Needs the mirrors
-        synced (it runs after the evaluation's own sweep)."""
+        synced (it runs after the evaluation's own sweep).  ``rows``: the real particles to compute (int64;
+        None: all), zero elsewhere."""
         nr, n = p.n_real, p.n
         axi = self.axisymmetric
         ring = self.geometry.ring_radius(p) if axi else None
@@ -568,9 +569,10 @@ class Mechanics(Module):
         B = p["B_corr"] if self.corrected else None
         momentum_sweep(self.box, p.x, p["v"], p.m, rho_s, sig, B, nr, nl.off, nl.nbr, self.kernel.kid, self.h, self.s,
                        None, None, None, None, out, np.zeros((n, 9)), np.zeros(n), None, None, None, None,
-                       np.zeros((n, 2)) if axi else None)
+                       np.zeros((n, 2)) if axi else None, None if rows is None else np.asarray(rows, np.int64))
         if axi:                        # the hoop stress -sigma_tt / (rho r) with sigma_tt = -1
-            out[:nr, 0] += 1.0 / (p.rho[:nr] * np.maximum(p.x[:nr, 0], 1e-3 * self.h))
+            on = slice(None) if rows is None else rows
+            out[:nr, 0][on] += 1.0 / (p.rho[:nr][on] * np.maximum(p.x[:nr, 0][on], 1e-3 * self.h))
         return out[:nr]
 
     def liquid(self, p):

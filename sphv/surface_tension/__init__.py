@@ -32,6 +32,7 @@ flow (no wetting model; the contact angle is not imposed).
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from ..registry import register
 
@@ -67,6 +68,31 @@ class SurfaceTension:
 @register("surface_tension", "none")
 class NoSurfaceTension(SurfaceTension):
     """No surface tension: the seed's (a free surface carries no capillary force)."""
+
+
+@njit(cache=True)
+def _grow(mask, n_real, off, nbr, src):
+    """mask (real rows) with every listed neighbour of a marked row added; a mirror ghost marks its real
+    source, whose values it copies (sync_mirrors)."""
+    out = mask.copy()
+    for i in range(n_real):
+        if mask[i]:
+            for p in range(off[i], off[i + 1]):
+                j = nbr[p]
+                out[j if j < n_real else src[j - n_real]] = True
+    return out
+
+
+def melt_halo(liquid, n_real, off, nbr, src):
+    """(melt rows, melt and neighbour rows, and one support further), int64 indices of the real
+    particles: where a surface-tension model's force acts, where the curvature and the reliable weight
+    it reads are needed, and where the normals they read are needed.  The CSF sweeps run over these
+    only (each particle's sums are the same as over all rows, bit for bit), so a scene pays for the
+    melt, not for the substrate under it (96 % of the preview's particles)."""
+    m0 = np.asarray(liquid[:n_real]) != 0
+    m1 = _grow(m0, n_real, off, nbr, src)
+    m2 = _grow(m1, n_real, off, nbr, src)
+    return np.flatnonzero(m0), np.flatnonzero(m1), np.flatnonzero(m2)
 
 
 def material_sigma(materials) -> np.ndarray:

@@ -45,7 +45,7 @@ def surface_weight(kernel, dim: int, h: float, dx: float) -> float:
 
 @njit(parallel=True, cache=True)
 def spread_curvature_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, w0, normal, thr, Z, Zs, kappa, liquid, kold,
-                           lam, kbar):
+                           lam, kbar, rows=None):
     """The curvature carried into the body: for every melt particle b (a solid one carries none),
 
         kbar_b = (sum_a N_a V_a W_ab kappa_a + lam Zs sum_c V_c W_bc kold_c) / (sum_a N_a V_a W_ab + lam Zs sum_c V_c W_bc)
@@ -64,7 +64,13 @@ def spread_curvature_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, w0, norm
     capillary speed in 1.5 us, and an oscillating drop's mode decayed at a fifth of Lamb's rate.)"""
     ih = 1.0 / h
     dim = len(box)
-    for b in prange(n_real):
+    nq = n_real
+    if rows is not None:
+        nq = rows.shape[0]
+    for bb in prange(nq):
+        b = np.int64(bb)
+        if rows is not None:
+            b = np.int64(rows[bb])
         if liquid[b] == 0:              # no force on a solid particle: it carries none
             kbar[b] = 0.0
             continue
@@ -126,24 +132,26 @@ class BalancedCSF(CSF):
 
     def apply(self, p, nl, mech, liquid):
         nr = p.n_real
-        rho_s = self.curvature(p, nl, mech, np.ones(p.n))    # kappa wherever reliable; the melt is selected below
+        # kappa wherever reliable near the melt (the melt's rows are selected below)
+        rho_s, rows0, _ = self.curvature(p, nl, mech, np.ones(p.n), liquid)
         if p.ghosts is not None and p.ghosts.n:
             sync_mirrors(p, ("kappa",))
         # the carried curvature is state (each evaluation spreads it one support further from its previous
         # values; restarts keep it as a field).  A fresh start (no particle has one yet) sweeps until it has
         # spread through the body, so the start is the carried state's own, not a fade from zero.
         kb = p["st_kbar"]
+        kb[:nr][liquid[:nr] == 0] = 0.0        # a solid particle carries none
         fresh = not np.any(kb[:nr])
         for _ in range(START_SWEEPS if fresh else 1):
             kold = kb.copy()
             spread_curvature_sweep(mech.box, p.x, p.m, rho_s, nr, nl.off, nl.nbr, mech.kernel.kid, mech.h, mech.s,
                                    self.w0, p["st_n"], self.threshold, p["st_Z"], self.Zs, p["kappa"], liquid, kold,
-                                   self.carry, kb)
+                                   self.carry, kb, rows0)
             if p.ghosts is not None and p.ghosts.n:
                 sync_mirrors(p, ("st_kbar",))
             if not fresh or np.max(np.abs(kb[:nr] - kold[:nr])) <= 1e-10 * np.max(np.abs(kb[:nr])):
                 break
-        D = mech.pressure_defect(p, nl)
+        D = mech.pressure_defect(p, nl, rows0)
         c = -np.where(liquid[:nr] != 0, self.sigma[p.mat[:nr]], 0.0) * p["st_kbar"][:nr]
         p["a_st"][:nr] = c[:, None] * D
         p["dvdt"][:nr] += p["a_st"][:nr]

@@ -44,16 +44,24 @@ from ..boundaries import sync_mirrors
 from ..kernels import kernel_fac, kernel_w
 from ..pairs import separation
 from ..registry import Param, register
-from . import SurfaceTension, lattice_spacing, material_sigma
+from . import SurfaceTension, lattice_spacing, material_sigma, melt_halo
 
 
 @njit(parallel=True, cache=True)
-def normal_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, normal, w0=0.0, conc=None):
+def normal_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, normal, w0=0.0, conc=None, rows=None):
     """n_a = sum_b V_b grad_a W_ab over every neighbour (gather only); with ``conc`` also the concentration
-    C_a = V_a W(0) + sum_b V_b W_ab (``w0`` = W(0)) into it."""
+    C_a = V_a W(0) + sum_b V_b W_ab (``w0`` = W(0)) into it.  ``rows``: the real particles to compute
+    (int64; None: all ``n_real``), the others left as they are (here and in the sweeps below:
+    :func:`sphv.surface_tension.melt_halo`)."""
     ih = 1.0 / h
     dim = len(box)
-    for i in prange(n_real):
+    nq = n_real
+    if rows is not None:
+        nq = rows.shape[0]
+    for ii in prange(nq):
+        i = np.int64(ii)
+        if rows is not None:
+            i = np.int64(rows[ii])
         cc = m[i] / rho[i] * w0
         c0 = c1 = c2 = 0.0
         for p in range(off[i], off[i + 1]):
@@ -96,7 +104,7 @@ def reliable_normal(normal, j, h, thr):
 
 @njit(parallel=True, cache=True)
 def curvature_sweep(box, x, m, rho, rho_phys, n_real, off, nbr, kid, h, s, w0, normal, thr, coef, axis_r, Z,
-                    kappa, a_st, conc=None, dscale=1.0):
+                    kappa, a_st, conc=None, dscale=1.0, rows=None):
     """kappa_a from the reliable unit normals and the acceleration N_a coef_a kappa_a n_a / rho_a on the
     particles with coef_a > 0 (``coef`` = sigma / S on the melt, else 0), N the reliability;
     ``axis_r``: the ring radii in (r, z) (adds the azimuthal curvature), or an empty array; ``Z``: the
@@ -104,7 +112,13 @@ def curvature_sweep(box, x, m, rho, rho_phys, n_real, off, nbr, kid, h, s, w0, n
     Morris's renormalisation."""
     ih = 1.0 / h
     dim = len(box)
-    for i in prange(n_real):
+    nq = n_real
+    if rows is not None:
+        nq = rows.shape[0]
+    for ii in prange(nq):
+        i = np.int64(ii)
+        if rows is not None:
+            i = np.int64(rows[ii])
         a_st[i, 0] = 0.0
         a_st[i, 1] = 0.0
         a_st[i, 2] = 0.0
@@ -154,12 +168,18 @@ def curvature_sweep(box, x, m, rho, rho_phys, n_real, off, nbr, kid, h, s, w0, n
 
 
 @njit(parallel=True, cache=True)
-def reliable_weight_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, normal, thr, Z):
+def reliable_weight_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, normal, thr, Z, rows=None):
     """Z_b = sum_{c != b} N_c V_c W_bc: how much reliable surface b has around it, itself excluded
     (gather only; the neighbour lists hold no self-pair)."""
     ih = 1.0 / h
     dim = len(box)
-    for b in prange(n_real):
+    nq = n_real
+    if rows is not None:
+        nq = rows.shape[0]
+    for bb in prange(nq):
+        b = np.int64(bb)
+        if rows is not None:
+            b = np.int64(rows[bb])
         z = 0.0
         for p in range(off[b], off[b + 1]):
             c = nbr[p]
@@ -172,14 +192,20 @@ def reliable_weight_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, normal, t
 
 
 @njit(parallel=True, cache=True)
-def delta_share_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, normal, thr, Z, H):
+def delta_share_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, normal, thr, Z, H, rows=None):
     """H_a = sum_{b != a} V_b |n_b| W_ab / Z_b on the reliable particles: the delta function of every
     layer b near a (sum V |n| over a column is the same whatever the layers' spacing), shared out among
     b's reliable neighbours in proportion to their kernel weight N V W (b itself excluded, as in Z; the
     shares of each b sum to one)."""
     ih = 1.0 / h
     dim = len(box)
-    for i in prange(n_real):
+    nq = n_real
+    if rows is not None:
+        nq = rows.shape[0]
+    for ii in prange(nq):
+        i = np.int64(ii)
+        if rows is not None:
+            i = np.int64(rows[ii])
         H[i] = 0.0
         if reliable_normal(normal, i, h, thr)[1] == 0.0:
             continue
@@ -294,39 +320,49 @@ class CSF(SurfaceTension):
             p.add("st_C")
             self.dscale = flat_surface_depth_scale(mech.kernel, mech.dim, mech.h, self.dx)
 
-    def curvature(self, p, nl, mech, coef):
+    def curvature(self, p, nl, mech, coef, liquid):
         """The passes both CSF models share: the concentration's normal (st_n), the reliable weight Z
         (st_Z; both synced to the mirror ghosts) and Morris's curvature (kappa) on the reliable
-        particles, with a_st = N coef kappa n / rho where coef > 0.  Returns the pair density."""
+        particles, with a_st = N coef kappa n / rho where coef > 0.  Only where the melt's force reads
+        them (``liquid``: int8 over all particles): kappa and Z on the melt and its neighbours, the
+        normals one support further (:func:`sphv.surface_tension.melt_halo`); zero elsewhere, so a
+        conduction-dominated scene with a small drop on a large block pays for the drop only.
+        Returns (the pair density, the melt rows, the melt-and-neighbour rows)."""
         nr = p.n_real
         kern = mech.kernel
         rho_s = mech.geometry.pair_density(p) if mech.axisymmetric else p.rho
         ghosts = p.ghosts is not None and p.ghosts.n
+        src = p.ghosts.src if ghosts else np.zeros(0, np.int64)
+        rows0, rows1, rows2 = melt_halo(liquid, nr, nl.off, nl.nbr, src)
+        for f in ("st_n", "st_Z", "kappa", "a_st") + (("st_C",) if self.curvature_at == "surface" else ()):
+            p[f][:] = 0.0
         conc = p["st_C"] if self.curvature_at == "surface" else None
-        normal_sweep(mech.box, p.x, p.m, rho_s, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s, p["st_n"], self.w0, conc)
+        normal_sweep(mech.box, p.x, p.m, rho_s, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s, p["st_n"], self.w0, conc,
+                     rows2)
         if ghosts:
             sync_mirrors(p, ("st_n",))
         # Z_b = sum N V W over b's reliable neighbours: Morris's renormalisation of the curvature, and the
         # denominator of the delta function's share
         reliable_weight_sweep(mech.box, p.x, p.m, rho_s, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s,
-                              p["st_n"], self.threshold, p["st_Z"])
+                              p["st_n"], self.threshold, p["st_Z"], rows1)
         if ghosts:
             sync_mirrors(p, ("st_Z",))
         axis_r = np.abs(p.x[:, 0]) if mech.axisymmetric else np.empty(0)
         curvature_sweep(mech.box, p.x, p.m, rho_s, p.rho, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s, self.w0,
-                        p["st_n"], self.threshold, coef, axis_r, p["st_Z"], p["kappa"], p["a_st"], conc, self.dscale)
-        return rho_s
+                        p["st_n"], self.threshold, coef, axis_r, p["st_Z"], p["kappa"], p["a_st"], conc, self.dscale,
+                        rows1)
+        return rho_s, rows0, rows1
 
     def apply(self, p, nl, mech, liquid):
         nr = p.n_real
         kern = mech.kernel
-        rho_s = self.curvature(p, nl, mech, np.where(liquid != 0, self.sigma[p.mat], 0.0) / self.S)
+        rho_s, rows0, _ = self.curvature(p, nl, mech, np.where(liquid != 0, self.sigma[p.mat], 0.0) / self.S, liquid)
         # the delta function's share: a_st above is N sigma kappa n / (S rho); it becomes
         # N sigma kappa n^ H / (S rho) (N V H: every layer's sum V |n| shared out among the reliable
         # particles in proportion to N V W)
         H = np.zeros(nr)
         delta_share_sweep(mech.box, p.x, p.m, rho_s, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s,
-                          p["st_n"], self.threshold, p["st_Z"], H)
+                          p["st_n"], self.threshold, p["st_Z"], H, rows0)
         nn = np.linalg.norm(p["st_n"][:nr], axis=1)
         scale = np.divide(H, nn, out=np.zeros(nr), where=nn > 0)     # a reliable particle's share is N V W / Z
         p["a_st"][:nr] *= scale[:, None]

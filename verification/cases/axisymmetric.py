@@ -458,7 +458,8 @@ def drop_pair(ppd, dissipation="monaghan"):
     from sphv.scene import scene_from_dict
     out = {}
     for geometry in ("quarter", "axisymmetric"):
-        physics = {} if dissipation == "monaghan" else {"dissipation": dissipation}
+        # without surface tension, as A6 was measured (its effect on the (r, z) spread: "Surface tension")
+        physics = {"surface_tension": None} | ({} if dissipation == "monaghan" else {"dissipation": dissipation})
         sc = scene_from_dict({"geometry": geometry, "drop": {"particles_per_diameter": ppd}, "physics": physics,
                               "thermal_stage": {"enabled": False}})
         with tempfile.TemporaryDirectory() as tmp:

@@ -11,7 +11,9 @@ frame-dependent regularisation would move particles; the check is the issue's bo
 
 The scene is the drop study's (36NHTU at 1380 K on iron at 300 K, Mie-Gruneisen, J2 strength,
 Newtonian melt viscosity, quintic spline at h = dx, Heun) with conduction off, so that the test is
-mechanical: with conduction on, the hot drop's thermal expansion on the cold block is real motion.
+mechanical: with conduction on, the hot drop's thermal expansion on the cold block is real motion;
+and without surface tension (the scene's default since 2026-12-16), whose pull on the lattice sphere's
+staircase corners is real motion too (its own equilibrium is T1's, on a smooth drop).
 The summation density is included to show that the check bites: it underestimates the density of
 the surface particles (a truncated kernel sum), which the EOS turns into tension.
 """
@@ -40,7 +42,7 @@ def equilibrium(physics, ppd, geometry, moving):
     """(errors, solver, wall s) after STEPS steps: at rest on the substrate (``moving`` False) or the
     drop alone translating along the axis at V_TRANSLATE."""
     sc = scene_from_dict({"geometry": geometry, "drop": {"particles_per_diameter": ppd},
-                          "physics": {"thermal": None, **physics}})
+                          "physics": {"thermal": None, "surface_tension": None, **physics}})
     p, modules, kw, mats = build(sc)
     dim = sc.dim
     if moving:                                          # the drop alone, in free flight

@@ -355,7 +355,7 @@ def fastest_wavelength(sigma, rho, R=R_DROP):
     return float(xs), float(2 * np.pi / xs)
 
 
-def melt_column(x, nR, eps=0.02, dissipation="riemann", inviscid=True, model="csf"):
+def melt_column(x, nR, eps=0.02, dissipation="riemann", inviscid=True, model="csf", options=None):
     """(solver, mechanics, melt, k) for one wavelength 2 pi R / x of a periodic (r, z) melt column of
     radius R = 4 um with nR particles across its radius, surface r = R (1 + eps cos kz), started in
     Rayleigh's growing mode: the pressure sigma / R + sigma (x^2 - 1) eps / R I0(kr) / I0(kR) cos kz
@@ -400,16 +400,16 @@ def melt_column(x, nR, eps=0.02, dissipation="riemann", inviscid=True, model="cs
         kern, h, 2, dom, [melt], strength=False,
         eos_model=REGISTRY.plugin("eos", "linear").obj(bulk_modulus=K),
         dissipation=REGISTRY.from_spec("dissipation", dissipation),
-        surface_tension=REGISTRY.plugin("surface_tension", model).obj())
+        surface_tension=REGISTRY.plugin("surface_tension", model).obj(**(options or {})))
     return Solver(p, [mech], kernel=kern, h=h, integrator="heun", geometry=geom, domain=dom), mech, melt, k
 
 
-def column_growth(x, nR, eps=0.02, growth_times=2.0, dissipation="riemann", model="csf"):
+def column_growth(x, nR, eps=0.02, growth_times=2.0, dissipation="riemann", model="csf", options=None):
     """T4 at one wavenumber and level: (growth rate / Rayleigh's, solver, record (t, eta / R), wall s).
     eta = sum m r^2 cos kz / (M R), the amplitude of the surface's cos kz (exact to first order in eta
     for an incompressible column: sum m r^2 cos kz = rho pi R^3 eta L); the rate is the least-squares
     slope of log eta over gamma t in [0.5, growth_times] (the start's first half e-folding left out)."""
-    s, mech, melt, k = melt_column(x, nR, eps, dissipation, model=model)
+    s, mech, melt, k = melt_column(x, nR, eps, dissipation, model=model, options=options)
     gam = float(rayleigh_plateau_rate(x, melt.surface_tension, melt.density))
     M = float(s.p.real("m").sum())
     rec = []
