@@ -70,7 +70,8 @@ def _interface_solver(geometry, physics=None, drop_it=False):
     iron removed (the reference of the mechanical part's sums)."""
     ov = {"geometry": geometry, "drop.particles_per_diameter": 8 if geometry == "quarter" else 12,
           "substrate.width": "20 um", "substrate.thickness": "4 um", "substrate.bottom": "free",
-          "substrate.mechanical_depth": "1.5 um", "substrate.mechanical_interface": "absorbing", **(physics or {})}
+          "substrate.mechanical_depth": "1.5 um", "substrate.mechanical_interface": "absorbing",
+          "physics.surface_tension": None, **(physics or {})}       # the interface refuses surface tension (below)
     p, mods, kw, _ = build(load_scene(None, overrides=ov))
     sub = p.mat == 1
     p["T"][sub] = 300.0 + 2e8 * np.abs(p.x[sub, p.dim - 1])     # a vertical gradient: heat flows across
@@ -114,7 +115,8 @@ def test_an_absorbing_interface_needs_a_depth():
     assert e.value.key == "substrate.mechanical_interface"
 
 
-@pytest.mark.parametrize("option", [{"physics.mechanics.gradient": "corrected"}, {"physics.mechanics.density": "summation"}])
+@pytest.mark.parametrize("option", [{"physics.mechanics.gradient": "corrected"}, {"physics.mechanics.density": "summation"},
+                                    {"physics.surface_tension": "balanced_csf"}])
 def test_options_that_would_count_the_thermal_only_iron_are_refused(option):
     """The corrected gradient's moment matrices and the summation density sum over every neighbour, the
     thermal-only ones too, which the momentum sums leave out: such a scene is refused, naming the key."""

@@ -95,7 +95,8 @@ def test_frames_read_with_vtk(smoke):
     ("impact", 50, {"physics.mechanics.pair_loop": "half"}),
     # a thermal-only substrate below an absorbing interface: its mask and dormant rows come from the restart's
     # fields at its rebuild, the radiated energy from the saved budget
-    ("impact", 50, {"substrate.mechanical_depth": "2 um", "substrate.mechanical_interface": "absorbing"})])
+    ("impact", 50, {"substrate.mechanical_depth": "2 um", "substrate.mechanical_interface": "absorbing",
+                    "physics.surface_tension": None})])
 def test_restart_matches_uninterrupted(tmp_path, stage, step, physics):
     sc = _tiny(**physics)
     full = run_scene(sc, tmp_path / "full", quiet=True)
