@@ -140,8 +140,13 @@ def test_half_pair_sweep_in_rz_equals_the_gather_sweep():
         s.step(dt)
     mech, nl = s.modules[0], s.nl_now()
     out = {}
+    # the scene's surface tension carries its curvature as state, one spreading sweep per evaluation: both
+    # evaluations start from the same carried values
+    kbar = s.p["st_kbar"].copy() if "st_kbar" in s.p else None
     for loop in ("gather", "half"):
         mech.pair_loop = loop
+        if kbar is not None:
+            s.p["st_kbar"][:] = kbar
         mech.compute(s.p, nl)
         out[loop] = {f: s.p[f][:s.p.n_real].copy() for f in ("dvdt", "L", "de_av", "dedt", "axis_q", "dedt_mech")}
     assert mech.half_fallbacks == 0
