@@ -3,4 +3,4 @@
 #   sphv run materials/36NHTU.yaml --scene docs/scenes/axisymmetric.yaml --resolution 16,32,64 --out runs/axi_monaghan
 geometry: axisymmetric
 physics:
-  surface_tension: null             # as run (2026-12-14..16): without surface tension (on by default since)
+  surface_tension: null             # as run (2026-12-14..16): without surface tension

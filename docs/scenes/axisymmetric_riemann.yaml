@@ -2,5 +2,5 @@
 #   sphv run materials/36NHTU.yaml --scene docs/scenes/axisymmetric_riemann.yaml --resolution 16,32,64 --out runs/axi_riemann
 geometry: axisymmetric
 physics:
-  surface_tension: null             # as run (2026-12-14..16): without surface tension (on by default since)
+  surface_tension: null             # as run (2026-12-14..16): without surface tension
   dissipation: riemann

@@ -4,4 +4,4 @@
 thermal_stage:
   enabled: false
 physics:
-  surface_tension: null             # as run (2026-12-14..16): without surface tension (on by default since)
+  surface_tension: null             # as run (2026-12-14..16): without surface tension

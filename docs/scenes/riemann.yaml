@@ -3,7 +3,7 @@
 # fraction at the end of the impact).
 #   sphv run materials/36NHTU.yaml --scene docs/scenes/riemann.yaml --resolution 12,16 --out runs/riemann
 physics:
-  surface_tension: null             # as run (2026-12-14..16): without surface tension (on by default since)
+  surface_tension: null             # as run (2026-12-14..16): without surface tension
   dissipation: riemann
 thermal_stage:
   enabled: false

@@ -3,7 +3,7 @@
 # riemann.yaml and monaghan.yaml.
 #   sphv run materials/36NHTU.yaml --scene docs/scenes/riemann_reconstruction.yaml --resolution 12,16 --out runs/riemann_rec
 physics:
-  surface_tension: null             # as run (2026-12-14..16): without surface tension (on by default since)
+  surface_tension: null             # as run (2026-12-14..16): without surface tension
   dissipation: {model: riemann, reconstruction: linear}
 thermal_stage:
   enabled: false

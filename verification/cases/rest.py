@@ -12,7 +12,7 @@ frame-dependent regularisation would move particles; the check is the issue's bo
 The scene is the drop study's (36NHTU at 1380 K on iron at 300 K, Mie-Gruneisen, J2 strength,
 Newtonian melt viscosity, quintic spline at h = dx, Heun) with conduction off, so that the test is
 mechanical: with conduction on, the hot drop's thermal expansion on the cold block is real motion;
-and without surface tension (the scene's default since 2026-12-16), whose pull on the lattice sphere's
+and without surface tension (pinned, for when the scene's default gets it), whose pull on the lattice sphere's
 staircase corners is real motion too (its own equilibrium is T1's, on a smooth drop).
 The summation density is included to show that the check bites: it underestimates the density of
 the surface particles (a truncated kernel sum), which the EOS turns into tension.
