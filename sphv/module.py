@@ -19,7 +19,10 @@ scene declared, never on a field's presence during a run.
 The other hooks default to doing nothing: ``allocate(p)`` (create the fields it writes),
 ``fuse(modules)`` (take over another module's pair loop; that module's ``fused`` becomes True),
 ``post_step(p, dt)`` (corrections after the integrator's step), ``state()`` / ``set_state(s)``
-(what an exact restart needs).  ``carries_momentum``: the module owns the kinetic energy
+(what an exact restart needs besides the fields: by default the attributes named in ``carried``, the
+values a module derives from the run so far or from the state at allocation, which a restart's
+allocation would derive anew from a different state; tests/test_restart_state.py compares every
+attribute of every module and sub-plug-in after a restart).  ``carries_momentum``: the module owns the kinetic energy
 (``kinetic_energy(p)``, and ``surface_energy(p)``, the surface energy gained since the start); at most one does.  ``dt_refresh``: how often a costly time-step bound is
 re-evaluated (the solver sets 10 when particles move).  ``geometry``: the scene's geometry object
 (sphv.geometry), set by the solver before ``allocate``; volumes and masses come from it.
@@ -27,6 +30,8 @@ re-evaluated (the solver sets 10 when particles move).  ``geometry``: the scene'
 scene whose geometry a module does not support, naming the module (nothing falls back silently).
 """
 from __future__ import annotations
+
+import numpy as np
 
 
 class Module:
@@ -40,6 +45,7 @@ class Module:
     geometry = None
     geometries: tuple = ("cartesian",)
     present: dict = {}
+    carried: tuple = ("dt_refresh",)       # the solver sets it from the run's steps (stable_dt)
 
     def has(self, field: str) -> bool:
         """Whether an optional read is provided in this scene (``present``, set by the solver)."""
@@ -75,10 +81,10 @@ class Module:
         pass
 
     def state(self) -> dict:
-        return {}
+        return carried_state(self)
 
     def set_state(self, state: dict) -> None:
-        pass
+        restore_carried(self, state)
 
     def kinetic_energy(self, p) -> float:
         return 0.0
@@ -86,3 +92,22 @@ class Module:
     def surface_energy(self, p) -> float:
         """Surface energy gained since the start, J (a momentum-carrying module with surface tension)."""
         return 0.0
+
+
+def carried_state(obj) -> dict:
+    """The attributes ``obj.carried`` names, as JSON values (a checkpoint keeps module state as JSON,
+    whose floats round-trip exactly; numpy scalars become Python numbers, arrays lists)."""
+    out = {}
+    for a in getattr(obj, "carried", ()):
+        v = getattr(obj, a)
+        out[a] = v.tolist() if hasattr(v, "tolist") else v
+    return out
+
+
+def restore_carried(obj, state: dict) -> None:
+    """Set the attributes ``obj.carried`` names from a :func:`carried_state` (an array attribute again
+    as an array of its dtype); a name the state lacks (an older checkpoint) keeps its value."""
+    for a in getattr(obj, "carried", ()):
+        if a in state:
+            old = getattr(obj, a, None)
+            setattr(obj, a, np.asarray(state[a], dtype=old.dtype) if isinstance(old, np.ndarray) else state[a])

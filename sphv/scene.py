@@ -49,8 +49,8 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
                                        # (csf, pairwise: sphv list surface_tension) may each be named so;
                                        # without them the seed preset's options (eos, alpha/beta/balsara,
                                        # density, strength) choose
-      surface_tension: null            # the melt's surface tension (sigma from the drop's material file;
-                                       # sphv list surface_tension: balanced_csf, csf, pairwise); null: none
+      surface_tension: balanced_csf    # the melt's surface tension (sigma from the drop's material file;
+                                       # sphv list surface_tension); null: none, as in the seed
     stop:
       max_speed: 50 m/s                # the seed's criterion, over the particles attached to the substrate
                                        # (or half the impact speed, if lower: sphv.impact.impact_stop_speed)
@@ -179,10 +179,9 @@ class SubstrateSpec(_Strict):
 PRESET_MECHANICS = {"eos": "mie-gruneisen", "balsara": True}
 
 
-#: the drop scene's surface tension: none until a restart with balanced_csf's carried curvature is bit for bit
-#: the uninterrupted run (it is not: test_run's restart cases failed with it on, 2026-12-16); a scene turns it on
-#: with ``physics: {surface_tension: balanced_csf}`` (README, "Which model is the default")
-DEFAULT_SURFACE_TENSION = None
+#: the drop study's surface tension (README, "Surface tension and its verification": the model that passes
+#: T1-T4 in 2D, (r, z) and 3D); a scene turns it off with ``physics: {surface_tension: null}``
+DEFAULT_SURFACE_TENSION = "balanced_csf"
 
 
 class PhysicsSpec(_Strict):
@@ -198,7 +197,8 @@ class PhysicsSpec(_Strict):
     constitutive: dict[str, Any] | str | None = None
     viscosity: dict[str, Any] | str | None = None
     regularisation: dict[str, Any] | str | None = None
-    # the melt's surface tension (sphv list surface_tension; README, "Surface tension and its verification")
+    # the melt's surface tension (sphv list surface_tension; README, "Surface tension and its verification"):
+    # on by default since 2026-12-16, the model that passes T1-T4; null turns it off (the seed's runs)
     surface_tension: dict[str, Any] | str | None = DEFAULT_SURFACE_TENSION
 
     @model_validator(mode="after")

@@ -40,7 +40,9 @@ def test_default_scene_bytes_per_particle():
     held twice at a rebuild and at the switch to the thermal stage."""
     sc = load_scene(None, material=MAT, overrides={"drop.particles_per_diameter": 40})
     est = scene_memory(sc)
-    assert est["field_bytes_per_particle"] == 502          # 478 + the Kirchhoff potential (8 B) + the budget maps (16 B)
+    # 478 + the Kirchhoff potential (8 B) + the budget maps (16 B) + balanced_csf's fields (88 B: a_st, st_n,
+    # kappa, st_Z, st_kbar, e_st, dedt_st; the drop scene's surface tension since 2026-12-16)
+    assert est["field_bytes_per_particle"] == 590
     assert est["neighbour_candidates"] == pytest.approx(195.4, abs=0.1)
     assert 3500 < est["bytes_per_particle"] < 5000
     assert scene_memory(sc, 80)["peak_bytes"] > 7 * est["peak_bytes"]       # ~ (n/D)^3

@@ -460,6 +460,20 @@ def test_depth_scale_reads_the_outer_layer_of_a_flat_surface_at_half_a_spacing()
 
 # --- the drop study's default: surface tension on, the model verified by T1-T4 --------------------------------
 
+def test_the_default_scene_has_the_verified_surface_tension():
+    """The built-in scene (what ``sphv run materials/36NHTU.yaml`` runs) carries the melt's surface tension
+    with the default model, sigma from the material file; ``null`` turns it off."""
+    from sphv.scene import DEFAULT_SURFACE_TENSION, build, load_scene
+    on = build(load_scene(None, overrides={"geometry": "2d", "drop.particles_per_diameter": 8}))
+    st = on[1][0].surface_tension
+    assert st.active and st.name == DEFAULT_SURFACE_TENSION == "balanced_csf"
+    assert st.describe()["curvature_at"] == "particle"
+    assert st.sigma[0] == pytest.approx(1.8)
+    off = build(load_scene(None, overrides={"geometry": "2d", "drop.particles_per_diameter": 8,
+                                            "physics.surface_tension": None}))
+    assert not off[1][0].surface_tension.active
+
+
 def test_a_drop_material_without_a_surface_tension_is_refused(tmp_path):
     """Surface tension on with a melt that has no sigma would run without it silently: exit 2 naming the
     material file and its key, and the scene's way out; with surface tension off the same material runs."""
@@ -475,16 +489,13 @@ def test_a_drop_material_without_a_surface_tension_is_refused(tmp_path):
     mat["references"].pop("surface_tension")
     f = tmp_path / "nosigma.yaml"
     f.write_text(yaml.safe_dump(mat))
-    scene = tmp_path / "scene.yaml"
-    scene.write_text("geometry: 2d\nphysics:\n  surface_tension: balanced_csf\n")
-    on = {"geometry": "2d", "drop.particles_per_diameter": 8, "physics.surface_tension": "balanced_csf"}
     with pytest.raises(InputError) as e:
-        build(load_scene(None, material=f, overrides=on))
+        build(load_scene(None, material=f, overrides={"geometry": "2d", "drop.particles_per_diameter": 8}))
     assert e.value.key == "surface_tension" and e.value.file == str(f) and e.value.unit == "N/m"
     assert "physics.surface_tension: null" in str(e.value)
     err = io.StringIO()
     with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
-        assert main(["run", str(f), "--scene", str(scene), "--resolution", "8", "--explain"]) == 2
+        assert main(["run", str(f), "--geometry", "2d", "--resolution", "8", "--explain"]) == 2
     assert "Traceback" not in err.getvalue() and "surface_tension" in err.getvalue()
     build(load_scene(None, material=f, overrides={"geometry": "2d", "drop.particles_per_diameter": 8,
                                                   "physics.surface_tension": None}))

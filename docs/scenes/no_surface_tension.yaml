@@ -1,5 +1,6 @@
-# The seed's scene without surface tension, explicitly (the built-in scene's too for now; it is to get
-# balanced_csf by default: README, "Which model is the default"), for the rows "without" of the study.
+# The seed's scene without surface tension (the seed's own model; the built-in scene has the melt's
+# surface tension since 2026-12-16: README, "Surface tension and its verification"), for the rows
+# "without" of the study with it.
 #   sphv run materials/36NHTU.yaml --scene docs/scenes/no_surface_tension.yaml --velocity 100,150,200 --out runs/st_off
 physics:
   surface_tension: null

@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from ..module import Module
+from ..module import Module, carried_state, restore_carried
 from ..registry import REGISTRY, Param, register
 from ..eos import pressure as _p
 from ..eos import sound_speed as _c
@@ -650,12 +650,20 @@ class Mechanics(Module):
 
     def state(self) -> dict:
         return {"budget": dict(self.budget), "dissipation_by_group": dict(self.dissipation_by_group),
-                "absorbed_power": self._p_abs}
+                "absorbed_power": self._p_abs, **carried_state(self),
+                "plugins": {k: carried_state(getattr(self, k)) for k in self._PLUGINS if hasattr(self, k)}}
 
     def set_state(self, state: dict) -> None:
         self.budget.update(state.get("budget", {}))
         self.dissipation_by_group.update(state.get("dissipation_by_group", {}))
         self._p_abs = state.get("absorbed_power", 0.0)
+        restore_carried(self, state)
+        for k, ps in state.get("plugins", {}).items():
+            if hasattr(self, k):
+                restore_carried(getattr(self, k), ps)
+
+    #: the sub-plug-ins whose ``carried`` attributes a restart restores
+    _PLUGINS = ("surface_tension", "dissipation", "regularisation", "viscosity", "constitutive")
 
     def energy_budget(self, p) -> dict:
         """Energies now (J, per unit length in 2D, per unit area in 1D) and the work dissipated so far:

@@ -120,6 +120,7 @@ class BalancedCSF(CSF):
     a uniform Laplace pressure balances it particle by particle."""
 
     name = "balanced_csf"
+    carried = CSF.carried + ("Zs",)      # the flat surface's weight at the scene's lattice
 
     def __init__(self, normal_threshold=0.2, curvature_at="particle", carry_weight=0.1):
         super().__init__(normal_threshold, curvature_at)

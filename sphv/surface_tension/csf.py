@@ -299,6 +299,10 @@ class CSF(SurfaceTension):
     active = True
     name = "csf"
 
+    #: derived at allocation from the particles' spacing then (the scene's lattice); a restart's
+    #: allocation sees a compressed drop, so they come back with the checkpoint
+    carried = ("dx", "S", "dscale")
+
     def __init__(self, normal_threshold=0.2, curvature_at="particle"):
         self.threshold = float(normal_threshold)
         self.curvature_at = str(curvature_at)

@@ -189,6 +189,8 @@ class Pairwise(SurfaceTension):
     active = True
     geometries = ("cartesian",)
     name = "pairwise"
+    #: the strength, derived at allocation from the particles' spacing then (restarts restore it)
+    carried = ("dx", "a", "G_lattice", "G_continuum", "bulk_virial", "G", "s_mat")
 
     def __init__(self, shape="balanced", calibration="lattice"):
         self.shape_name = shape

@@ -173,6 +173,9 @@ class Pairwise(ThermalBase):
         self._dt_calls = 0
         self.dt_refresh = 1         # re-evaluate the bound every n-th call (the solver sets 10 when particles move)
 
+    #: the cached bound and its call count: a restart takes the step the interrupted run would have
+    carried = Module.carried + ("_dt", "_dt_calls")
+
     def prepare(self, p, nl):
         """Geometry-dependent work, after each neighbour rebuild: the second moment M."""
         self._dt = None
