@@ -71,7 +71,7 @@ def _interface_solver(geometry, physics=None, drop_it=False):
     ov = {"geometry": geometry, "drop.particles_per_diameter": 8 if geometry == "quarter" else 12,
           "substrate.width": "20 um", "substrate.thickness": "4 um", "substrate.bottom": "free",
           "substrate.mechanical_depth": "1.5 um", "substrate.mechanical_interface": "absorbing",
-          "physics.surface_tension": None, **(physics or {})}       # the interface refuses surface tension (below)
+          "physics.surface_tension": None, **(physics or {})}
     p, mods, kw, _ = build(load_scene(None, overrides=ov))
     sub = p.mat == 1
     p["T"][sub] = 300.0 + 2e8 * np.abs(p.x[sub, p.dim - 1])     # a vertical gradient: heat flows across
@@ -115,11 +115,36 @@ def test_an_absorbing_interface_needs_a_depth():
     assert e.value.key == "substrate.mechanical_interface"
 
 
-@pytest.mark.parametrize("option", [{"physics.mechanics.gradient": "corrected"}, {"physics.mechanics.density": "summation"},
-                                    {"physics.surface_tension": "balanced_csf"}])
+@pytest.mark.parametrize("option", [{"physics.mechanics.gradient": "corrected"}, {"physics.mechanics.density": "summation"}])
 def test_options_that_would_count_the_thermal_only_iron_are_refused(option):
     """The corrected gradient's moment matrices and the summation density sum over every neighbour, the
     thermal-only ones too, which the momentum sums leave out: such a scene is refused, naming the key."""
     with pytest.raises(InputError) as e:
         _interface_solver("2d", option)
     assert e.value.key == "substrate.mechanical_interface"
+
+
+@pytest.mark.parametrize("geometry", ["2d", "axisymmetric"])
+def test_surface_tension_over_a_thermal_only_substrate_is_the_clamped_interfaces(geometry):
+    """A surface tension counts the thermal-only iron as matter (its concentration sums every particle, as
+    over any solid) and acts on the melt only: with the melt pressed into the substrate, through the
+    interface, its forces are those of the same scene with a clamped interface, bit for bit, while the
+    momentum sums differ there (they see a free surface at the interface)."""
+    st = {"physics.surface_tension": "balanced_csf"}
+    out = []
+    for interface in ("absorbing", "clamped"):
+        s = _interface_solver(geometry, {**st, "substrate.mechanical_interface": interface})
+        p = s.p
+        # molten drop steel in place of the substrate between 0.5 and 2.5 um deep, across the interface at 1.5 um
+        # (the iron's file gives no sigma)
+        z = p.x[:, p.dim - 1]
+        hot = (p.mat == 1) & (z < -0.5e-6) & (z > -2.5e-6)
+        p.mat[hot] = 0
+        p["T"][hot] = 1600.0
+        s.phase.energy(p, np.where(hot, 1.0, p["f"]))
+        s.evaluate(p)
+        out.append((p.real("a_st").copy(), p.real("dvdt").copy(), hot[:p.n_real]))
+    (a_abs, dv_abs, hot), (a_cl, dv_cl, _) = out
+    assert np.count_nonzero(np.abs(a_abs).sum(axis=1)[hot]) > 10         # the melt there feels a force
+    assert np.array_equal(a_abs, a_cl)
+    assert not np.allclose(dv_abs[hot], dv_cl[hot])                      # while the momentum sums see the interface

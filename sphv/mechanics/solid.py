@@ -358,16 +358,18 @@ class Mechanics(Module):
         """The state and work fields this module owns, created before the solver checks them."""
         if "thermal_only" in p and np.any(p["thermal_only"]):
             # the moment matrices and the summation density would still count the thermal-only neighbours,
-            # which the momentum sums leave out: refused rather than inconsistent at the interface
+            # which the momentum sums leave out: refused rather than inconsistent at the interface.  (A
+            # surface tension is not refused: its concentration counts the thermal-only iron as matter, as it
+            # counts every solid, and its force acts on the melt only, so it is the clamped interface's
+            # force; tests/test_dormant.py)
             bad = [k for k, on in (("gradient: corrected", self.corrected),
-                                   ("density: summation", self.summation), ("regularisation", self.regularisation.active),
-                                   ("surface_tension", self.surface_tension.active)) if on]
+                                   ("density: summation", self.summation), ("regularisation", self.regularisation.active))
+                   if on]
             if bad:
                 from ..errors import InputError
                 raise InputError(f"a thermal-only substrate (mechanical_interface: absorbing) does not support "
                                  f"{', '.join(bad)} yet", key="substrate.mechanical_interface",
-                                 expected="clamped, or the standard gradient, continuity density, no shifting "
-                                          "and no surface tension (physics.surface_tension: null)")
+                                 expected="clamped, or the standard gradient, continuity density and no shifting")
         if self.axisymmetric:
             self._check_axisymmetric()
             p.add("axis_q", (2,))
