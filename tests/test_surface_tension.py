@@ -529,3 +529,26 @@ def test_the_curvature_sweeps_over_the_melt_halo_change_nothing(monkeypatch, geo
     for f in ("x", "v", "rho", "e", "S", "a_st", "e_st") + (("st_kbar",) if model == "balanced_csf" else ()):
         assert np.array_equal(halo.real(f), full.real(f)), f
     assert np.array_equal(halo.real("kappa")[melt], full.real("kappa")[melt])
+
+
+def test_the_force_depth_lengthens_the_period_at_first_order():
+    """The capillary force acts on the surface layers, a depth inside the surface where the mode's flow moves
+    the melt less, so Rayleigh's omega^2 is read times the force-weighted mean of (r / R)^(n - 1): a period
+    factor above 1 that falls at first order in dx / R (the centroid a fixed ~0.7 dx deep) and doubles from
+    mode 2 to mode 3.  It predicts the surface-read 2D period (1.038 at 20 per diameter, measured 1.038;
+    README, "Where the curvature is read"); here the factor itself, from the start's forces only."""
+    from verification.cases.surface_tension import capillary_drop, force_depth_period_factor
+    lv = (20, 30, 40)
+    f2, f3 = [], []
+    for n in lv:
+        s, _, _ = capillary_drop("balanced_csf", n, 2, laplace_start=True, dissipation="monaghan",
+                                 options={"curvature_at": "surface"})
+        s.run(1e-30)
+        f2.append(force_depth_period_factor(s, False, 2) - 1.0)
+        f3.append(force_depth_period_factor(s, False, 2, n=3) - 1.0)
+    f2, f3 = np.array(f2), np.array(f3)
+    orders = np.log(f2[:-1] / f2[1:]) / np.log(np.array(lv[1:]) / lv[:-1])
+    assert np.all(f2 > 0) and np.all((0.8 < orders) & (orders < 1.2)), (f2, orders)   # first order
+    assert 0.02 < f2[0] < 0.06                       # a centroid ~0.7 dx deep at R = 10 dx: ~3.5 %
+    # ~(n - 1) = 2 to first order (1.8-1.9 with the second-order terms of the mean of (r / R)^2 at these depths)
+    assert np.allclose(f3 / f2, 1.85, atol=0.15), f3 / f2

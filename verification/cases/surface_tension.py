@@ -229,6 +229,24 @@ def case_t1(quick=False):
     return out
 
 
+def force_depth_period_factor(s, axi, dim, n=2, R=R_DROP):
+    """The period factor that the capillary force's depth alone predicts for mode n: the force acts on
+    the surface layers, a depth inside the surface where the mode's potential flow displaces the melt by
+    (r / R)^(n - 1) of the surface's, so the restoring work, and omega^2, are the force-weighted mean of
+    that factor times Rayleigh's: period / Rayleigh's = <(r / R)^(n - 1)>_F^(-1/2) (r from the mass
+    centre; the radial force of the start as the weight).  A first-order error in dx / R that no curvature
+    reading removes (README, "Where the curvature is read")."""
+    x, m, a = s.p.real("x"), s.p.real("m"), s.p.real("a_st")
+    c = np.sum(m[:, None] * x, 0) / m.sum()
+    if axi:
+        c[0] = 0.0                     # the axis
+    k = 3 if (dim == 3 and not axi) else 2
+    d = (x - c)[:, :k]
+    r = np.linalg.norm(d, axis=1)
+    F = -m * np.sum(a[:, :k] * d, axis=1) / np.maximum(r, 1e-300)      # inward radial force
+    return float((np.sum(F * (r / R) ** (n - 1)) / np.sum(F)) ** -0.5) if np.sum(F) > 0 else float("nan")
+
+
 def oscillation(model, ppd, dim, periods=3.0, dissipation="riemann", options=None, geometry="cartesian",
                 integrator="heun"):
     """T2/T3 at one level: (errors, solver, mechanics, record (t, quadrupole, KE, E, |net force|, dissipated heat J), wall s)."""
@@ -258,6 +276,7 @@ def oscillation(model, ppd, dim, periods=3.0, dissipation="riemann", options=Non
     with Timer() as tm:
         s.run(1e-30)                 # one evaluation: the capillary forces of the start
         record(s)
+        depth_factor = force_depth_period_factor(s, axi, dim)
         try:
             s.run(periods * T, callback=record)
         except SimulationError as exc:          # a blow-up is a failed level, not a crashed case
@@ -280,7 +299,7 @@ def oscillation(model, ppd, dim, periods=3.0, dissipation="riemann", options=Non
         i0, i1 = z[0], z[-1]
         heat_rate = float((a[i1, 5] - a[i0, 5]) / (4 * np.mean(a[i0:i1, 2]) * (a[i1, 0] - a[i0, 0])))
     force_scale = np.sum(s.p.real("m") * np.linalg.norm(s.p.real("a_st"), axis=1))
-    err = {"period": abs(period / T - 1), "period_ratio": period / T,
+    err = {"period": abs(period / T - 1), "period_ratio": period / T, "depth_period_factor": depth_factor,
            "energy": float(np.max(np.abs(a[:, 3] - a[0, 3])) / KE0),
            "net_force": float(a[:, 4].max() / max(force_scale, 1e-300)),
            "damping_ratio": beta / beta_lamb if beta_lamb > 0 else float("nan"),
@@ -308,7 +327,9 @@ def case_t2(quick=False):
             r.metrics.update({"period_ratio": [lv.errors["period_ratio"] for lv in r.levels],
                               "energy_error": [lv.errors["energy"] for lv in r.levels],
                               "net_force": [lv.errors["net_force"] for lv in r.levels],
-                              "damping_ratio": [lv.errors["damping_ratio"] for lv in r.levels]})
+                              "damping_ratio": [lv.errors["damping_ratio"] for lv in r.levels],
+                              # what the force's depth alone predicts for the period (force_depth_period_factor)
+                              "depth_period_factor": [lv.errors["depth_period_factor"] for lv in r.levels]})
             r.checks = [
                 Check("|period / T_Rayleigh - 1| (finest)", fin["period"], "<=", 0.05, "the issue's bound"),
                 Check("max |E - E0| / KE0 over 3 periods (finest)", fin["energy"], "<=", 0.05,
