@@ -111,10 +111,11 @@ def decay_rate(t, q, crossings):
 
 
 def capillary_drop(model, ppd, dim, *, laplace_start=False, mode_amplitude=0.0, dissipation="riemann",
-                   options=None, geometry="cartesian", integrator="heun", mechanics_options=None):
+                   options=None, geometry="cartesian", integrator="heun", mechanics_options=None, mode=2):
     """(solver, mechanics, melt) for the drop at ``ppd`` per diameter, at rest with p = 0, or with the
-    Laplace pressure inside (``laplace_start``) and the n = 2 potential flow whose displacement
-    amplitude is ``mode_amplitude`` R (2D: phi ~ x^2 - y^2; 3D: axisymmetric about z, phi ~ 2z^2 - x^2 - y^2)."""
+    Laplace pressure inside (``laplace_start``) and the mode-n potential flow whose displacement
+    amplitude is ``mode_amplitude`` R (n = ``mode``, 2 or 3; 2D: phi ~ x^2 - y^2, x^3 - 3 x y^2; 3D and (r, z):
+    axisymmetric about z, phi ~ 2 z^2 - r^2, 2 z^3 - 3 z r^2, i.e. rho^n P_n)."""
     from sphv.geometry import Axisymmetric
     melt, _ = seed_material()
     dx = 2 * R_DROP / ppd
@@ -130,7 +131,20 @@ def capillary_drop(model, ppd, dim, *, laplace_start=False, mode_amplitude=0.0, 
     sig, rho0 = melt.surface_tension, melt.density
     K = rho0 * C_STANDIN ** 2
     v = np.zeros((p.n, 3))
-    if mode_amplitude:
+    if mode_amplitude and mode == 3:
+        om = rayleigh_omega(3, 3 if sphere else 2, sig, rho0)
+        if sphere:                        # phi = A (2 z^3 - 3 z r^2) = 2 A rho^3 P_3: u_rho = 6 A R^2 P_3
+            A = mode_amplitude * om / (6 * R_DROP)
+            z = x[:, 1] if axi else x[:, 2]
+            ra = x[:, :1] if axi else x[:, :2]          # the in-plane components of r
+            v[:, :ra.shape[1]] = -6 * A * z[:, None] * ra
+            v[:, 1 if axi else 2] = A * (6 * z ** 2 - 3 * np.sum(ra ** 2, axis=1))
+        else:                             # phi = A (x^3 - 3 x y^2) = A rho^3 cos 3 theta: u_rho = 3 A R^2 cos 3 theta
+            A = mode_amplitude * om / (3 * R_DROP)
+            v[:, 0], v[:, 1] = 3 * A * (x[:, 0] ** 2 - x[:, 1] ** 2), -6 * A * x[:, 0] * x[:, 1]
+    elif mode_amplitude:
+        if mode != 2:
+            raise ValueError(f"mode {mode}: 2 or 3")
         A = mode_amplitude * rayleigh_omega(2, 3 if sphere else 2, sig, rho0) / 2
         if axi:                           # phi ~ 2 z^2 - r^2: v_r = -A r / 2, v_z = A z
             v[:, 0], v[:, 1] = -A * x[:, 0] / 2, A * x[:, 1]
@@ -248,12 +262,13 @@ def force_depth_period_factor(s, axi, dim, n=2, R=R_DROP):
 
 
 def oscillation(model, ppd, dim, periods=3.0, dissipation="riemann", options=None, geometry="cartesian",
-                integrator="heun"):
-    """T2/T3 at one level: (errors, solver, mechanics, record (t, quadrupole, KE, E, |net force|, dissipated heat J), wall s)."""
+                integrator="heun", mode=2):
+    """T2/T3 at one level: (errors, solver, mechanics, record (t, quadrupole, KE, E, |net force|, dissipated heat J), wall s).
+    ``mode``: 2 (T2), or 3 (the mode that tells the force's depth from a mode-independent error: README)."""
     s, mech, melt = capillary_drop(model, ppd, dim, laplace_start=True, mode_amplitude=0.05, dissipation=dissipation,
-                                   options=options, geometry=geometry, integrator=integrator)
+                                   options=options, geometry=geometry, integrator=integrator, mode=mode)
     axi = geometry == "axisymmetric"
-    omega = rayleigh_omega(2, 3 if (axi or dim == 3) else 2, melt.surface_tension, melt.density)
+    omega = rayleigh_omega(mode, 3 if (axi or dim == 3) else 2, melt.surface_tension, melt.density)
     T = 2 * np.pi / omega
     rec = []
 
@@ -262,12 +277,17 @@ def oscillation(model, ppd, dim, periods=3.0, dissipation="riemann", options=Non
         a = sv.p.real("a_st")
         if axi:                        # the ring masses' quadrupole sum m (2 z^2 - r^2); only F_z is a net force
             z = x[:, 1] - np.sum(m * x[:, 1]) / m.sum()
-            q = np.sum(m * (2 * z ** 2 - x[:, 0] ** 2))
+            q = np.sum(m * (2 * z ** 2 - x[:, 0] ** 2)) if mode == 2 else np.sum(m * (2 * z ** 3 - 3 * z * x[:, 0] ** 2))
             F = abs(np.sum(m * a[:, 1]))
         else:
             xc = x - np.sum(m[:, None] * x, 0) / m.sum()
-            q = (np.sum(m * (xc[:, 0] ** 2 - xc[:, 1] ** 2)) if dim == 2
-                 else np.sum(m * (2 * xc[:, 2] ** 2 - xc[:, 0] ** 2 - xc[:, 1] ** 2)))
+            r2 = xc[:, 0] ** 2 + xc[:, 1] ** 2
+            if mode == 2:
+                q = (np.sum(m * (xc[:, 0] ** 2 - xc[:, 1] ** 2)) if dim == 2
+                     else np.sum(m * (2 * xc[:, 2] ** 2 - r2)))
+            else:
+                q = (np.sum(m * (xc[:, 0] ** 3 - 3 * xc[:, 0] * xc[:, 1] ** 2)) if dim == 2
+                     else np.sum(m * (2 * xc[:, 2] ** 3 - 3 * xc[:, 2] * r2)))
             F = np.abs(np.sum(m[:, None] * a, 0)).max()
         b = mech.budget
         rec.append((sv.stats.t, q, mech.kinetic_energy(sv.p), sv.total_energy(), F,
@@ -276,7 +296,7 @@ def oscillation(model, ppd, dim, periods=3.0, dissipation="riemann", options=Non
     with Timer() as tm:
         s.run(1e-30)                 # one evaluation: the capillary forces of the start
         record(s)
-        depth_factor = force_depth_period_factor(s, axi, dim)
+        depth_factor = force_depth_period_factor(s, axi, dim, n=mode)
         try:
             s.run(periods * T, callback=record)
         except SimulationError as exc:          # a blow-up is a failed level, not a crashed case
@@ -288,7 +308,7 @@ def oscillation(model, ppd, dim, periods=3.0, dissipation="riemann", options=Non
     period = 2 * float(np.mean(np.diff(tz))) if tz.size >= 3 else np.nan
     beta = decay_rate(a[:, 0], q, z)
     nu = melt.viscosity / melt.density
-    beta_lamb = lamb_damping(2, 3 if (axi or dim == 3) else 2, nu)
+    beta_lamb = lamb_damping(mode, 3 if (axi or dim == 3) else 2, nu)
     KE0 = a[0, 2]
     # the rate at which the dissipation (the melt's viscosity and the pair dissipation, as booked) takes the
     # mode's energy, over whole half-cycles: heat / (2 x mean mode energy x time), the mode's energy twice its
