@@ -179,8 +179,8 @@ class SubstrateSpec(_Strict):
 PRESET_MECHANICS = {"eos": "mie-gruneisen", "balsara": True}
 
 
-#: the drop study's surface tension (README, "Surface tension and its verification": the model that passes
-#: T1-T4 in 2D, (r, z) and 3D); a scene turns it off with ``physics: {surface_tension: null}``
+#: the drop study's surface tension, the model chosen on T1-T4 (README, "Which model is the default": where it
+#: passes and where it does not); a scene turns it off with ``physics: {surface_tension: null}``
 DEFAULT_SURFACE_TENSION = "balanced_csf"
 
 
@@ -198,7 +198,7 @@ class PhysicsSpec(_Strict):
     viscosity: dict[str, Any] | str | None = None
     regularisation: dict[str, Any] | str | None = None
     # the melt's surface tension (sphv list surface_tension; README, "Surface tension and its verification"):
-    # on by default since 2026-12-16, the model that passes T1-T4; null turns it off (the seed's runs)
+    # on by default since 2026-12-16 (balanced_csf, chosen on T1-T4); null turns it off (the seed's runs)
     surface_tension: dict[str, Any] | str | None = DEFAULT_SURFACE_TENSION
 
     @model_validator(mode="after")
