@@ -245,13 +245,33 @@ def local_size(n_points: int, threads: int, workers: int | None, scenes=()) -> i
     """Workers of a LocalCluster: as many as fit the cores at ``threads`` numba threads each, no more
     than there are points, and no more than the machine's memory holds of the largest scene."""
     from .memory import machine_memory, scene_memory
-    cores = os.cpu_count() or 1
-    w = workers or max(1, cores // threads)
+    w = workers or max(1, _cores() // threads)
     peak = max((scene_memory(sc)["peak_bytes"] for sc in scenes), default=0)
     if peak:
         have, _ = machine_memory()
         w = min(w, max(1, int(0.8 * have // peak)))
     return max(1, min(w, n_points))
+
+
+def _cores() -> int:
+    """The cores this process may run on (its affinity where the OS tells it, else the machine's count)."""
+    try:
+        return len(os.sched_getaffinity(0)) or 1
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
+def oversubscribed(workers: int, threads: int, cores: int | None = None) -> str | None:
+    """A warning when a local cluster's ``workers`` x ``threads`` numba threads exceed the cores, else None.
+    numba's parallel regions then wait on threads that another worker has taken: two workers of two
+    threads on two cores ran a 256-particle ringing block 25 times slower than one thread each
+    (README, "Running the tests")."""
+    cores = cores or _cores()
+    if workers * threads <= cores:
+        return None
+    return (f"warning: {workers} worker(s) x {threads} numba thread(s) = {workers * threads} threads on {cores} "
+            f"core(s): the workers' parallel loops will wait on each other (measured up to 25x slower); "
+            f"use --threads {max(1, cores // workers)} or --workers {max(1, cores // threads)}")
 
 
 def execute(points: list[Point], *, scheduler: str | None = None, workers: int | None = None, threads: int = 1,
@@ -277,6 +297,9 @@ def execute(points: list[Point], *, scheduler: str | None = None, workers: int |
         where = f"scheduler {target}"
     else:
         nworkers = local_size(len(todo), threads, workers, [p.scene for p in todo])
+        warn = oversubscribed(nworkers, threads)
+        if warn:
+            echo(warn)
         cluster = LocalCluster(n_workers=nworkers, threads_per_worker=1, processes=True, dashboard_address=None,
                                silence_logs=logging.ERROR)
         client = Client(cluster)

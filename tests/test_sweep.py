@@ -79,6 +79,34 @@ def test_richardson_falls_back_to_first_order():
 
 
 # ----------------------------------------------------------------------------------------------------
+# the local cluster's size against the cores
+@given(workers=st.integers(1, 8), threads=st.integers(1, 8), cores=st.integers(1, 16))
+def test_oversubscription_is_warned_with_a_remedy_that_fits(workers, threads, cores):
+    """More numba threads than cores across a local cluster's workers gets a warning, and the two
+    remedies it names each fit the cores; a fitting request gets none."""
+    import re
+
+    from sphv.sweep import oversubscribed
+    msg = oversubscribed(workers, threads, cores)
+    if workers * threads <= cores:
+        assert msg is None
+        return
+    assert msg.startswith("warning:") and f"{workers * threads} threads on {cores} core" in msg
+    t_fix = int(re.search(r"--threads (\d+)", msg).group(1))
+    w_fix = int(re.search(r"--workers (\d+)", msg).group(1))
+    assert workers * t_fix <= cores or t_fix == 1
+    assert w_fix * threads <= cores or w_fix == 1
+
+
+def test_the_default_local_cluster_fits_the_cores():
+    """Left to itself, local_size picks workers whose threads fit the cores (so no warning)."""
+    from sphv.sweep import local_size, oversubscribed
+    for threads in (1, 2, 4):
+        w = local_size(64, threads, None)
+        assert w >= 1 and (oversubscribed(w, threads) is None or w == 1)
+
+
+# ----------------------------------------------------------------------------------------------------
 # points and hashes
 def test_expand_crosses_points_with_the_product():
     spec = SweepSpec(vary={"drop.velocity": [100, 200], "drop.particles_per_diameter": [8, 10]},
