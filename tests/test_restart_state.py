@@ -20,7 +20,9 @@ MAT = str(Path(__file__).resolve().parents[1] / "materials" / "36NHTU.yaml")
 CASES = {
     "seed": {},
     "balanced_csf": {"physics.surface_tension": "balanced_csf"},
-    "balanced_csf_surface": {"physics.surface_tension": {"model": "balanced_csf", "curvature_at": "surface"}},
+    # half_force_depth reads the concentration as 'surface' does and carries its reading depth besides
+    "balanced_csf_half_depth": {"physics.surface_tension": {"model": "balanced_csf",
+                                                            "curvature_at": "half_force_depth"}},
     "csf": {"physics.surface_tension": "csf"},
     "pairwise_st": {"physics.surface_tension": "pairwise"},
     "riemann_shifting": {"physics.dissipation": "riemann", "physics.regularisation": "shifting"},

@@ -428,6 +428,54 @@ def test_curvature_at_the_surface_converges_at_second_order(geometry):
     assert _mean_curvature_ratio(geometry, 20, "particle") - 1 >= 0.04
 
 
+@pytest.mark.parametrize("geometry", ["cartesian", "axisymmetric"])
+def test_curvature_at_half_the_force_depth_is_first_order_at_that_depth(geometry):
+    """``curvature_at: half_force_depth`` reads the curvature on the level set d_t = d_F / 2 below the surface
+    (d_F the pressure defect's force-weighted depth on a flat surface of the lattice, 0.575 dx for the
+    quintic at h = dx in 2D), whose curvature is 1 / (R - d_t) per principal curvature: the mean curvature's
+    ratio to the exact one is 1 + d_t / R to first order, plus the surface reading's second-order remainder
+    (+0.48 / +0.21 / +0.12 % at 20 / 30 / 40 per diameter, 2D).  Measured 2D: +3.47 / +2.17 / +1.58 %
+    (predicted +2.88 / +1.92 / +1.44 % at first order); (r, z) +3.38 / +2.13 / +1.55 %.  Bounds: within
+    1 % of 1 + d_t / R at every level (the remainder), its observed order over 20 / 30 / 40 between 0.8 and
+    1.3 (first order), and between the surface reading and the particle reading's."""
+    from sphv.kernels import KERNELS
+    from sphv.surface_tension.balanced import BalancedCSF
+    from verification.cases.surface_tension import R_DROP
+    d_t = 0.5 * BalancedCSF().flat_force_depth(KERNELS["quintic"], 2, 1.0, 1.0)    # in units of dx (h = dx)
+    assert d_t == pytest.approx(0.2875, abs=1e-3)
+    lv = np.array([20, 30, 40])
+    e = []
+    for n in lv:
+        dx = 2 * R_DROP / n
+        ratio = _mean_curvature_ratio(geometry, n, "half_force_depth")
+        assert abs(ratio - (1 + d_t * dx / R_DROP)) <= 0.01, (n, ratio)
+        e.append(ratio - 1)
+    e = np.array(e)
+    orders = np.log(e[:-1] / e[1:]) / np.log(lv[1:] / lv[:-1])
+    assert np.all((0.8 < orders) & (orders < 1.3)), (e, orders)
+    assert _mean_curvature_ratio(geometry, 20, "surface") < 1 + e[0] < _mean_curvature_ratio(geometry, 20, "particle")
+
+
+def test_the_flat_surface_force_depths():
+    """d_F on a flat surface of the quintic lattice at h = dx: the pressure defect's (balanced_csf) is grad C's
+    signed profile over its two layers, -0.4629 / -0.0375 (2D) in units of 1 / h: (0.4629 x 0.5 + 0.0375 x 1.5) /
+    0.5004 = 0.575 dx; csf's force sits on the reliable outer layer only, dx / 2.  force_depth itself on
+    hand-made profiles: one layer at its depth, a layer pulled the other way counting against."""
+    from sphv.kernels import KERNELS
+    from sphv.surface_tension.balanced import BalancedCSF
+    from sphv.surface_tension.csf import CSF, flat_surface_gradient, force_depth
+    q = KERNELS["quintic"]
+    g = flat_surface_gradient(q, 2, 1.0, 1.0)
+    assert g[0] == pytest.approx(-0.4629, abs=1e-4) and g[1] == pytest.approx(-0.0375, abs=1e-4)
+    assert BalancedCSF().flat_force_depth(q, 2, 1.0, 1.0) == pytest.approx(
+        (0.4629 * 0.5 + 0.0375 * 1.5) / 0.5004, abs=2e-4)
+    assert BalancedCSF().flat_force_depth(q, 2, 0.5e-6, 0.5e-6) == pytest.approx(
+        0.5e-6 * BalancedCSF().flat_force_depth(q, 2, 1.0, 1.0), rel=1e-12)         # scales with dx
+    assert CSF().flat_force_depth(q, 3, 1.0, 1.0) == pytest.approx(0.5, abs=1e-12)
+    assert force_depth([0.0, 2.0], 1.0) == pytest.approx(1.5)
+    assert force_depth([1.0, -1.0, 1.0], 2.0) == pytest.approx(3.0)        # (1 - 3 + 5) / (1 - 1 + 1), dx = 2
+
+
 def test_depth_scale_reads_the_outer_layer_of_a_flat_surface_at_half_a_spacing():
     """The normal sweep's concentration (self term included) and gradient on a flat slab of the lattice
     (periodic along it), turned into a depth by the lattice's own scale, put the outer layer at dx / 2
@@ -470,7 +518,7 @@ def test_the_default_scene_has_the_verified_surface_tension():
     on = build(load_scene(None, overrides={"geometry": "2d", "drop.particles_per_diameter": 8}))
     st = on[1][0].surface_tension
     assert st.active and st.name == DEFAULT_SURFACE_TENSION == "balanced_csf"
-    assert st.describe()["curvature_at"] == "particle"
+    assert st.describe()["curvature_at"] == "half_force_depth"     # T1 and T2 both within bounds (README)
     assert st.sigma[0] == pytest.approx(1.8)
     off = build(load_scene(None, overrides={"geometry": "2d", "drop.particles_per_diameter": 8,
                                             "physics.surface_tension": None}))

@@ -23,6 +23,8 @@ The price: one more stress sweep per evaluation (the unit pressure's), paid only
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 from numba import njit, prange
 
@@ -30,7 +32,7 @@ from ..boundaries import sync_mirrors
 from ..kernels import kernel_w
 from ..pairs import separation
 from ..registry import Param, register
-from .csf import CSF, CURVATURE_AT, reliable_normal
+from .csf import CSF, CURVATURE_AT, flat_surface_gradient, force_depth, reliable_normal
 
 
 def surface_weight(kernel, dim: int, h: float, dx: float) -> float:
@@ -106,7 +108,7 @@ START_SWEEPS = 5000
           low=0.0, low_open=True, high=0.6,
           why="0 would take every bulk particle's noise for a surface; above 0.6 a flat surface's outer layer (0.46) "
               "no longer counts fully"),
-    CURVATURE_AT,
+    replace(CURVATURE_AT, default="half_force_depth"),
     Param("carry_weight", 0.1, "1", "lam: the weight of the melt neighbours' previous carried curvature (their Shepard "
           "mean) against the reliable neighbours' curvature, as a fraction of a flat surface's outer layer: on the "
           "surface it smooths the particle-to-particle noise of Morris's curvature (a share ~ lam / (1 + lam)); "
@@ -122,9 +124,15 @@ class BalancedCSF(CSF):
     name = "balanced_csf"
     carried = CSF.carried + ("Zs",)      # the flat surface's weight at the scene's lattice
 
-    def __init__(self, normal_threshold=0.2, curvature_at="particle", carry_weight=0.1):
+    def __init__(self, normal_threshold=0.2, curvature_at="half_force_depth", carry_weight=0.1):
         super().__init__(normal_threshold, curvature_at)
         self.carry = float(carry_weight)
+
+    def flat_force_depth(self, kernel, dim, h, dx) -> float:
+        """d_F of the pressure defect on a flat surface of the lattice: -2 grad C / rho layer by layer (the
+        Cartesian symmetrized operator), so grad C's signed profile (0.575 dx for the quintic at h = dx in 2D,
+        0.567 in 3D)."""
+        return force_depth(flat_surface_gradient(kernel, dim, h, dx), dx)
 
     def allocate(self, p, mech):
         super().allocate(p, mech)

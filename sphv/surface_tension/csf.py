@@ -104,7 +104,7 @@ def reliable_normal(normal, j, h, thr):
 
 @njit(parallel=True, cache=True)
 def curvature_sweep(box, x, m, rho, rho_phys, n_real, off, nbr, kid, h, s, w0, normal, thr, coef, axis_r, Z,
-                    kappa, a_st, conc=None, dscale=1.0, rows=None):
+                    kappa, a_st, conc=None, dscale=1.0, rows=None, dread=0.0):
     """kappa_a from the reliable unit normals and the acceleration N_a coef_a kappa_a n_a / rho_a on the
     particles with coef_a > 0 (``coef`` = sigma / S on the melt, else 0), N the reliability;
     ``axis_r``: the ring radii in (r, z) (adds the azimuthal curvature), or an empty array; ``Z``: the
@@ -143,10 +143,12 @@ def curvature_sweep(box, x, m, rho, rho_phys, n_real, off, nbr, kid, h, s, w0, n
         # particle a depth d inside a surface of principal curvature k_s sees k_s / (1 - k_s d), so
         # k_s = k / (1 + k d), with d = dscale (C - 1/2) / |grad C| (C = 1/2 on the surface, to first order;
         # ``dscale`` makes it exact for the outer layer of a flat surface of the scene's lattice:
-        # :func:`flat_surface_depth_scale`)
+        # :func:`flat_surface_depth_scale`).  ``dread`` > 0 reads it on the level set that far below the
+        # surface instead (``curvature_at: half_force_depth``): d is then the particle's height above that
+        # level set, negative for a particle shallower than it
         d = 0.0
         if conc is not None:
-            d = min(max(dscale * (conc[i] - 0.5) / ni, 0.0), 2.0 * h)
+            d = min(max(dscale * (conc[i] - 0.5) / ni, 0.0), 2.0 * h) - dread
         if axis_r.size > 0:
             # the azimuthal curvature -n_r / r; within h of the axis blended into the in-plane one, which it
             # equals on the axis by symmetry (-n_r / r -> the meridional curvature as r -> 0), since there a
@@ -224,6 +226,13 @@ def flat_surface_normals(kernel, dim: int, h: float, dx: float) -> np.ndarray:
     """|n| of the particle layers under a flat free surface of the square / cubic lattice (spacing dx,
     the body below the plane, the particles at depths (k + 1/2) dx), from the outermost inwards, over
     the kernel's support."""
+    return np.abs(flat_surface_gradient(kernel, dim, h, dx))
+
+
+def flat_surface_gradient(kernel, dim: int, h: float, dx: float) -> np.ndarray:
+    """The surface-normal component of grad C, signed, in each particle layer under a flat free surface
+    of the scene's lattice (as :func:`flat_surface_normals`; negative: the gradient points into the
+    body)."""
     R = kernel.support * h
     n = int(np.ceil(R / dx)) + 1
     g = (np.arange(-n, n + 1)) * dx
@@ -238,8 +247,17 @@ def flat_surface_normals(kernel, dim: int, h: float, dx: float) -> np.ndarray:
         r = np.linalg.norm(rel, axis=1)
         keep = (r > 0) & (r < R)
         grad = kernel.grad(rel[keep], h, dim) * dx ** dim
-        out.append(float(np.abs(grad[:, -1].sum())))
+        out.append(float(grad[:, -1].sum()))
     return np.array(out)
+
+
+def force_depth(weights, dx: float) -> float:
+    """The force-weighted mean depth below a flat surface of forces ``weights`` on the particle layers
+    at depths (k + 1/2) dx (signed weights: a layer pulled the other way counts against): where a mode's
+    flow, (r / R)^(n - 1) of the surface's, does the restoring work (README, "The second error: the
+    force's depth")."""
+    w = np.asarray(weights, dtype=float)
+    return float(np.sum(w * (np.arange(len(w)) + 0.5) * dx) / np.sum(w))
 
 
 def flat_surface_depth_scale(kernel, dim: int, h: float, dx: float) -> float:
@@ -277,8 +295,12 @@ CURVATURE_AT = Param("curvature_at", "particle", "1", "where the curvature is ta
                      "reliable particle, the level set through it, a depth d ~ dx/2 inside: k / (1 - k d), 5 % high "
                      "for a drop of 20 particles across) or 'surface' (corrected to the surface: k / (1 + k d) per principal "
                      "curvature, d = c (C - 1/2) / |grad C| with c from the scene's lattice, so that a flat surface's outer "
-                     "layer reads dx/2; in 3D the two principal curvatures taken equal)",
-                     choices=("particle", "surface"))
+                     "layer reads dx/2; in 3D the two principal curvatures taken equal) or 'half_force_depth' (on the "
+                     "level set half the capillary force's depth d_F below the surface, d_F its force-weighted mean "
+                     "depth on a flat surface of the scene's lattice: the static curvature is then high by d_F / 2R "
+                     "instead of d / R, and a mode-2 oscillation's curvature bias cancels the force's depth to first "
+                     "order, as the particle reading's roughly does)",
+                     choices=("particle", "surface", "half_force_depth"))
 
 
 @register("surface_tension", "csf", params=[
@@ -301,7 +323,7 @@ class CSF(SurfaceTension):
 
     #: derived at allocation from the particles' spacing then (the scene's lattice); a restart's
     #: allocation sees a compressed drop, so they come back with the checkpoint
-    carried = ("dx", "S", "dscale")
+    carried = ("dx", "S", "dscale", "dread")
 
     def __init__(self, normal_threshold=0.2, curvature_at="particle"):
         self.threshold = float(normal_threshold)
@@ -319,10 +341,27 @@ class CSF(SurfaceTension):
         p.add("st_n", (3,))
         p.add("kappa")
         p.add("st_Z")
-        self.dscale = 1.0
-        if self.curvature_at == "surface":
+        self.dscale, self.dread = 1.0, 0.0
+        if self.reads_concentration:
             p.add("st_C")
             self.dscale = flat_surface_depth_scale(mech.kernel, mech.dim, mech.h, self.dx)
+        if self.curvature_at == "half_force_depth":
+            self.dread = 0.5 * self.flat_force_depth(mech.kernel, mech.dim, mech.h, self.dx)
+
+    @property
+    def reads_concentration(self) -> bool:
+        """Whether the curvature is moved off the particle (it needs the particle's depth, from C)."""
+        return self.curvature_at in ("surface", "half_force_depth")
+
+    def flat_force_depth(self, kernel, dim, h, dx) -> float:
+        """d_F of this model's force on a flat surface of the lattice: the delta function V |n| shared onto
+        the reliable layers, weighted here by their reliability (exact where only the outer layer is
+        reliable, as for the quintic at h = dx: d_F = dx / 2)."""
+        nz = flat_surface_normals(kernel, dim, h, dx)
+        thr = self.threshold
+        rel = np.array([min(max(a * h / thr - 0.5, 0.0), 1.0) for a in nz])
+        rel = rel * rel * (3.0 - 2.0 * rel)                       # :func:`reliability`'s smoothstep
+        return force_depth(rel * nz, dx)
 
     def curvature(self, p, nl, mech, coef, liquid):
         """The passes both CSF models share: the concentration's normal (st_n), the reliable weight Z
@@ -338,9 +377,9 @@ class CSF(SurfaceTension):
         ghosts = p.ghosts is not None and p.ghosts.n
         src = p.ghosts.src if ghosts else np.zeros(0, np.int64)
         rows0, rows1, rows2 = melt_halo(liquid, nr, nl.off, nl.nbr, src)
-        for f in ("st_n", "st_Z", "kappa", "a_st") + (("st_C",) if self.curvature_at == "surface" else ()):
+        for f in ("st_n", "st_Z", "kappa", "a_st") + (("st_C",) if self.reads_concentration else ()):
             p[f][:] = 0.0
-        conc = p["st_C"] if self.curvature_at == "surface" else None
+        conc = p["st_C"] if self.reads_concentration else None
         normal_sweep(mech.box, p.x, p.m, rho_s, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s, p["st_n"], self.w0, conc,
                      rows2)
         if ghosts:
@@ -354,7 +393,7 @@ class CSF(SurfaceTension):
         axis_r = np.abs(p.x[:, 0]) if mech.axisymmetric else np.empty(0)
         curvature_sweep(mech.box, p.x, p.m, rho_s, p.rho, nr, nl.off, nl.nbr, kern.kid, mech.h, mech.s, self.w0,
                         p["st_n"], self.threshold, coef, axis_r, p["st_Z"], p["kappa"], p["a_st"], conc, self.dscale,
-                        rows1)
+                        rows1, self.dread)
         return rho_s, rows0, rows1
 
     def apply(self, p, nl, mech, liquid):
