@@ -380,6 +380,47 @@ def case_t2(quick=False):
     return out
 
 
+#: T3's dissipation in every geometry: the weak Monaghan viscosity of T2 in (r, z) and 3D.  Over 10 periods
+#: the low-dissipation Riemann solver lets the capillary noise run away in 2D too (balanced_csf at 20 per
+#: diameter: 13 KE0 with the particle reading, 8.2 KE0 and a kinetic energy of 7 750 KE0 with the half-depth
+#: reading, 2026-12-17), as it does within 3 periods in (r, z) and 3D: that is the solver's instability with
+#: the capillary force, not the force's energy bookkeeping (README, "T3 with the half-depth reading")
+T3_DISSIPATION = {"model": "monaghan", "alpha": 0.03, "beta": 0.06}
+T3_PERIODS = 10.0
+
+
+@register("case", "T3", doc="Surface tension: kinetic + internal + surface energy of an oscillating melt drop over "
+                            "10 Rayleigh periods (2D, (r, z)), under a weak viscosity")
+def case_t3(quick=False):
+    out = []
+    for model in MODELS:
+        for label, dim, geometry, levels in _configs(model, True):        # 2D and (r, z): 3D's 10 periods, hours
+            r = Result("T3", f"{model}/{label}", f"36NHTU melt drop, R = 4 um, mode 2 at 5 % of R, {label}, "
+                       f"{T3_PERIODS:g} periods, dissipation {T3_DISSIPATION}",
+                       "conservation: E = kinetic + internal + surface energy (the integrated capillary work) is "
+                       "constant; the dissipation's heat stays in the internal energy")
+            for n in (levels[:1] if quick else levels):
+                err, s, mech, rec, wall = oscillation(model, n, dim, periods=T3_PERIODS, geometry=geometry,
+                                                      dissipation=T3_DISSIPATION)
+                err = dict(err, ke_end=float(rec[-1, 2] / rec[0, 2]))
+                r.levels.append(Level(n, 2 * R_DROP / n, err, wall, s.p.n_real, s.stats.steps))
+            r.metrics.update({"energy_error": [lv.errors["energy"] for lv in r.levels],
+                              "ke_end_over_ke0": [lv.errors["ke_end"] for lv in r.levels],
+                              "net_force": [lv.errors["net_force"] for lv in r.levels]})
+            r.checks = [
+                Check(f"max |E - E0| / KE0 over {T3_PERIODS:g} periods (every level)",
+                      max(lv.errors["energy"] for lv in r.levels), "<=", 0.05,
+                      "T2's bound over 3 periods, kept over 10: 5 % of the oscillation's energy (balanced_csf: "
+                      "4.0e-5 in 2D at 20 per diameter; a force that pumps the mode, or a run-away, reads 1-10^4)"),
+            ]
+            if model == "pairwise":
+                r.checks.append(Check("max |sum m a_st| / sum m |a_st| (every level)",
+                                      max(lv.errors["net_force"] for lv in r.levels), "<=", 1e-10,
+                                      "equal and opposite pair forces: round-off"))
+            out.append(r)
+    return out
+
+
 # --------------------------------------------------------------------------------------------------
 # T4: the Rayleigh-Plateau instability of a melt column, in (r, z)
 
