@@ -358,10 +358,7 @@ class CSF(SurfaceTension):
         the reliable layers, weighted here by their reliability (exact where only the outer layer is
         reliable, as for the quintic at h = dx: d_F = dx / 2)."""
         nz = flat_surface_normals(kernel, dim, h, dx)
-        thr = self.threshold
-        rel = np.array([min(max(a * h / thr - 0.5, 0.0), 1.0) for a in nz])
-        rel = rel * rel * (3.0 - 2.0 * rel)                       # :func:`reliability`'s smoothstep
-        return force_depth(rel * nz, dx)
+        return force_depth(np.array([reliability(a, h, self.threshold) for a in nz]) * nz, dx)
 
     def curvature(self, p, nl, mech, coef, liquid):
         """The passes both CSF models share: the concentration's normal (st_n), the reliable weight Z
