@@ -518,7 +518,8 @@ def test_the_default_scene_has_the_verified_surface_tension():
     on = build(load_scene(None, overrides={"geometry": "2d", "drop.particles_per_diameter": 8}))
     st = on[1][0].surface_tension
     assert st.active and st.name == DEFAULT_SURFACE_TENSION == "balanced_csf"
-    assert st.describe()["curvature_at"] == "half_force_depth"     # T1 and T2 both within bounds (README)
+    # the particle reading: half_force_depth passes T1 and T2 but moved the (r, z) impact's answer (README)
+    assert st.describe()["curvature_at"] == "particle"
     assert st.sigma[0] == pytest.approx(1.8)
     off = build(load_scene(None, overrides={"geometry": "2d", "drop.particles_per_diameter": 8,
                                             "physics.surface_tension": None}))
