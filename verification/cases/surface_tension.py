@@ -334,6 +334,12 @@ def oscillation(model, ppd, dim, periods=3.0, dissipation="riemann", options=Non
     return err, s, mech, a, tm.s
 
 
+def _pairwise_net_force_check(levels) -> Check:
+    """The pairwise model's net capillary force at every level: its pair forces are equal and opposite."""
+    return Check("max |sum m a_st| / sum m |a_st| (every level)", max(lv.errors["net_force"] for lv in levels), "<=",
+                 1e-10, "equal and opposite pair forces: round-off")
+
+
 @register("case", "T2", doc="Surface tension: Rayleigh's mode-2 oscillation of a melt drop (2D, (r, z), 3D), its "
                             "period, and the energy and momentum over the oscillation (T3)")
 def case_t2(quick=False):
@@ -373,9 +379,7 @@ def case_t2(quick=False):
                                       "Lamb rates when its curvature faded inside the surface, -0.04-0.13 now; 0.2 "
                                       "leaves room for the 3-half-cycle fit's scatter)"))
             if model == "pairwise":
-                r.checks.append(Check("max |sum m a_st| / sum m |a_st| (every level)",
-                                      max(lv.errors["net_force"] for lv in r.levels), "<=", 1e-10,
-                                      "equal and opposite pair forces: round-off"))
+                r.checks.append(_pairwise_net_force_check(r.levels))
             out.append(r)
     return out
 
@@ -414,9 +418,7 @@ def case_t3(quick=False):
                       "4.0e-5 in 2D at 20 per diameter; a force that pumps the mode, or a run-away, reads 1-10^4)"),
             ]
             if model == "pairwise":
-                r.checks.append(Check("max |sum m a_st| / sum m |a_st| (every level)",
-                                      max(lv.errors["net_force"] for lv in r.levels), "<=", 1e-10,
-                                      "equal and opposite pair forces: round-off"))
+                r.checks.append(_pairwise_net_force_check(r.levels))
             out.append(r)
     return out
 
