@@ -75,6 +75,17 @@ def budget_channels(sv) -> dict:
     return out
 
 
+def surface_energy_floor(sigma: float, diameter: float, volume: float, dim: int) -> float:
+    """The least surface energy a drop can reach from its first shape, J: -sigma A0, A0 its free area at
+    the start (a sphere's 6 V / D in 3D and (r, z), a circle's 4 V / D per unit depth in 2D; V the volume
+    the scene simulates, so a quarter scene's quarter).  The capillary force books its work as surface
+    energy, sigma (A - A0) with A >= 0 the free area now (the melt on the substrate is no free surface:
+    the contact angle is 90 degrees), so a booked surface energy below this is a force that did work
+    no surface could: the check that caught the half reading's defect in the (r, z) impact (README,
+    "The half reading's impact defect")."""
+    return -sigma * (2.0 * dim / diameter) * volume
+
+
 def at_time(history, key, t):
     """``key``'s value in the run's history at time ``t`` (s), interpolated linearly between the two
     measures around it; None where the history does not reach ``t`` (a run stopped earlier) or the
@@ -205,6 +216,8 @@ class ImpactRun:
         sc = self.sc
         p, modules, kw, mats = build(sc)
         self.mats = mats
+        # the simulated drop's volume at the material's density (masses do not change: a restart's too)
+        self.drop_volume = float(np.sum(p.real("m")[p.real("mat") == 0])) / mats[0].density
         state = None
         if restart is not None:
             state, meta = restart
@@ -376,6 +389,22 @@ class ImpactRun:
         self._checkpoint(s, writer)
 
     # ----------------------------------------------------------------------------------------------
+    def _surface_energy_check(self, e) -> dict:
+        """The impact's booked surface energy against :func:`surface_energy_floor` (shares of the impact
+        energy), with a warning where it lies below."""
+        budget, ke0 = e.get("impact_energy_budget") or {}, e.get("impact_energy_J")
+        sigma = self.mats[0].surface_tension if getattr(self, "mats", None) else None
+        if "surface_J" not in budget or not ke0 or not sigma or getattr(self, "drop_volume", None) is None:
+            return {}
+        floor = surface_energy_floor(sigma, self.sc.drop.diameter, self.drop_volume, 3 if self.sc.dim == 3 or
+                                     self.sc.geometry == "axisymmetric" else 2) / ke0
+        ok = budget["surface_J"] / ke0 >= floor
+        if not ok and not self.quiet:
+            self.echo(f"warning: the capillary force booked a surface energy of {budget['surface_J'] / ke0:+.2%} of "
+                      f"the impact energy, below the least a drop can reach ({floor:+.2%}: its whole free area at the "
+                      f"start); the force did work no surface could (README, \"The half reading's impact defect\")")
+        return {"surface_energy_floor_share": floor, "surface_energy_above_floor": bool(ok)}
+
     def _summary(self, final: Solver, writer) -> dict:
         from .plots import run_figures
         sc = self.sc
@@ -412,6 +441,7 @@ class ImpactRun:
             "frames": len(writer.frames),
             "symmetry_reflections": e.get("symmetry_reflections", 0),
         }
+        summ.update(self._surface_energy_check(e))
         (self.out / "summary.json").write_text(json.dumps(summ, indent=1, default=float))
         (self.out / "history.json").write_text(json.dumps(self.history, default=float))
         run_figures(final.p, sc, self.history, self.out)

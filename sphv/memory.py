@@ -67,7 +67,7 @@ def field_bytes(sc) -> dict[str, int]:
             from .registry import REGISTRY
             opts = REGISTRY.plugin("surface_tension", st).options({k: v for k, v in spec.items() if k != "model"}
                                                                  if isinstance(spec, dict) else {})
-            if opts.get("curvature_at") == "surface":
+            if opts.get("curvature_at") in ("surface", "half_force_depth"):
                 out["st_C"] = 8
     return out
 

@@ -41,8 +41,9 @@ def test_default_scene_bytes_per_particle():
     sc = load_scene(None, material=MAT, overrides={"drop.particles_per_diameter": 40})
     est = scene_memory(sc)
     # 478 + the Kirchhoff potential (8 B) + the budget maps (16 B) + balanced_csf's fields (88 B: a_st, st_n,
-    # kappa, st_Z, st_kbar, e_st, dedt_st; the drop scene's surface tension since 2026-12-16)
-    assert est["field_bytes_per_particle"] == 590
+    # kappa, st_Z, st_kbar, e_st, dedt_st; the drop scene's surface tension since 2026-12-16) + the concentration
+    # st_C (8 B) that its default curvature reading (half_force_depth, since 2026-12-17) keeps
+    assert est["field_bytes_per_particle"] == 598
     assert est["neighbour_candidates"] == pytest.approx(195.4, abs=0.1)
     assert 3500 < est["bytes_per_particle"] < 5000
     assert scene_memory(sc, 80)["peak_bytes"] > 7 * est["peak_bytes"]       # ~ (n/D)^3

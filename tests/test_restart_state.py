@@ -20,9 +20,9 @@ MAT = str(Path(__file__).resolve().parents[1] / "materials" / "36NHTU.yaml")
 CASES = {
     "seed": {},
     "balanced_csf": {"physics.surface_tension": "balanced_csf"},
-    # half_force_depth reads the concentration as 'surface' does and carries its reading depth besides
-    "balanced_csf_half_depth": {"physics.surface_tension": {"model": "balanced_csf",
-                                                            "curvature_at": "half_force_depth"}},
+    # the default (half_force_depth) reads the concentration as 'surface' does and carries its reading depth
+    # besides; the particle reading does neither
+    "balanced_csf_particle": {"physics.surface_tension": {"model": "balanced_csf", "curvature_at": "particle"}},
     "csf": {"physics.surface_tension": "csf"},
     "pairwise_st": {"physics.surface_tension": "pairwise"},
     "riemann_shifting": {"physics.dissipation": "riemann", "physics.regularisation": "shifting"},

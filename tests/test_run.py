@@ -55,6 +55,19 @@ def test_smoke_outputs(smoke):
     assert s["spread_factor_max"] > 1.0
     assert s["energy_error_max"] <= 0.04                 # the seed's criterion
     assert s["impact_time_s"] > 0 and s["frames"] >= 3
+    # the default scene has surface tension; its booked surface energy lies above the least a drop can reach
+    assert s["surface_energy_floor_share"] < 0 and s["surface_energy_above_floor"]
+    assert s["energy_budget_share"]["surface_J"] >= s["surface_energy_floor_share"]
+
+
+def test_surface_energy_floor_is_the_drops_whole_free_area():
+    """-sigma A0: a sphere's pi D^2 (its volume pi D^3 / 6) and a circle's pi D per unit depth (pi D^2 / 4),
+    and a part of the drop (a quarter scene's) has that part's area."""
+    from sphv.impact import surface_energy_floor
+    D, sig = 8e-6, 1.8
+    assert surface_energy_floor(sig, D, np.pi * D ** 3 / 6, 3) == pytest.approx(-sig * np.pi * D ** 2, rel=1e-14)
+    assert surface_energy_floor(sig, D, np.pi * D ** 2 / 4, 2) == pytest.approx(-sig * np.pi * D, rel=1e-14)
+    assert surface_energy_floor(sig, D, np.pi * D ** 3 / 24, 3) == pytest.approx(-sig * np.pi * D ** 2 / 4, rel=1e-14)
 
 
 def test_frames_read_with_vtk(smoke):

@@ -456,6 +456,63 @@ def test_curvature_at_half_the_force_depth_is_first_order_at_that_depth(geometry
     assert _mean_curvature_ratio(geometry, 20, "surface") < 1 + e[0] < _mean_curvature_ratio(geometry, 20, "particle")
 
 
+def _holed_rz_drop(seed):
+    """T1's (r, z) drop (16 per diameter, the surface reading), every particle jittered by up to 0.3 dx
+    and a random blob of them (radius 1-3 dx, centred anywhere in the drop, the axis included) taken out
+    to well outside it: the holes, thin walls and axis-facing surfaces that an impact makes, on which a
+    particle's depth estimate (C - 1/2) / |grad C| can say anything.  Evaluated once."""
+    from verification.cases.surface_tension import R_DROP, capillary_drop
+    s, mech, melt = capillary_drop("balanced_csf", 16, 2, laplace_start=True, dissipation="none",
+                                   geometry="axisymmetric", options={"curvature_at": "surface"})
+    rng = np.random.default_rng(seed)
+    dx = 2 * R_DROP / 16
+    nr = s.p.n_real
+    x = s.p.x[:nr]
+    x[:, :2] += rng.uniform(-0.3, 0.3, (nr, 2)) * dx
+    x[:, 0] = np.abs(x[:, 0])
+    c = np.array([rng.uniform(0, 0.8 * R_DROP), rng.uniform(-0.8 * R_DROP, 0.8 * R_DROP)])
+    blob = np.linalg.norm(x[:, :2] - c, axis=1) < rng.uniform(1, 3) * dx
+    x[blob, 1] += 4 * R_DROP
+    s.run(1e-30)
+    return s, mech
+
+
+@settings(max_examples=8, deadline=None)
+@given(seed=st.integers(0, 2 ** 31))
+def test_an_off_particle_reading_stays_within_twice_the_particles_curvatures(seed):
+    """Reading the curvature off the particle (``surface``, ``half_force_depth``) moves it along the normal
+    by the depth estimate: the meridional curvature k becomes k / (1 + k d), kept within 2 k, and the
+    azimuthal one -n_r / r becomes -n_r / (r - d n_r), the ring's radius kept above r / 2.  So on any
+    particle set every reading's curvature is bounded by twice the particle's principal curvatures,
+    |kappa| <= 2 (|k| (2 - w) + w |n_r| / r), w = min(r / h, 1) the axis blend.  This is the check that
+    the (r, z) impact's defect would have failed: a melt particle 0.8 dx from the axis on the wall of a
+    hole there read 800 / dx, its ring's radius put across the axis by a depth estimate of 1.7 h, and the
+    capillary work ended at -2.9 % of the impact energy (README, "The half reading's impact defect")."""
+    from sphv.surface_tension.csf import curvature_sweep
+    s, mech = _holed_rz_drop(seed)
+    p, nl, st_m = s.p, s.nl, mech.surface_tension
+    nr, h = p.n_real, mech.h
+    rho_s = mech.geometry.pair_density(p)
+    coef = np.ones(p.n)
+    r = np.abs(p.x[:, 0])
+
+    def kappa(axis_r, conc, dread):
+        k, a = np.zeros(p.n), np.zeros((p.n, 3))
+        curvature_sweep(mech.box, p.x, p.m, rho_s, p.rho, nr, nl.off, nl.nbr, mech.kernel.kid, h, mech.s, st_m.w0,
+                        p["st_n"], st_m.threshold, coef, axis_r, p["st_Z"], k, a, conc, st_m.dscale, None, dread)
+        return k[:nr]
+    k_plane = kappa(np.empty(0), None, 0.0)             # the meridional curvature at the particle
+    n = p["st_n"][:nr]
+    ln = np.linalg.norm(n, axis=1)
+    ur = np.divide(n[:, 0], ln, out=np.zeros(nr), where=ln > 0)
+    w = np.minimum(r[:nr] / h, 1.0)
+    bound = 2 * (np.abs(k_plane) * (2 - w) + w * np.abs(ur) / np.maximum(r[:nr], 1e-3 * h))
+    dF = 0.5 * st_m.flat_force_depth(mech.kernel, 2, h, st_m.dx)
+    for dread in (0.0, dF):
+        k = kappa(r, p["st_C"], dread)
+        assert np.all(np.abs(k) <= bound * (1 + 1e-9)), (dread, np.max(np.abs(k) / np.maximum(bound, 1e-300)))
+
+
 def test_the_flat_surface_force_depths():
     """d_F on a flat surface of the quintic lattice at h = dx: the pressure defect's (balanced_csf) is grad C's
     signed profile over its two layers, -0.4629 / -0.0375 (2D) in units of 1 / h: (0.4629 x 0.5 + 0.0375 x 1.5) /
@@ -518,8 +575,8 @@ def test_the_default_scene_has_the_verified_surface_tension():
     on = build(load_scene(None, overrides={"geometry": "2d", "drop.particles_per_diameter": 8}))
     st = on[1][0].surface_tension
     assert st.active and st.name == DEFAULT_SURFACE_TENSION == "balanced_csf"
-    # the particle reading: half_force_depth passes T1 and T2 but moved the (r, z) impact's answer (README)
-    assert st.describe()["curvature_at"] == "particle"
+    # half the force's depth: the reading that passes T1 and T2 in every geometry (README)
+    assert st.describe()["curvature_at"] == "half_force_depth" and st.reads_concentration
     assert st.sigma[0] == pytest.approx(1.8)
     off = build(load_scene(None, overrides={"geometry": "2d", "drop.particles_per_diameter": 8,
                                             "physics.surface_tension": None}))

@@ -23,6 +23,8 @@ The price: one more stress sweep per evaluation (the unit pressure's), paid only
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 from numba import njit, prange
 
@@ -106,7 +108,7 @@ START_SWEEPS = 5000
           low=0.0, low_open=True, high=0.6,
           why="0 would take every bulk particle's noise for a surface; above 0.6 a flat surface's outer layer (0.46) "
               "no longer counts fully"),
-    CURVATURE_AT,
+    replace(CURVATURE_AT, default="half_force_depth"),
     Param("carry_weight", 0.1, "1", "lam: the weight of the melt neighbours' previous carried curvature (their Shepard "
           "mean) against the reliable neighbours' curvature, as a fraction of a flat surface's outer layer: on the "
           "surface it smooths the particle-to-particle noise of Morris's curvature (a share ~ lam / (1 + lam)); "
@@ -122,7 +124,7 @@ class BalancedCSF(CSF):
     name = "balanced_csf"
     carried = CSF.carried + ("Zs",)      # the flat surface's weight at the scene's lattice
 
-    def __init__(self, normal_threshold=0.2, curvature_at="particle", carry_weight=0.1):
+    def __init__(self, normal_threshold=0.2, curvature_at="half_force_depth", carry_weight=0.1):
         super().__init__(normal_threshold, curvature_at)
         self.carry = float(carry_weight)
 

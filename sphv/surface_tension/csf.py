@@ -153,11 +153,17 @@ def curvature_sweep(box, x, m, rho, rho_phys, n_real, off, nbr, kid, h, s, w0, n
             # the azimuthal curvature -n_r / r; within h of the axis blended into the in-plane one, which it
             # equals on the axis by symmetry (-n_r / r -> the meridional curvature as r -> 0), since there a
             # small error in n_r divided by a small r is a large force (a spurious normal at r = dx / 2 drove
-            # a static drop unstable).  At the surface: the ring's radius there, r - d n_r (n inwards).
+            # a static drop unstable).  At the surface: the ring's radius there, r - d n_r (n inwards), kept
+            # above r / 2, as the meridional reading is kept within twice the particle's (1 + k d >= 1 / 2).
+            # (Unbounded, it drove the (r, z) impact: a melt particle 0.8 dx from the axis on the wall of a
+            # hole there, its depth estimate 1.7 h (C ~ 1), put the ring's radius across the axis, and the
+            # old floor of 1e-3 h read its curvature as 800 / dx; the capillary work ended at -2.9 % of the
+            # impact energy, more than the drop's whole surface energy.  tests/test_surface_tension.py,
+            # the readings' bound on random particle sets.)
             k = k / max(1.0 + k * d, 0.5)
             ra = axis_r[i]
             wa = min(ra / h, 1.0)
-            k += wa * (-u0 / max(ra - d * u0, 1e-3 * h)) + (1.0 - wa) * k
+            k += wa * (-u0 / max(ra - d * u0, 0.5 * ra, 1e-3 * h)) + (1.0 - wa) * k
         elif dim == 3:
             k = k / max(1.0 + 0.5 * k * d, 0.5)      # the mean curvature with k_1 = k_2 (a sphere's offset)
         else:
@@ -299,7 +305,9 @@ CURVATURE_AT = Param("curvature_at", "particle", "1", "where the curvature is ta
                      "level set half the capillary force's depth d_F below the surface, d_F its force-weighted mean "
                      "depth on a flat surface of the scene's lattice: the static curvature is then high by d_F / 2R "
                      "instead of d / R, and a mode-2 oscillation's curvature bias cancels the force's depth to first "
-                     "order, as the particle reading's roughly does)",
+                     "order, as the particle reading's roughly does; balanced_csf's default: it passes T1 and T2 in "
+                     "2D, (r, z) and 3D, where the particle reading fails T1 by 5.3 % in (r, z) and 3D).  Off the "
+                     "particle the meridional curvature is kept within 2 k and the ring's radius above r / 2",
                      choices=("particle", "surface", "half_force_depth"))
 
 
