@@ -393,11 +393,11 @@ class ImpactRun:
         """The impact's booked surface energy against :func:`surface_energy_floor` (shares of the impact
         energy), with a warning where it lies below."""
         budget, ke0 = e.get("impact_energy_budget") or {}, e.get("impact_energy_J")
-        sigma = self.mats[0].surface_tension if getattr(self, "mats", None) else None
-        if "surface_J" not in budget or not ke0 or not sigma or getattr(self, "drop_volume", None) is None:
+        sigma = self.mats[0].surface_tension
+        if "surface_J" not in budget or not ke0 or not sigma:
             return {}
-        floor = surface_energy_floor(sigma, self.sc.drop.diameter, self.drop_volume, 3 if self.sc.dim == 3 or
-                                     self.sc.geometry == "axisymmetric" else 2) / ke0
+        space_dim = 3 if self.sc.geometry == "axisymmetric" else self.sc.dim       # (r, z) is a 3D drop
+        floor = surface_energy_floor(sigma, self.sc.drop.diameter, self.drop_volume, space_dim) / ke0
         ok = budget["surface_J"] / ke0 >= floor
         if not ok and not self.quiet:
             self.echo(f"warning: the capillary force booked a surface energy of {budget['surface_J'] / ke0:+.2%} of "

@@ -63,11 +63,11 @@ def field_bytes(sc) -> dict[str, int]:
     st = spec.get("model") if isinstance(spec, dict) else spec
     if st and st != "none":
         out.update(_SURFACE_FIELDS.get(st, {"a_st": 24, "e_st": 8, "dedt_st": 8}))
-        if st in ("csf", "balanced_csf"):     # the curvature read on the surface keeps the concentration
+        if st in ("csf", "balanced_csf"):     # a curvature read off the particle keeps the concentration
             from .registry import REGISTRY
-            opts = REGISTRY.plugin("surface_tension", st).options({k: v for k, v in spec.items() if k != "model"}
-                                                                 if isinstance(spec, dict) else {})
-            if opts.get("curvature_at") in ("surface", "half_force_depth"):
+            plug = REGISTRY.plugin("surface_tension", st)
+            opts = plug.options({k: v for k, v in spec.items() if k != "model"} if isinstance(spec, dict) else {})
+            if plug.obj(**opts).reads_concentration:      # the model's own rule, not a copy of its readings
                 out["st_C"] = 8
     return out
 
