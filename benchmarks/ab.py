@@ -8,7 +8,8 @@ turn on the same particles, ``CALLS`` times each (default 60), alternating which
 checks that the two give the same bits, and prints per case the best and median times and the median of
 the pairs' new/old ratios. That median is the figure to quote: a drift of the machine's speed hits both
 calls of a pair alike. The cases are a jittered quintic lattice in 2D with and without the (r, z) axis
-term (120 x 120) and in 3D with and without the corrected gradient (24^3). They run the stress and
+term (120 x 120) and in 3D with and without the corrected gradient (24^3), and the 3D lattice unjittered
+(as a substrate at rest is: its shell of neighbours at exactly the support). They run the stress and
 velocity-gradient terms only, so a change in the per-pair overhead shows most. Use one thread
 (``NUMBA_NUM_THREADS=1``) unless the change is about threading. The old copy compiles into its own
 cache on its first run.
@@ -38,7 +39,7 @@ def _old_package(tree: Path):
     return old
 
 
-def _case(dim, n, axis, corrected):
+def _case(dim, n, axis, corrected, jitter=0.05):
     from sphv.kernels import KERNELS
     from sphv.neighbours import Domain, build
     from sphv.pairs import box_of
@@ -49,7 +50,7 @@ def _case(dim, n, axis, corrected):
     N = pts.shape[0]
     rng = np.random.default_rng(0)
     x = np.zeros((N, 3))
-    x[:, :dim] = pts + 0.05 * rng.standard_normal((N, dim))
+    x[:, :dim] = pts + jitter * rng.standard_normal((N, dim))
     v = 0.01 * rng.standard_normal((N, 3))
     rho = 1.0 + 0.01 * rng.random(N)
     sig = 0.01 * rng.standard_normal((N, 6))
@@ -70,9 +71,10 @@ def main(argv):
     old = _old_package(Path(argv[0]).resolve())
     calls = int(argv[1]) if len(argv) > 1 else 60
     import sphv.mechanics.momentum as new
-    for dim, n, axis, corrected in ((2, 120, True, False), (2, 120, False, False), (3, 24, False, False),
-                                    (3, 24, False, True)):
-        args, axis_q, out, N = _case(dim, n, axis, corrected)
+    for dim, n, axis, corrected, jitter in ((2, 120, True, False, 0.05), (2, 120, False, False, 0.05),
+                                            (3, 24, False, False, 0.05), (3, 24, False, True, 0.05),
+                                            (3, 24, False, False, 0.0)):
+        args, axis_q, out, N = _case(dim, n, axis, corrected, jitter)
         got = {}
         for name, mod in (("old", old), ("new", new)):
             mod.momentum_sweep(*args, axis_q=axis_q)
@@ -86,7 +88,8 @@ def main(argv):
                 mod.momentum_sweep(*args, axis_q=axis_q)
                 ts[name].append(time.perf_counter() - t)
         o, w = np.array(ts["old"]), np.array(ts["new"])
-        print(f"{dim}D{' (r, z) axis term' if axis else ''}{' corrected' if corrected else ''}, {N} particles: "
+        print(f"{dim}D{' (r, z) axis term' if axis else ''}{' corrected' if corrected else ''}"
+              f"{', unjittered' if jitter == 0 else ''}, {N} particles: "
               f"old best {o.min() * 1e3:.2f} / median {np.median(o) * 1e3:.2f} ms, new best {w.min() * 1e3:.2f} / "
               f"median {np.median(w) * 1e3:.2f} ms; new / old, median of the pairs: {np.median(w / o):.3f}; "
               f"same bits: {same}", flush=True)

@@ -21,6 +21,30 @@ from .conduction import _ceiling, ceiling_rate, ceiling_sweep
 EVERY = 100
 
 
+def own_list_ceiling(ceil, solver):
+    """(the ceiling's sweep on the run's own particles and lists now as a zero-argument callable, its
+    candidates per real particle): the same arithmetic as on its lattice, but over the pairs the run's
+    evaluations sweep (the lists cut to 1.04 x the support, mirror ghosts as neighbours), the ceiling's
+    cubic stretched to the run kernel's support.  A run's evaluations per second over this sweep's rate
+    is the cost of its physics per listed pair; over the lattice's, that times the cost of its lists."""
+    nl = solver._nl_cut if solver._nl_cut is not None else solver.nl
+    p = solver.p
+    mech = next(m for m in solver.modules if getattr(m, "kernel", None) is not None and hasattr(m, "h"))
+    nr, n = p.n_real, p.n
+    off = np.concatenate([nl.off, np.full(n - nr, nl.off[-1], dtype=nl.off.dtype)])   # ghosts: no row
+    x = np.ascontiguousarray(p.x[:n], dtype=np.float64)
+    rng = np.random.default_rng(0)
+    m = np.ones(n)
+    sig, q = rng.random((n, 6)), rng.random((n, 3))
+    acc, de = np.zeros((n, 3)), np.zeros(n)
+    hc = mech.h * mech.kernel.support / 2.0          # the ceiling's cubic reaches 2 hc
+
+    def run():
+        ceil.sweep(x, m, m, sig, q, off, nl.nbr, hc, acc, de)
+    run()
+    return run, nl.off[nr] / max(nr, 1)
+
+
 def main(quick=False, out=Path("reports/bench")):
     from sphv.impact import run_scene
     from sphv.particles import lattice
@@ -42,7 +66,8 @@ def main(quick=False, out=Path("reports/bench")):
     # before it; the median of the blocks' ratios is quoted (the sweeps' own time is taken out of the wall)
     from sphv.solver import Solver
     cfn = ceiling_sweep(ceil, xc)
-    blocks, state = [], {"t": None, "evals": 0, "ceiling_s": 0.0, "rate": None}
+    blocks, own, cands = [], [], []
+    state = {"t": None, "evals": 0, "ceiling_s": 0.0, "rate": None, "own_rate": None}
     orig_step = Solver.step
 
     def step(self, dt):
@@ -53,11 +78,19 @@ def main(quick=False, out=Path("reports/bench")):
         if state["evals"] >= self.integrator.evaluations * EVERY or state["t"] is None:
             now = time.perf_counter()
             if state["t"] is not None:
-                blocks.append(self.p.n_real * state["evals"] / (now - state["t"]) / state["rate"])
+                rate = self.p.n_real * state["evals"] / (now - state["t"])
+                blocks.append(rate / state["rate"])
+                own.append(rate / state["own_rate"])
             c0 = time.perf_counter()
             cfn()
             c1 = time.perf_counter()
-            state.update(t=c1, evals=0, rate=len(xc) / (c1 - c0), ceiling_s=state["ceiling_s"] + c1 - c0)
+            ofn, nc = own_list_ceiling(ceil, self)
+            c2 = time.perf_counter()
+            ofn()
+            c3 = time.perf_counter()
+            cands.append(nc)
+            state.update(t=c3, evals=0, rate=len(xc) / (c1 - c0), own_rate=self.p.n_real / (c3 - c2),
+                         ceiling_s=state["ceiling_s"] + c3 - c0)
     Solver.step = step
     try:
         with tempfile.TemporaryDirectory() as tmp:
@@ -82,6 +115,10 @@ def main(quick=False, out=Path("reports/bench")):
            "ratio_interleaved_median": float(np.median(blocks)) if blocks else float("nan"),
            "ratio_interleaved_range": [float(np.min(blocks)), float(np.max(blocks))] if blocks else None,
            "interleaved_blocks": len(blocks),
+           "ratio_own_lists_median": float(np.median(own)) if own else float("nan"),
+           "candidates_per_particle": float(np.median(cands)) if cands else float("nan"),
+           "ceiling_neighbours_per_particle": float(len(ceil._neighbours(np.ascontiguousarray(xc, dtype=np.float64),
+                                                                         1.3)[1]) / len(xc)),
            "estimate_s": ex["cost_estimate_s"], "energy_error_max": summ["energy_error_max"]}
     (out / "impact.json").write_text(json.dumps(res, indent=1))
     print(f"preview run, {n} particles ({ppd} per diameter), quarter 3D:")
@@ -92,6 +129,10 @@ def main(quick=False, out=Path("reports/bench")):
     if blocks:
         print(f"  interleaved: median {res['ratio_interleaved_median']:.3f} of the ceiling over {len(blocks)} blocks "
               f"of {EVERY} steps (range {res['ratio_interleaved_range'][0]:.3f}-{res['ratio_interleaved_range'][1]:.3f})")
+    if own:
+        print(f"  against the ceiling's sweep on the run's own lists ({res['candidates_per_particle']:.0f} candidates a "
+              f"particle, the lattice's {res['ceiling_neighbours_per_particle']:.0f}): median "
+              f"{res['ratio_own_lists_median']:.3f}")
     print(f"  thermal stage: {res['thermal_simulated_ns']:.0f} ns in {res['wall_thermal_s']:.2f} s "
           f"({100 * res['wall_thermal_s'] / max(res['wall_impact_s'], 1e-9):.1f} % of the impact stage's cost)")
     print(f"  total wall {total:.1f} s (estimate from sphv explain: {ex['cost_estimate_s']:.0f} s)")

@@ -10,6 +10,7 @@ same run (``../shared/bench/pairloop_ceiling.py``), since this machine is shared
 from __future__ import annotations
 
 import json
+import math
 import os
 import platform
 import sys
@@ -77,6 +78,10 @@ def _impact(rec):
                f"of steps, each against a ceiling sweep timed just before it; range "
                f"{rec['ratio_interleaved_range'][0]:.3f}-{rec['ratio_interleaved_range'][1]:.3f})"
                if rec.get("interleaved_blocks") else "")
+            + (f"; against the ceiling's sweep run on the preview's own lists ({rec['candidates_per_particle']:.0f} "
+               f"candidates a particle, mirror ghosts among them, against the lattice's "
+               f"{rec['ceiling_neighbours_per_particle']:.0f}), interleaved as well: **{rec['ratio_own_lists_median']:.3f}**"
+               if math.isfinite(rec.get("ratio_own_lists_median", math.nan)) else "")
             + f"; thermal stage {rec['thermal_simulated_ns']:.0f} ns in {rec['wall_thermal_s']:.2f} s; "
             f"whole run {rec['wall_total_s']:.1f} s (`sphv run --explain` estimated {rec['estimate_s']:.0f} s); "
             f"largest energy error {rec['energy_error_max']:.2%}."]

@@ -135,6 +135,46 @@ def test_corrected_gradient_is_exact_for_linear_velocity(seed, n, dim, kernel, j
                                atol=1e-7 * np.abs(G).max())
 
 
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2 ** 31), kernel=st.sampled_from(sorted(KERNELS)),
+       jitter=st.sampled_from([0.0, 1e-13, 1e-3, 0.05, 0.3]))
+def test_the_sweep_is_the_sum_over_every_pair(seed, kernel, jitter):
+    """The momentum sweep's stress term and velocity gradient are the sums over every pair of particles,
+    written out here in NumPy with the kernel's own gradient, from lists built 30 % beyond the support
+    (a listed pair beyond it must add nothing); on a lattice whose shell of neighbours sits at exactly
+    the support (jitter 0, and 1e-13 of a spacing either side) and on jittered ones, where the pairs
+    just inside the support carry a weight.  Tolerance: the sums' round-off, 1e-12 of the sum of their
+    terms' sizes; a dropped pair with a weight shows above it (checked: skipping the pairs with
+    |(dw/dq)/q| < 1e-3 fails at jitter 1e-3).  (A sweep that skipped the pairs beyond the support,
+    tried 2026-12-17, gave the same bits and no measurable gain: benchmarks.ab, 0.98-1.08.)"""
+    from sphv.mechanics.momentum import momentum_sweep
+    k = KERNELS[kernel]
+    rng = np.random.default_rng(seed)
+    h = 3.0 / k.support                            # the support is 3 spacings: its shell holds lattice points
+    g = np.arange(7, dtype=float)
+    x = np.stack(np.meshgrid(g, g, g, indexing="ij"), -1).reshape(-1, 3)
+    x += jitter * rng.standard_normal(x.shape)
+    n = x.shape[0]
+    v = rng.standard_normal((n, 3))
+    m = 1.0 + 0.1 * rng.random(n)
+    rho = 1.0 + 0.1 * rng.random(n)
+    sig = rng.standard_normal((n, 6))
+    B = np.tile([1.0, 1.0, 1.0, 0.0, 0.0, 0.0], (n, 1))     # the corrected path with B = I: the plain sums
+    nl = build(x, 1.3 * k.support * h)
+    dvdt, L, eav = np.zeros((n, 3)), np.zeros((n, 9)), np.zeros(n)
+    momentum_sweep(box_of(Domain.open().length, 3), x, v, m, rho, sig, B, n, nl.off, nl.nbr, k.kid, h,
+                   k.norm(3, h) / h ** 2, None, None, None, None, dvdt, L, eav, None, None)
+    gW = k.grad(x[:, None, :] - x[None, :, :], h, 3)                   # grad_a W_ab, every pair
+    S = sig[:, [0, 3, 4, 3, 1, 5, 4, 5, 2]].reshape(n, 3, 3)
+    c = m[None, :] / (rho[:, None] * rho[None, :])
+    terms = c[:, :, None] * np.einsum("abkl,abl->abk", S[:, None] + S[None, :], gW)
+    u = v[None, :, :] - v[:, None, :]
+    gterms = (m / rho)[None, :, None, None] * u[:, :, :, None] * gW[:, :, None, :]
+    np.testing.assert_allclose(dvdt, terms.sum(1), rtol=0, atol=1e-12 * np.abs(terms).sum(1).max())
+    np.testing.assert_allclose(L, gterms.sum(1).reshape(n, 9), rtol=0,
+                               atol=1e-12 * np.abs(gterms).sum(1).max())
+
+
 def test_anisotropic_stress_breaks_angular_momentum():
     """Documented limitation of the seed's form: a non-central pair force with deviatoric stress."""
     x, v, m, rho, sig, cs, h = _cloud(5, 200, 2, isotropic=False)
