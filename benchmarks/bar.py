@@ -9,12 +9,25 @@ steps of 1 ns with two evaluations a step (Heun here), at 200 m/s onto a rigid f
 Reported: wall time of the stepping (compile excluded: one warm-up step first), with 1 and 2
 threads, pair visits per second of the momentum sweep, and the bar's final height (the Taylor
 test's answer, to see that the runs compared did the same thing).  The issue that asked for this
-measured PySPH at 24.5-25.4 s (1 thread) and 14.1 s (2 threads) on this machine.  Results:
+measured PySPH at 24.5-25.4 s (1 thread) and 14.1 s (2 threads) on this machine.
+
+**The peer in the same run.**  With ``SPHV_PYSPH`` naming a Python that has PySPH 1.0b2 (``pip install
+pysph==1.0b2`` in a virtual environment: Cython, compyle, cyarray, mako), the peer's own example is run
+too (``python -m pysph.examples.solid_mech.taylor_bar --tf 2e-6 --disable-output``, ``--openmp`` with
+OMP_NUM_THREADS for 2 threads; its "Run took" seconds, which leave out its code generation and
+compilation), ROUNDS times per thread count, alternating with sphv's half-pair bar, and the median of the
+pairs' ratios is quoted: this shared machine's speed drifts by a factor of 1.5 within minutes (2026-12-17:
+PySPH 45.0, 42.9, 27.8 s in one half hour), so only a ratio of neighbouring runs means anything.  The peer's
+example also carries its 80 rigid plate particles, which sphv replaces by the mirror plane.  Results:
 ``OUT/bar.json``.
 """
 from __future__ import annotations
 
+import os
+import re
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -56,6 +69,54 @@ def solver(pair_loop="gather"):
 PEER_S = {1: 24.95, 2: 14.1}
 
 
+#: the environment variable naming a Python with PySPH 1.0b2, the peer's example's arguments, and how many
+#: alternating pairs of runs (peer, sphv) are timed per thread count
+PEER_ENV = "SPHV_PYSPH"
+PEER_ARGS = ["-m", "pysph.examples.solid_mech.taylor_bar", "--tf", "2e-6", "--disable-output"]
+ROUNDS = 3
+
+
+def peer_seconds(python, nthreads, workdir):
+    """PySPH's own Taylor-bar example, 2 000 steps of 1 ns: the seconds its solver loop took ("Run took")."""
+    cmd = [python, *PEER_ARGS, "-d", str(workdir)] + (["--openmp"] if nthreads > 1 else [])
+    env = {**os.environ, "OMP_NUM_THREADS": str(nthreads)}
+    done = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=workdir, timeout=3600)
+    found = re.search(r"Run took:\s*([0-9.eE+-]+)", done.stdout + done.stderr)
+    if done.returncode or not found:
+        tail = (done.stdout + done.stderr).strip().splitlines()[-3:]
+        raise RuntimeError(f"the peer's run failed ({' '.join(cmd)}, exit {done.returncode}): {' | '.join(tail)}")
+    return float(found.group(1))
+
+
+def _sphv_bar(nthreads, loop, steps):
+    """(the stepping's wall time, the solver after it): sphv's bar, one warm-up step excluded."""
+    with threads(nthreads) as used:
+        s = solver(loop)
+        s.run(1e-9, dt=1e-9)                        # warm-up: compiled (or loaded from the cache)
+        t0 = time.perf_counter()
+        s.run((steps + 1) * 1e-9, dt=1e-9)
+        return time.perf_counter() - t0, s, used
+
+
+def peer_interleaved(python, steps=2000, thread_counts=(1, 2), rounds=ROUNDS):
+    """Per thread count: the peer's and sphv's (half-pair) times, run alternately, and the median of the
+    pairs' ratios peer / sphv (the figure to quote: both runs of a pair see the machine alike)."""
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for t in thread_counts:
+            peer_seconds(python, t, tmp)                # warm-up: its code generated and compiled
+            ps, ss = [], []
+            for r in range(rounds):
+                for who in (("peer", "sphv") if r % 2 == 0 else ("sphv", "peer")):
+                    if who == "peer":
+                        ps.append(peer_seconds(python, t, tmp))
+                    else:
+                        ss.append(_sphv_bar(t, "half", steps)[0])
+            rows.append({"threads": t, "peer_s": ps, "sphv_half_s": ss,
+                         "ratio_median": float(np.median(np.array(ps) / np.array(ss)))})
+    return rows
+
+
 def run(steps=2000, thread_counts=(1, 2), repeats=5):
     from sphv.particles import lattice
     from .conduction import _ceiling, ceiling_rate
@@ -63,12 +124,8 @@ def run(steps=2000, thread_counts=(1, 2), repeats=5):
     xc = lattice([0.0] * 3, [30.0] * 3, 1.0)
     out = {"particles": 21 * 67, "steps": steps, "dt_s": 1e-9, "ceiling": path, "runs": []}
     for t, loop in ((t, loop) for t in thread_counts for loop in ("gather", "half")):
-        with threads(t) as used:
-            s = solver(loop)
-            s.run(1e-9, dt=1e-9)                        # warm-up: compiled (or loaded from the cache)
-            t0 = time.perf_counter()
-            s.run((steps + 1) * 1e-9, dt=1e-9)
-            wall = time.perf_counter() - t0
+        wall, s, used = _sphv_bar(t, loop, steps)
+        with threads(used):
             row = {"threads": used, "pair_loop": loop, "wall_s": wall, "step_s": wall / steps,
                    "pair_visits_per_s": 2 * steps * s.nl.n_pairs / wall,
                    "evaluations_per_s": 2 * steps * s.p.n_real / wall,
@@ -83,9 +140,15 @@ def run(steps=2000, thread_counts=(1, 2), repeats=5):
 
 
 def main(quick=False, out=Path("reports/bench")):
-    rec = {"date": time.strftime("%Y-%m-%dT%H:%M:%S"), **run(steps=200 if quick else 2000)}
+    steps = 200 if quick else 2000
+    rec = {"date": time.strftime("%Y-%m-%dT%H:%M:%S"), **run(steps=steps)}
     for row in rec["runs"]:
         echo(row)
+    python = os.environ.get(PEER_ENV)
+    if python and not quick:
+        rec["peer_measured"] = peer_interleaved(python, steps)
+        for row in rec["peer_measured"]:
+            echo(row)
     save(out, "bar", rec)
     return rec
 

@@ -50,10 +50,18 @@ def _bar(rec):
                     f"{_f(r.get('ratio_to_ceiling'))} | {r['final_height_mm']:.4f} mm |")
     peer = rec.get("peer_measured")
     head = (f"**2D Taylor bar** (`sphv bench bar`): PySPH's own elastic-plastic example rebuilt, {rec['particles']} "
-            f"particles, {rec['steps']} steps of 1 ns, Heun. The peer's time is "
-            + ("measured in the same run (" + peer + ")." if peer else
-               "the issue's measurement on this machine (24.5-25.4 s, 14.1 s with 2 threads); no PySPH was at hand."))
-    return [head, "", *rows]
+            f"particles, {rec['steps']} steps of 1 ns, Heun. 'Against PySPH' divides the issue's measurement of the "
+            f"peer on this machine (24.5-25.4 s, 14.1 s with 2 threads; another day)"
+            + (", and the peer was also run in this run, alternating with sphv's half-pair bar (the table after)."
+               if peer else "; no PySPH was at hand in this run."))
+    out = [head, "", *rows]
+    if peer:
+        out += ["", "| threads | PySPH 1.0b2, its own example | sphv, half-pair | PySPH / sphv, median of the pairs |",
+                "|---|---|---|---|"]
+        for r in peer:
+            out.append(f"| {r['threads']} | {' / '.join(f'{v:.1f}' for v in r['peer_s'])} s | "
+                       f"{' / '.join(f'{v:.1f}' for v in r['sphv_half_s'])} s | **{r['ratio_median']:.2f}x** |")
+    return out
 
 
 def _mechanics(rec):

@@ -32,6 +32,17 @@ def test_report_collects_records_and_regenerates_the_readme_section(tmp_path):
     assert readme.read_text().count(report.START) == 1
 
 
+def test_the_peer_timed_in_the_same_run_is_tabled(tmp_path):
+    """With the peer run beside sphv (SPHV_PYSPH), its times and the median of the pairs' ratios are listed."""
+    rec = _bar_record()
+    rec["peer_measured"] = [{"threads": 1, "peer_s": [42.9, 27.8, 30.0], "sphv_half_s": [25.7, 20.0, 21.0],
+                             "ratio_median": 1.43}]
+    text = "\n".join(report._bar(rec))
+    assert "42.9 / 27.8 / 30.0 s" in text and "25.7 / 20.0 / 21.0 s" in text and "**1.43x**" in text
+    assert "no PySPH was at hand" not in text
+    assert "no PySPH was at hand" in "\n".join(report._bar(_bar_record()))
+
+
 def test_a_readme_without_markers_is_refused(tmp_path):
     readme = tmp_path / "README.md"
     readme.write_text("# no markers\n")
