@@ -196,15 +196,19 @@ def _slab_pass(k, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, 
                     xs[j, 0] -= r * y0
                     xs[j, 1] -= r * y1
                     xs[j, 2] -= r * y2
+                # the gradient's columns within the dimension only (beyond it p is a signed zero, and
+                # +0.0 plus a signed zero is +0.0: the same bits as adding it)
                 g[j, 0] += vi * p0
-                g[j, 1] += vi * p1
-                g[j, 2] += vi * p2
                 g[j, 3] += vi * p3
-                g[j, 4] += vi * p4
-                g[j, 5] += vi * p5
                 g[j, 6] += vi * p6
-                g[j, 7] += vi * p7
-                g[j, 8] += vi * p8
+                if len(box) >= 2:
+                    g[j, 1] += vi * p1
+                    g[j, 4] += vi * p4
+                    g[j, 7] += vi * p7
+                if len(box) == 3:
+                    g[j, 2] += vi * p2
+                    g[j, 5] += vi * p5
+                    g[j, 8] += vi * p8
         acc[i, 0] += a0
         acc[i, 1] += a1
         acc[i, 2] += a2
