@@ -75,9 +75,14 @@ def slabs(x, n_real, width, dim):
     return slab, order, start
 
 
+#: the columns of the sweep's accumulator: acceleration (3), dissipation heating, conduction, pairwise
+#: viscosity's heating, XSPH (3), velocity gradient (9)
+NBUF = 18
+
+
 @njit(cache=True, inline="always")
 def _slab_pass(k, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat, xsph, slab, order,
-               start, acc, g, eav, q, xs, bad, aq, axis_q, visc):
+               start, buf, bad, aq, axis_q, visc):
     ih = 1.0 / h
     for t in range(start[k], start[k + 1]):
         i = order[t]
@@ -184,50 +189,50 @@ def _slab_pass(k, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, 
             if real:            # b's share, by the pair terms' symmetry
                 r = m[i] / m[j]
                 vi = m[i] / rho[i]
-                acc[j, 0] -= r * t0
-                acc[j, 1] -= r * t1
-                acc[j, 2] -= r * t2
-                eav[j] += r * e
-                if visc is not None:     # q's second column: the viscous heating
-                    q[j, 1] += r * cv
+                buf[j, 0] -= r * t0
+                buf[j, 1] -= r * t1
+                buf[j, 2] -= r * t2
+                buf[j, 3] += r * e
                 if heat is not None:
-                    q[j, 0] -= hq * (m[i] * rho[j]) / (m[j] * rho[i])
+                    buf[j, 4] -= hq * (m[i] * rho[j]) / (m[j] * rho[i])
+                if visc is not None:
+                    buf[j, 5] += r * cv
                 if xsph is not None:
-                    xs[j, 0] -= r * y0
-                    xs[j, 1] -= r * y1
-                    xs[j, 2] -= r * y2
+                    buf[j, 6] -= r * y0
+                    buf[j, 7] -= r * y1
+                    buf[j, 8] -= r * y2
                 # the gradient's columns within the dimension only (beyond it p is a signed zero, and
                 # +0.0 plus a signed zero is +0.0: the same bits as adding it)
-                g[j, 0] += vi * p0
-                g[j, 3] += vi * p3
-                g[j, 6] += vi * p6
+                buf[j, 9] += vi * p0
+                buf[j, 12] += vi * p3
+                buf[j, 15] += vi * p6
                 if len(box) >= 2:
-                    g[j, 1] += vi * p1
-                    g[j, 4] += vi * p4
-                    g[j, 7] += vi * p7
+                    buf[j, 10] += vi * p1
+                    buf[j, 13] += vi * p4
+                    buf[j, 16] += vi * p7
                 if len(box) == 3:
-                    g[j, 2] += vi * p2
-                    g[j, 5] += vi * p5
-                    g[j, 8] += vi * p8
-        acc[i, 0] += a0
-        acc[i, 1] += a1
-        acc[i, 2] += a2
-        eav[i] += ea
+                    buf[j, 11] += vi * p2
+                    buf[j, 14] += vi * p5
+                    buf[j, 17] += vi * p8
+        buf[i, 0] += a0
+        buf[i, 1] += a1
+        buf[i, 2] += a2
+        buf[i, 3] += ea
+        buf[i, 4] += qa
         if visc is not None:
-            q[i, 1] += ev
-        q[i, 0] += qa
-        xs[i, 0] += x0
-        xs[i, 1] += x1
-        xs[i, 2] += x2
-        g[i, 0] += g0
-        g[i, 1] += g1
-        g[i, 2] += g2
-        g[i, 3] += g3
-        g[i, 4] += g4
-        g[i, 5] += g5
-        g[i, 6] += g6
-        g[i, 7] += g7
-        g[i, 8] += g8
+            buf[i, 5] += ev
+        buf[i, 6] += x0
+        buf[i, 7] += x1
+        buf[i, 8] += x2
+        buf[i, 9] += g0
+        buf[i, 10] += g1
+        buf[i, 11] += g2
+        buf[i, 12] += g3
+        buf[i, 13] += g4
+        buf[i, 14] += g5
+        buf[i, 15] += g6
+        buf[i, 16] += g7
+        buf[i, 17] += g8
         if axis_q is not None:
             aq[i, 0] = qa0
             aq[i, 1] = qa1
@@ -247,37 +252,37 @@ def _momentum_sweep_half(box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s,
     """The outputs of :func:`sphv.mechanics.momentum.momentum_sweep` (without its continuity and rows
     arguments; ``axis_q``: the (r, z) axis term, ``visc``, ``de_visc``: the pairwise viscosity, as there), each pair evaluated once; ``slab``, ``order``, ``start`` from :func:`slabs`.  Returns False
     (and the outputs are not to be used) when a listed pair spans more than adjacent slabs."""
-    g = np.zeros((n_real, 9))
-    q = np.zeros((n_real, 2))          # the conduction's rate and the pairwise viscosity's heating
-    xs = np.zeros((n_real, 3))
+    # every sum a pair adds to, one row per particle (acceleration 0-2, dissipation heating 3, conduction 4,
+    # pairwise viscosity's heating 5, XSPH 6-8, velocity gradient 9-17): b's share of a pair then lands in
+    # three cache lines, not in one line of each of five arrays
+    buf = np.zeros((n_real, NBUF))
     bad = np.zeros(1, np.int64)
     aq = np.zeros((n_real if axis_q is not None else 0, 2))
-    for i in prange(n_real):
-        dvdt[i, 0] = 0.0
-        dvdt[i, 1] = 0.0
-        dvdt[i, 2] = 0.0
-        de_av[i] = 0.0
     ns = len(start) - 1
     for parity in range(2):
         for kk in prange((ns - parity + 1) // 2):
             _slab_pass(2 * kk + parity, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat,
-                       xsph, slab, order, start, dvdt, g, de_av, q, xs, bad, aq, axis_q, visc)
+                       xsph, slab, order, start, buf, bad, aq, axis_q, visc)
     for i in prange(n_real):
+        dvdt[i, 0] = buf[i, 0]
+        dvdt[i, 1] = buf[i, 1]
+        dvdt[i, 2] = buf[i, 2]
+        de_av[i] = buf[i, 3]
         if B is not None:
-            _row_times_b(L, B, i, 0, g[i, 0], g[i, 1], g[i, 2])
-            _row_times_b(L, B, i, 3, g[i, 3], g[i, 4], g[i, 5])
-            _row_times_b(L, B, i, 6, g[i, 6], g[i, 7], g[i, 8])
+            _row_times_b(L, B, i, 0, buf[i, 9], buf[i, 10], buf[i, 11])
+            _row_times_b(L, B, i, 3, buf[i, 12], buf[i, 13], buf[i, 14])
+            _row_times_b(L, B, i, 6, buf[i, 15], buf[i, 16], buf[i, 17])
         else:
             for k in range(9):
-                L[i, k] = g[i, k]
+                L[i, k] = buf[i, 9 + k]
         if axis_q is not None:
             _axis_times_b(axis_q, B, i, aq[i, 0], aq[i, 1])
         if heat is not None:
-            dedt_th[i] = q[i, 0] / rho[i]
+            dedt_th[i] = buf[i, 4] / rho[i]
         if visc is not None:
-            de_visc[i] = q[i, 1]
+            de_visc[i] = buf[i, 5]
         if xsph is not None:
-            xdot[i, 0] = v[i, 0] + xsph.eps * xs[i, 0]
-            xdot[i, 1] = v[i, 1] + xsph.eps * xs[i, 1]
-            xdot[i, 2] = v[i, 2] + xsph.eps * xs[i, 2]
+            xdot[i, 0] = v[i, 0] + xsph.eps * buf[i, 6]
+            xdot[i, 1] = v[i, 1] + xsph.eps * buf[i, 7]
+            xdot[i, 2] = v[i, 2] + xsph.eps * buf[i, 8]
     return bad[0] == 0
