@@ -25,16 +25,21 @@ from pathlib import Path
 import numpy as np
 
 
-def _old_package(tree: Path):
-    dst = Path(tempfile.gettempdir()) / "sphv_ab_old"
-    target = dst / "sphv_old"
+def copy_package(tree: Path, name: str) -> None:
+    """``tree``'s sphv package importable as ``name`` (copied to a temporary folder; sphv's modules import
+    each other relatively, so the copy is a package of its own, with its own numba cache)."""
+    dst = Path(tempfile.gettempdir()) / f"sphv_ab_{name}"
     src = tree / "sphv"
     if not (src / "__init__.py").is_file():
         raise SystemExit(f"benchmarks.ab: {tree} has no sphv package (expected {src}/__init__.py)")
-    # copy2 keeps the files' times, so numba's cache of the old copy stays valid from one run to the next
-    shutil.copytree(src, target, ignore=shutil.ignore_patterns("__pycache__"), copy_function=shutil.copy2,
+    # copy2 keeps the files' times, so numba's cache of the copy stays valid from one run to the next
+    shutil.copytree(src, dst / name, ignore=shutil.ignore_patterns("__pycache__"), copy_function=shutil.copy2,
                     dirs_exist_ok=True)
     sys.path.insert(0, str(dst))
+
+
+def _old_package(tree: Path):
+    copy_package(tree, "sphv_old")
     import sphv_old.mechanics.momentum as old
     return old
 

@@ -17,25 +17,19 @@ the two give the same bits.  Use one thread (``NUMBA_NUM_THREADS=1``) unless the
 from __future__ import annotations
 
 import importlib
-import shutil
 import sys
-import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
+from .ab import copy_package
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def _copy(tree: Path, name: str):
-    src = tree / "sphv"
-    if not (src / "__init__.py").is_file():
-        raise SystemExit(f"benchmarks.ab_half: {tree} has no sphv package (expected {src}/__init__.py)")
-    dst = Path(tempfile.gettempdir()) / f"sphv_ab_half_{name}"
-    shutil.rmtree(dst, ignore_errors=True)
-    shutil.copytree(src, dst / name, ignore=shutil.ignore_patterns("__pycache__"), copy_function=shutil.copy2)
-    sys.path.insert(0, str(dst))
+    copy_package(tree, name)
     return importlib.import_module(name + ".mechanics.halfpair")
 
 

@@ -56,6 +56,7 @@ def ceiling_sweep(ceil, x_unit, seed=0):
     def run():
         ceil.sweep(x, m, m, sig, q, off, nbr, 1.3, acc, de)
     run()
+    run.neighbours = len(nbr) / max(n, 1)          # the ceiling's neighbours a particle on these positions
     return run
 
 

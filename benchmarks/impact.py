@@ -39,9 +39,8 @@ def own_list_ceiling(ceil, solver):
     acc, de = np.zeros((n, 3)), np.zeros(n)
     hc = mech.h * mech.kernel.support / 2.0          # the ceiling's cubic reaches 2 hc
 
-    def run():
+    def run():            # compiled already: the lattice's sweep (ceiling_sweep) has the same types
         ceil.sweep(x, m, m, sig, q, off, nl.nbr, hc, acc, de)
-    run()
     return run, nl.off[nr] / max(nr, 1)
 
 
@@ -117,8 +116,7 @@ def main(quick=False, out=Path("reports/bench")):
            "interleaved_blocks": len(blocks),
            "ratio_own_lists_median": float(np.median(own)) if own else float("nan"),
            "candidates_per_particle": float(np.median(cands)) if cands else float("nan"),
-           "ceiling_neighbours_per_particle": float(len(ceil._neighbours(np.ascontiguousarray(xc, dtype=np.float64),
-                                                                         1.3)[1]) / len(xc)),
+           "ceiling_neighbours_per_particle": cfn.neighbours,
            "estimate_s": ex["cost_estimate_s"], "energy_error_max": summ["energy_error_max"]}
     (out / "impact.json").write_text(json.dumps(res, indent=1))
     print(f"preview run, {n} particles ({ppd} per diameter), quarter 3D:")
