@@ -290,3 +290,56 @@ def absorbing_layer(x, bottom: float, dx: float, axis: int, c_normal, c_shear, r
     for a in range(3):
         g[:, a] = (cn if a == axis else cs) / dx * shape / norm
     return g
+
+
+#: the tangential spring of the viscous-spring boundary, K_T = alpha_T G / R: Liu, Du, Wang & Deng (2006,
+#: Earthq. Eng. Eng. Vib. 5:93), their recommended 3D value (their range 0.5-1)
+SPRING_ALPHA_T = 2.0 / 3.0
+
+
+def poisson_ratio(material, eos) -> float:
+    """nu = (3 K - 2 G) / (2 (3 K + G)) from the EOS's reference bulk modulus K = rho c_b^2 and G."""
+    K = material.density * float(eos.sound_speed(material, material.density)) ** 2
+    G = material.shear_modulus or 0.0
+    return float((3.0 * K - 2.0 * G) / (2.0 * (3.0 * K + G)))
+
+
+def boussinesq_stiffness(r, depth: float, G: float, nu: float) -> tuple[np.ndarray, np.ndarray]:
+    """(K_N, K_T), Pa/m: the springs per unit area of a viscous-spring boundary on the plane ``depth``
+    below a half-space's surface, at distance ``r`` from the axis of a load on that surface.
+
+    K_N is the static ratio of the normal traction to the normal displacement on that plane in
+    Boussinesq's solution for a point load on an elastic half-space (Johnson, Contact Mechanics,
+    1985, eqs. 3.21-3.22: sigma_zz = -3 P z^3 / (2 pi R^5), u_z = P / (4 pi G R) (z^2 / R^2 + 2 (1 - nu))),
+    so the iron below the plane carries the drop's quasi-static load by its stiffness:
+
+        K_N = 6 G cos^3(theta) / (R (cos^2(theta) + 2 (1 - nu))),  R = sqrt(r^2 + depth^2), cos(theta) = depth / R
+
+    (2.48 G / depth under the load for iron's nu = 0.29).  Boussinesq's tangential ratio is negative
+    under the load (the iron below pushes outwards where the plane moves outwards), which no passive
+    spring can be, so K_T = alpha_T G / R with Liu et al.'s (2006) alpha_T (SPRING_ALPHA_T)."""
+    r = np.asarray(r, float)
+    R = np.sqrt(r ** 2 + depth ** 2)
+    c = depth / R
+    return 6.0 * G * c ** 3 / (R * (c ** 2 + 2.0 * (1.0 - nu))), SPRING_ALPHA_T * G / R
+
+
+def spring_layer(x, bottom: float, dx: float, axis: int, k_normal, k_shear, density,
+                 rows: int = ABSORBING_ROWS, ramp: float = ABSORBING_RAMP) -> np.ndarray:
+    """Spring rates (n, 3), 1/s^2, of a viscous-spring boundary at ``x[axis] = bottom``: the springs
+    per unit area ``k_normal``, ``k_shear`` (Pa/m, per particle or scalars) spread over the absorbing
+    layer's rows with its ramp (absorbing_layer), as an acceleration dv/dt = -kappa (x - x_anchor) on
+    each particle: per column, sum rho kappa dx = K.  With absorbing_layer's dashpots this is the
+    viscous-spring boundary (Deeks & Randolph 1994, J. Eng. Mech. 120:25; Liu et al. 2006): the
+    dashpots take the waves out, the springs give the boundary the static stiffness of what it
+    replaces."""
+    x = np.asarray(x)
+    n = len(x)
+    unit = absorbing_layer(x, bottom, dx, axis, np.ones(n), np.ones(n), rows, ramp) * dx   # shape / norm per axis
+    kn = np.broadcast_to(np.asarray(k_normal, float), (n,))
+    ks = np.broadcast_to(np.asarray(k_shear, float), (n,))
+    rho = np.broadcast_to(np.asarray(density, float), (n,))
+    out = np.empty((n, 3))
+    for a in range(3):
+        out[:, a] = (kn if a == axis else ks) / (rho * dx) * unit[:, a]
+    return out

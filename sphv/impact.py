@@ -62,6 +62,8 @@ def budget_channels(sv) -> dict:
         out["surface"] = mech.surface_energy(sv.p) / ke0
     if "radiated_J" in b:
         out["radiated"] = b["radiated_J"] / ke0
+    if mech.has("anchor"):           # a viscous-spring boundary's stored energy (it returns it)
+        out["spring"] = mech.spring_energy(sv.p) / ke0
     p, nr = sv.p, sv.p.n_real
     nl = getattr(mech, "_nl", None)
     if nl is not None:               # the drop's particle-scale kinetic energy (within 2 h; sphv.splat)

@@ -44,10 +44,15 @@ _SURFACE_FIELDS = {     # sphv.surface_tension: the model's allocate, and the me
 def field_bytes(sc) -> dict[str, int]:
     """Field name -> bytes a particle for the scene's modules (what the impact stage's particles carry)."""
     out = dict(_BASE_FIELDS)
-    if sc.substrate.bottom == "fixed":
-        out["fixed"] = 1
-    if sc.substrate.bottom == "absorbing":
+    sub = sc.substrate
+    if sub.bottom == "fixed" or sub.mechanical_depth is not None or sub.mechanical_radius is not None:
+        out["fixed"] = 1                    # clamped rows, or the clamped (or thermal-only) zone
+    if sub.mechanical_interface != "clamped":
+        out["thermal_only"] = 1
+    if sc.substrate.bottom in ("absorbing", "viscous-spring") or sc.substrate.mechanical_interface != "clamped":
         out["absorb"] = 24
+    if "viscous-spring" in (sc.substrate.bottom, sc.substrate.mechanical_interface):
+        out["anchor"], out["x_anchor"] = 24, 24
     if sc.physics.phase != "none":
         out.update(_PHASE_FIELDS)
     out.update(_MECH_FIELDS)

@@ -22,7 +22,11 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
       bottom: fixed                    # fixed: the lowest layers (one kernel support) are clamped; free;
                                        # absorbing: Lysmer-Kuhlemeyer dashpots spread over the lowest
                                        # 4 rows (sphv.boundaries.absorbing_layer): the impact's stress
-                                       # waves leave instead of reflecting (case B1)
+                                       # waves leave instead of reflecting (case B1); viscous-spring:
+                                       # those dashpots and, on the same rows, springs with the static
+                                       # stiffness of the iron below (Boussinesq's, sphv.boundaries.
+                                       # boussinesq_stiffness): the drop's quasi-static load is carried
+                                       # as by a deeper substrate (case B3; 3D and (r, z) only)
       mechanical_depth: null           # e.g. 3 um: the substrate moves only above this depth and within
       mechanical_radius: null          # this distance of the impact axis; beyond, it is clamped (at rest,
                                        # its stress still evolving where a moving particle is within reach)
@@ -31,7 +35,9 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
       mechanical_interface: clamped    # absorbing: below mechanical_depth the substrate is thermal only
                                        # (at rest, conducting, and to the mechanics not there), and the
                                        # mechanical part's lowest 4 rows above it carry the absorbing
-                                       # bottom's dashpots: the stress waves leave there (case B2)
+                                       # bottom's dashpots: the stress waves leave there (case B2);
+                                       # viscous-spring: the dashpots and springs of bottom: viscous-spring
+                                       # at that depth (the iron below stays thermal only)
     geometry: quarter                  # quarter: 3D with symmetry planes x = 0, y = 0; full: 3D; 2d: plane strain;
                                        # axisymmetric: (r, z) rings about the impact axis (2D cost)
     physics:
@@ -151,10 +157,10 @@ class SubstrateSpec(_Strict):
     temperature: float = "300 K"
     width: float = "32 um"
     thickness: float = "6 um"
-    bottom: Literal["fixed", "free", "absorbing"] = "fixed"
+    bottom: Literal["fixed", "free", "absorbing", "viscous-spring"] = "fixed"
     mechanical_depth: float | None = None
     mechanical_radius: float | None = None
-    mechanical_interface: Literal["clamped", "absorbing"] = "clamped"
+    mechanical_interface: Literal["clamped", "absorbing", "viscous-spring"] = "clamped"
     _t = field_validator("temperature", mode="before")(_q("K"))
     _w = field_validator("width", "thickness", mode="before")(_q("m"))
     _z = field_validator("mechanical_depth", "mechanical_radius", mode="before")(
@@ -170,8 +176,8 @@ class SubstrateSpec(_Strict):
     @field_validator("mechanical_interface")
     @classmethod
     def _interface(cls, v, info):
-        if v == "absorbing" and info.data.get("mechanical_depth") is None:
-            raise ValueError("absorbing needs substrate.mechanical_depth, the depth of the interface (e.g. 4 um)")
+        if v != "clamped" and info.data.get("mechanical_depth") is None:
+            raise ValueError(f"{v} needs substrate.mechanical_depth, the depth of the interface (e.g. 4 um)")
         return v
 
 
@@ -329,6 +335,11 @@ def _check_physics(sc: Scene):
     if sc.output.revolve and sc.geometry != "axisymmetric":
         raise InputError(f"revolved frames are for an axisymmetric scene, not a {sc.geometry} one", file=sc.source,
                          key="output.revolve", expected="0, or geometry: axisymmetric")
+    for key in ("bottom", "mechanical_interface"):
+        if sc.geometry == "2d" and getattr(sc.substrate, key) == "viscous-spring":
+            raise InputError("a viscous-spring boundary needs a 3D or (r, z) geometry: the plane-strain half-plane "
+                             "has no static stiffness (Flamant's displacement grows as log r)", file=sc.source,
+                             key=f"substrate.{key}", expected="absorbing (dashpots only) with geometry: 2d")
     ph = sc.physics
     REGISTRY.plugin("kernel", ph.kernel, key="physics.kernel", source=sc.source)
     REGISTRY.plugin("integrator", ph.integrator, key="physics.integrator", source=sc.source)
@@ -558,16 +569,19 @@ def build(sc: Scene):
         clamp |= np.linalg.norm(x[:, :dim - 1], axis=1) > sub_spec.mechanical_radius
     if clamp.any():
         p["fixed"] = (~is_drop) & clamp
-    interface = sub_spec.mechanical_interface == "absorbing"
+    interface = sub_spec.mechanical_interface != "clamped"
     if interface:        # below the interface: thermal only, and to the mechanics not there (a free surface)
         p["thermal_only"] = below
-    if sub_spec.bottom == "absorbing" or interface:
+    springs = "viscous-spring" in (sub_spec.bottom, sub_spec.mechanical_interface)
+    if sub_spec.bottom in ("absorbing", "viscous-spring") or interface:
         from .boundaries import absorbing_layer, elastic_wave_speeds
         # the dashpots over the mechanical substrate's lowest rows: above the bottom, or above the interface
-        at = -sub_spec.mechanical_depth if interface else -thick
-        g = absorbing_layer(x, at, dx, dim - 1, *elastic_wave_speeds(sub, scene_eos(sc)))
+        depth = sub_spec.mechanical_depth if interface else thick
+        g = absorbing_layer(x, -depth, dx, dim - 1, *elastic_wave_speeds(sub, scene_eos(sc)))
         g[is_drop | below] = 0.0
         p["absorb"] = g
+        if springs:      # and their springs on the same rows, with the static stiffness of the iron below
+            p["anchor"], p["x_anchor"] = _springs(sc, x, -depth, dx, dim, sub, is_drop | below)
     mech = REGISTRY.plugin("mechanics", "seed")
     kinds = {kind: REGISTRY.from_spec(kind, getattr(sc.physics, kind), source=sc.source, key=f"physics.{kind}")
              for kind in PRESET_OPTIONS if getattr(sc.physics, kind) is not None}
@@ -581,6 +595,23 @@ def build(sc: Scene):
     kw = dict(kernel=kern, h=h, domain=dom, integrator=sc.physics.integrator, phase=sc.physics.phase,
               geometry=geometry)
     return p, modules, kw, (steel, sub)
+
+
+def _springs(sc, x, at, dx, dim, sub, off):
+    """The viscous-spring boundary's spring rates (n, 3), 1/s^2, and rest positions (n, 3), m, on the
+    plane ``x[dim - 1] = at`` below the substrate's surface (at 0): Boussinesq's normal stiffness for
+    a load on the impact axis, Liu et al.'s tangential one (sphv.boundaries.boussinesq_stiffness);
+    none on the particles ``off`` (the drop, the thermal-only iron)."""
+    from .boundaries import boussinesq_stiffness, poisson_ratio, spring_layer
+    eos = scene_eos(sc)
+    G = float(sub.shear_modulus or 0.0)
+    r = np.abs(x[:, 0]) if sc.geometry == "axisymmetric" else np.linalg.norm(x[:, :2], axis=1)
+    kn, kt = boussinesq_stiffness(r, -at, G, poisson_ratio(sub, eos))
+    kappa = spring_layer(x, at, dx, dim - 1, kn, kt, sub.density)
+    kappa[off] = 0.0
+    rest = np.zeros((len(x), 3))
+    rest[:, :dim] = x
+    return kappa, rest
 
 
 def explain(sc: Scene) -> dict:

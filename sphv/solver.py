@@ -285,13 +285,14 @@ class Solver:
 
     def total_energy(self) -> float:
         """Kinetic plus internal (thermal, latent, stored elastic) energy of the real particles, plus the
-        surface energy gained since the start (a surface-tension model's, sphv.surface_tension) and the
-        energy radiated out through an absorbing boundary, J (per unit length in 2D).  Fixed particles
+        surface energy gained since the start (a surface-tension model's, sphv.surface_tension), the
+        energy stored in a viscous-spring boundary's springs and the energy radiated out through an
+        absorbing boundary, J (per unit length in 2D).  Fixed particles
         do no work (v = 0), so it is invariant."""
         if self._mech is None:
             return self.energy()
         return (self._mech.kinetic_energy(self.p) + self.energy() + self._mech.surface_energy(self.p)
-                + self._mech.radiated_energy())
+                + self._mech.spring_energy(self.p) + self._mech.radiated_energy())
 
     def energy_error(self) -> float:
         """The relative total-energy error of the seed's eqs. (13)-(14): (E - E0) / KE0, the change of

@@ -20,6 +20,10 @@ MAT = str(ROOT / "materials" / "36NHTU.yaml")
     {"drop.particles_per_diameter": 8, "geometry": "axisymmetric", "physics.surface_tension": "csf"},
     {"drop.particles_per_diameter": 8, "geometry": "axisymmetric", "physics.surface_tension": "balanced_csf"},
     {"drop.particles_per_diameter": 8, "geometry": "2d", "physics.surface_tension": {"model": "pairwise"}},
+    {"drop.particles_per_diameter": 8, "geometry": "axisymmetric", "substrate.bottom": "viscous-spring"},
+    {"drop.particles_per_diameter": 8, "substrate.thickness": "9 um", "substrate.mechanical_depth": "4 um",
+     "substrate.mechanical_interface": "viscous-spring"},
+    {"drop.particles_per_diameter": 8, "substrate.mechanical_radius": "12 um"},
 ])
 def test_estimate_matches_what_the_solver_allocates(over):
     sc = load_scene(None, material=MAT, overrides=over)

@@ -142,7 +142,7 @@ def pairwise_orders(dx, err) -> list[float]:
 #: reference of S4, whose scikit-fem solve alone takes about two minutes.  (M1, M2 and the M6
 #: material-point checks are property tests in tests/.)
 QUICK_CASES = ("C1", "C2", "C3", "C4", "C5", "S1", "S2", "S3", "S5", "M1", "M2", "M3", "M5", "M6", "R1", "R3", "A1", "A2", "A3",
-               "B1", "B2")
+               "B1", "B2", "B3")
 
 
 class Timer:

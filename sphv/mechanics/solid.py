@@ -259,8 +259,9 @@ class Mechanics(Module):
     carries_momentum = True
     geometries = ("cartesian", "axisymmetric")
     reads = ("x", "v", "m", "rho", "e", "mat")
-    optional_reads = ("f", "fixed", "absorb", "thermal_only")   # a phase model's liquid fraction; clamped
-    # particles; an absorbing layer's damping rates (1/s per axis); particles outside the mechanics (clamped,
+    optional_reads = ("f", "fixed", "absorb", "anchor", "x_anchor", "thermal_only")   # a phase model's liquid
+    # fraction; clamped particles; an absorbing layer's damping rates (1/s per axis); a viscous-spring
+    # boundary's spring rates (1/s^2 per axis) and rest positions (m); particles outside the mechanics (clamped,
     # conducting, and to the mechanical particles not there: the substrate below an absorbing interface)
     writes = ("dvdt", "drhodt", "dSdt", "dedt_mech", "sig", "P", "cs", "L")
 
@@ -523,6 +524,8 @@ class Mechanics(Module):
             p["drhodt"][:nr] += p["drho_d"][:nr]
         if self.has("absorb"):           # an absorbing boundary: the dashpot traction as a drag on its layer
             p["dvdt"][:nr] -= p["absorb"][:nr] * p["v"][:nr]
+        if self.has("anchor"):           # a viscous-spring boundary: its springs, on the same layer
+            p["dvdt"][:nr] -= p["anchor"][:nr] * (p.x[:nr] - p["x_anchor"][:nr])
         if self.has("fixed"):            # clamped particles: held in place, their stress still evolves
             zero_rows(p["dvdt"], p["fixed"], nr)
             if self.xsph > 0:
@@ -610,6 +613,14 @@ class Mechanics(Module):
         nr = p.n_real
         return float(np.sum(p.m[:nr, None] * p["absorb"][:nr] * p["v"][:nr] ** 2))
 
+    def spring_energy(self, p) -> float:
+        """The energy stored in a viscous-spring boundary's springs, J: sum m kappa |x - x_anchor|^2 / 2
+        (0 without one)."""
+        if not self.has("anchor"):
+            return 0.0
+        nr = p.n_real
+        return 0.5 * float(np.sum(p.m[:nr, None] * p["anchor"][:nr] * (p.x[:nr] - p["x_anchor"][:nr]) ** 2))
+
     def radiated_energy(self) -> float:
         """The energy carried out through an absorbing boundary since the start, J."""
         return self.budget.get("radiated_J", 0.0)
@@ -687,6 +698,7 @@ class Mechanics(Module):
                 "elastic_deviatoric_J": elastic, "thermal_J": internal - latent - elastic,
                 "fixed_boundary_work_J": 0.0, **self.budget,
                 **({"surface_J": self.surface_energy(p)} if self.surface_tension.active else {}),
+                **({"spring_J": self.spring_energy(p)} if self.has("anchor") else {}),
                 "dissipation_by_material_and_state_J": dict(self.dissipation_by_group)}
 
     def stable_dt_parts(self, p, nl=None) -> dict:

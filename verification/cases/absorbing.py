@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sphv.boundaries import absorbing_layer, elastic_wave_speeds
+from sphv.boundaries import absorbing_layer, elastic_wave_speeds, spring_layer
 from sphv.kernels import KERNELS
 from sphv.neighbours import Domain
 from sphv.particles import lattice, make_particles
@@ -31,12 +31,18 @@ from .common import seed_material
 H = 8e-6
 
 
-def reflected(N, wave, bottom):
+#: the 1/e half-width of the pulse, m
+WIDTH = H / 20
+
+
+def reflected(N, wave, bottom, spring=0.0):
     """(R_E, energy error, solver, wall s) for N rows over the depth H.  ``bottom``: 'fixed' (clamped
     rows), 'absorbing' (the dashpot layer over the lowest rows), or, with H / 2 more iron below the
     interface at -H, 'interface' (that iron thermal only: ``substrate.mechanical_interface:
     absorbing``) and 'clamped-zone' (that iron clamped, the dashpot layer above it: the interface
-    kind that reflects, the control of B2)."""
+    kind that reflects, the control of B2).  ``spring`` (Pa/m, with 'absorbing'): springs of that
+    stiffness per unit area on the dashpots' rows (the viscous-spring boundary, case B3); the energy
+    they hold is counted as left in the body."""
     _, iron = seed_material()
     dx = H / N
     W = 8 * dx
@@ -47,7 +53,7 @@ def reflected(N, wave, bottom):
     cp, cs = elastic_wave_speeds(iron, REGISTRY.plugin("eos", "linear").obj())   # the run's linear EOS
     p = make_particles(x, dx ** 2, [iron], 0, 300.0, 2)
     v = np.zeros((p.n, 3))
-    v[:, 1 if wave == "P" else 0] = -1.0 * np.exp(-((x[:, 1] + H / 2) / (H / 20)) ** 2)
+    v[:, 1 if wave == "P" else 0] = -1.0 * np.exp(-((x[:, 1] + H / 2) / WIDTH) ** 2)
     p["v"] = v
     if bottom == "fixed":
         p["fixed"] = x[:, 1] < -H + kern.support * h
@@ -60,6 +66,9 @@ def reflected(N, wave, bottom):
             if bottom == "interface":
                 p["thermal_only"] = deep
         p["absorb"] = g
+        if spring:
+            p["anchor"] = spring_layer(x, -H, dx, 1, spring, spring, iron.density)
+            p["x_anchor"] = np.c_[x, np.zeros(len(x))]
     dom = Domain.box([0.0, -3 * H], [W, H], [True, False])
     mech = REGISTRY.plugin("mechanics", "seed")
     m = mech.obj(kern, h, 2, dom, [iron], **mech.options({"eos": "linear", "alpha": 0.0, "beta": 0.0}))
@@ -68,7 +77,8 @@ def reflected(N, wave, bottom):
         ke0 = s._mech.kinetic_energy(s.p)
         e0 = float(np.sum(s.p.real("m") * s.p.real("e")))
         s.run(2.2 * H / (cp if wave == "P" else cs))
-    left = s._mech.kinetic_energy(s.p) + float(np.sum(s.p.real("m") * s.p.real("e"))) - e0
+    left = (s._mech.kinetic_energy(s.p) + float(np.sum(s.p.real("m") * s.p.real("e"))) - e0
+            + s._mech.spring_energy(s.p))
     return left / ke0, s.energy_error(), s, tm.s
 
 
@@ -140,6 +150,77 @@ def case_b2(quick=False):
             Check("energy reflected by the dashpot layer over a clamped zone (control)", Rc, ">=", 0.3,
                   "the control: with the iron below clamped instead (mechanical_interface: clamped) the "
                   "interface is a rigid wall behind the dashpots (measured 41 % at 40 rows, 54 % at 80)"),
+        ]
+        out.append(r)
+    return out
+
+
+#: B3's spring in units of the pulse: a = K w / (2 rho c^2), where the continuum reflects 30 % of the energy
+SPRING_A = 0.3
+
+
+def spring_reflection(a: float) -> float:
+    """The energy reflection coefficient of a Gaussian pulse, v ~ exp(-(z / w)^2), at normal incidence
+    on a viscous-spring boundary (springs K per unit area beside the Lysmer-Kuhlemeyer dashpot rho c),
+    in the continuum.  Harmonic waves reflect with r = -K / (K + 2 i omega rho c), so with s = k w and
+    a = K w / (2 rho c^2) the pulse's spectrum |v(k)|^2 ~ exp(-s^2 / 2) gives
+
+        R_E = int_0^inf a^2 / (a^2 + s^2) exp(-s^2 / 2) ds / int_0^inf exp(-s^2 / 2) ds
+            = a sqrt(pi / 2) erfcx(a / sqrt 2)
+
+    (0 for the dashpot alone, 1 for a clamp)."""
+    from scipy.special import erfcx
+    return float(a * np.sqrt(np.pi / 2.0) * erfcx(a / np.sqrt(2.0)))
+
+
+@register("case", "B3", doc="The viscous-spring boundary: a plane P (S) wave reflects off its springs as the continuum's "
+          "r = -K / (K + 2 i omega rho c) predicts")
+def case_b3(quick=False):
+    """B3: ``substrate.bottom: viscous-spring``.  Its springs give the boundary the static stiffness
+    of the iron it replaces (sphv.boundaries.boussinesq_stiffness); here their stiffness K itself is
+    verified, through the one wave observable it sets: a pulse reflects off a spring-dashpot boundary
+    with the energy fraction spring_reflection(a), a = K w / (2 rho c^2), exact in the continuum.  K
+    is chosen so that a = 0.3 (30 % reflected; 10 % more K reflects ~2.5 % more of the energy), B1's
+    column, pulse and layer otherwise."""
+    _, iron = seed_material()
+    cp, cs = elastic_wave_speeds(iron, REGISTRY.plugin("eos", "linear").obj())
+    out = []
+    Ns = (80, 160) if quick else (80, 160, 320)
+    for wave in (("P",) if quick else ("P", "S")):
+        c = cp if wave == "P" else cs
+        K = SPRING_A * 2.0 * iron.density * c ** 2 / WIDTH
+        ref = spring_reflection(SPRING_A)
+        r = Result("B3", f"{wave} wave", f"plane {wave} wave at normal incidence on a viscous-spring bottom, K = "
+                   f"{K:.3g} Pa/m (a = {SPRING_A}; iron column, linear elastic, Heun)",
+                   f"the continuum's reflection off springs and dashpots: R_E = a sqrt(pi/2) erfcx(a/sqrt 2) = {ref:.4f}")
+        Rs = []
+        for N in Ns:
+            R, de, s, wall = reflected(N, wave, "absorbing", spring=K)
+            Rs.append(R)
+            r.levels.append(Level(N, H / N, {"L2": abs(R - ref), "energy_error": de}, wall, s.p.n_real, s.stats.steps))
+        R0, _, _, _ = reflected(Ns[-1], wave, "absorbing")
+        errs = [lv.errors["L2"] for lv in r.levels]
+        order = observed_order([lv.dx for lv in r.levels], errs)
+        extrapolated = 2.0 * Rs[-1] - Rs[-2]          # Richardson at first order, halving dx
+        r.metrics.update({"energy_reflected": Rs, "energy_reflected_reference": ref, "energy_reflected_error": errs,
+                          "order": order, "richardson_first_order": extrapolated,
+                          "energy_reflected_without_springs": R0, "stiffness_Pa_per_m": K})
+        r.checks = [
+            Check(f"|R_E - R_E of the continuum| at {Ns[-1]} rows", errs[-1], "<=", 0.02 if not quick else 0.035,
+                  "the springs sit on the dashpots' 4-row layer, so the boundary they make lies ~1.5 dx above "
+                  "the plane: a first-order error, measured 0.043 / 0.025 / 0.013 (P) and 0.039 / 0.025 / 0.013 "
+                  "(S) at 80 / 160 / 320 rows; the bound leaves half of the finest level's again"),
+            Check("observed order of the error", order, ">=", 0.6,
+                  "first order expected (the layer's thickness is 4 dx); measured 0.77 and 0.92 between "
+                  "consecutive levels"),
+            *([Check("|first-order Richardson R_E (160, 320 rows) - continuum|", abs(extrapolated - ref), "<=", 0.005,
+                     "if the error is the layer's first-order one, the extrapolation removes it: measured 0.0011 "
+                     "(P), 0.0019 (S), against 0.013 at 320 rows; 10 % more K would move R_E by 0.008")]
+              if not quick else []),
+            Check(f"energy reflected without the springs (control, {Ns[-1]} rows)", R0, "<=", 0.05,
+                  "the control: B1's dashpots alone reflect ~1 %, so what B3 measures is the springs' stiffness"),
+            Check(f"|energy balance| at {Ns[-1]} rows (radiated and spring energy booked)",
+                  abs(r.levels[-1].errors["energy_error"]), "<=", 0.01, "as B1 (measured 2e-4)"),
         ]
         out.append(r)
     return out
