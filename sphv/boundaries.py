@@ -271,8 +271,9 @@ def elastic_wave_speeds(material, eos) -> tuple[float, float]:
 
 
 def absorbing_layer(x, bottom: float, dx: float, axis: int, c_normal, c_shear, rows: int = ABSORBING_ROWS,
-                    ramp: float = ABSORBING_RAMP) -> np.ndarray:
-    """Damping rates (n, 3), 1/s, of an absorbing boundary at ``x[axis] = bottom`` (the body above it):
+                    ramp: float = ABSORBING_RAMP, facing: int = 1) -> np.ndarray:
+    """Damping rates (n, 3), 1/s, of an absorbing boundary at ``x[axis] = bottom`` (the body above it;
+    ``facing=-1``: below it, a face on the body's far side):
     the viscous boundary of Lysmer & Kuhlemeyer (1969, J. Eng. Mech. Div. ASCE 95), tractions
     t_n = -rho c_p v_n and t_t = -rho c_s v_t, which take a normally incident P or S wave out of the
     body without reflection, spread over the lowest ``rows`` particle rows as a drag dv/dt = -gamma v
@@ -280,7 +281,7 @@ def absorbing_layer(x, bottom: float, dx: float, axis: int, c_normal, c_shear, r
     the layer's drag integrates to the dashpot's rho c per unit area.  ``c_normal``, ``c_shear``: the
     P and S wave speeds per particle (or scalars), m/s."""
     x = np.asarray(x)
-    depth = (x[:, axis] - bottom) / dx                     # 1/2, 3/2, ... above the bottom
+    depth = facing * (x[:, axis] - bottom) / dx            # 1/2, 3/2, ... inside the body
     layer = depth < rows
     shape = np.where(layer, np.clip(1.0 - (depth - 0.5) / rows, 0.0, None) ** ramp, 0.0)
     norm = np.sum(np.clip(1.0 - (np.arange(rows) + 0.5 - 0.5) / rows, 0.0, None) ** ramp)

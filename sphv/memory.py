@@ -49,7 +49,8 @@ def field_bytes(sc) -> dict[str, int]:
         out["fixed"] = 1                    # clamped rows, or the clamped (or thermal-only) zone
     if sub.mechanical_interface != "clamped":
         out["thermal_only"] = 1
-    if sc.substrate.bottom in ("absorbing", "viscous-spring") or sc.substrate.mechanical_interface != "clamped":
+    if (sub.bottom in ("absorbing", "viscous-spring") or sub.mechanical_interface != "clamped"
+            or sub.sides == "absorbing"):
         out["absorb"] = 24
     if "viscous-spring" in (sc.substrate.bottom, sc.substrate.mechanical_interface):
         out["anchor"], out["x_anchor"] = 24, 24

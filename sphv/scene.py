@@ -38,6 +38,12 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
                                        # bottom's dashpots: the stress waves leave there (case B2);
                                        # viscous-spring: the dashpots and springs of bottom: viscous-spring
                                        # at that depth (the iron below stays thermal only)
+      sides: free                      # absorbing: the block's outer side faces (not the symmetry planes)
+                                       # carry the absorbing bottom's dashpots: waves leave sideways too,
+                                       # so a narrower block can stand in for a wide one
+      absorbing_rows: 4                # particle rows the dashpots (and springs) are spread over, with a
+                                       # quadratic ramp (B1: 4 reflect least at fine resolution; a coarse
+                                       # scene's 4 rows are a thick damped layer under the crater)
     geometry: quarter                  # quarter: 3D with symmetry planes x = 0, y = 0; full: 3D; 2d: plane strain;
                                        # axisymmetric: (r, z) rings about the impact axis (2D cost)
     physics:
@@ -161,6 +167,8 @@ class SubstrateSpec(_Strict):
     mechanical_depth: float | None = None
     mechanical_radius: float | None = None
     mechanical_interface: Literal["clamped", "absorbing", "viscous-spring"] = "clamped"
+    sides: Literal["free", "absorbing"] = "free"
+    absorbing_rows: int = 4
     _t = field_validator("temperature", mode="before")(_q("K"))
     _w = field_validator("width", "thickness", mode="before")(_q("m"))
     _z = field_validator("mechanical_depth", "mechanical_radius", mode="before")(
@@ -171,6 +179,13 @@ class SubstrateSpec(_Strict):
     def _zone(cls, v):
         if v is not None and not v > 0:
             raise ValueError(f"got {v!r} m; must be positive (leave it out for an all-mechanical substrate)")
+        return v
+
+    @field_validator("absorbing_rows")
+    @classmethod
+    def _rows(cls, v):
+        if not 1 <= v <= 16:
+            raise ValueError(f"got {v}; must be a whole number of particle rows from 1 to 16")
         return v
 
     @field_validator("mechanical_interface")
@@ -577,11 +592,15 @@ def build(sc: Scene):
         from .boundaries import absorbing_layer, elastic_wave_speeds
         # the dashpots over the mechanical substrate's lowest rows: above the bottom, or above the interface
         depth = sub_spec.mechanical_depth if interface else thick
-        g = absorbing_layer(x, -depth, dx, dim - 1, *elastic_wave_speeds(sub, scene_eos(sc)))
+        g = absorbing_layer(x, -depth, dx, dim - 1, *elastic_wave_speeds(sub, scene_eos(sc)),
+                            rows=sub_spec.absorbing_rows)
         g[is_drop | below] = 0.0
         p["absorb"] = g
         if springs:      # and their springs on the same rows, with the static stiffness of the iron below
             p["anchor"], p["x_anchor"] = _springs(sc, x, -depth, dx, dim, sub, is_drop | below)
+    if sub_spec.sides == "absorbing":
+        p["absorb"] = (p["absorb"] if "absorb" in p.fields else 0.0) + _absorbing_sides(sc, x, dx, dim, sub,
+                                                                                         is_drop | below)
     mech = REGISTRY.plugin("mechanics", "seed")
     kinds = {kind: REGISTRY.from_spec(kind, getattr(sc.physics, kind), source=sc.source, key=f"physics.{kind}")
              for kind in PRESET_OPTIONS if getattr(sc.physics, kind) is not None}
@@ -597,6 +616,22 @@ def build(sc: Scene):
     return p, modules, kw, (steel, sub)
 
 
+def _absorbing_sides(sc, x, dx, dim, sub, off):
+    """The absorbing layers of the block's outer side faces, x_a = +-half for each lateral axis a (in
+    a quarter and in (r, z) only the + faces: the others are symmetry planes or the axis), summed
+    where they meet; none on the particles ``off``."""
+    from .boundaries import absorbing_layer, elastic_wave_speeds
+    half = np.round(0.5 * sc.substrate.width / dx) * dx
+    one_sided = sc.geometry in ("quarter", "axisymmetric")
+    cp, cs = elastic_wave_speeds(sub, scene_eos(sc))
+    g = np.zeros((len(x), 3))
+    for a in range(dim - 1):
+        for plane, facing in ((half, -1), (-half, 1))[:1 if one_sided else 2]:
+            g += absorbing_layer(x, plane, dx, a, cp, cs, rows=sc.substrate.absorbing_rows, facing=facing)
+    g[off] = 0.0
+    return g
+
+
 def _springs(sc, x, at, dx, dim, sub, off):
     """The viscous-spring boundary's spring rates (n, 3), 1/s^2, and rest positions (n, 3), m, on the
     plane ``x[dim - 1] = at`` below the substrate's surface (at 0): Boussinesq's normal stiffness for
@@ -607,7 +642,7 @@ def _springs(sc, x, at, dx, dim, sub, off):
     G = float(sub.shear_modulus or 0.0)
     r = np.abs(x[:, 0]) if sc.geometry == "axisymmetric" else np.linalg.norm(x[:, :2], axis=1)
     kn, kt = boussinesq_stiffness(r, -at, G, poisson_ratio(sub, eos))
-    kappa = spring_layer(x, at, dx, dim - 1, kn, kt, sub.density)
+    kappa = spring_layer(x, at, dx, dim - 1, kn, kt, sub.density, rows=sc.substrate.absorbing_rows)
     kappa[off] = 0.0
     rest = np.zeros((len(x), 3))
     rest[:, :dim] = x

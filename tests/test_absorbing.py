@@ -86,3 +86,31 @@ def test_viscous_spring_in_2d_is_refused(tmp_path):
     from sphv.errors import InputError
     with pytest.raises(InputError, match="substrate.bottom"):
         load_scene(None, overrides={"geometry": "2d", "substrate.bottom": "viscous-spring"})
+
+
+@pytest.mark.parametrize("geometry", ["axisymmetric", "2d", "quarter"])
+def test_absorbing_sides_are_the_bottoms_dashpots_turned(geometry):
+    """substrate.sides: absorbing puts the bottom's layer on each outer side face (the + faces only in
+    a quarter and in (r, z), where the others are symmetry planes or the axis): along a line of
+    particles into a face, away from the bottom and the other faces, sum gamma dx = c_p normal to it
+    and c_s across, and nothing on the drop."""
+    from sphv.boundaries import elastic_wave_speeds
+    from sphv.scene import build, scene_eos
+    sc = load_scene(None, overrides={"geometry": geometry, "drop.particles_per_diameter": 8,
+                                     "substrate.sides": "absorbing", "substrate.thickness": "8 um"})
+    p, _, _, (_, sub) = build(sc)
+    cp, cs = elastic_wave_speeds(sub, scene_eos(sc))
+    x, g, dx, dim = p.x[:p.n_real], p["absorb"][:p.n_real], sc.dx, sc.dim
+    zs = np.unique(x[:, dim - 1])
+    mid = np.abs(x[:, dim - 1] - zs[len(zs) // 3]) < 0.1 * dx   # one row at a third of the depth, above the bottom layer
+    faces = [(0, 1)] if geometry != "2d" else [(0, 1), (0, -1)]
+    for a, sign in faces:
+        line = mid & (sign * x[:, a] > 0)
+        for b in range(1, dim - 1):                          # and away from the other faces
+            line &= np.abs(x[:, b] - np.min(np.abs(x[line, b]))) < 1e-12
+        assert np.sum(g[line, a]) * dx == pytest.approx(cp, rel=1e-9)
+        assert np.sum(g[line, dim - 1]) * dx == pytest.approx(cs, rel=1e-9)
+    assert np.all(g[p.mat[:p.n_real] == 0] == 0)
+    # nothing inside, off every face (the symmetry planes and the axis carry none) and above the bottom
+    inner = np.all(np.abs(x[:, :dim - 1]) < 0.5 * sc.substrate.width - 5 * dx, axis=1)
+    assert np.all(g[inner & (x[:, dim - 1] > -8e-6 + 5 * dx)] == 0)
