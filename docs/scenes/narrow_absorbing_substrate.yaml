@@ -1,0 +1,11 @@
+# The drop scene on the substrate that gives the deep, wide substrate's answer at about a third of the
+# preview's cost: 9 um of iron (converged in depth with the absorbing bottom: 9 and 12 um agree) and
+# 20 um wide instead of 32 with absorbing side faces (README, "Paying for the substrate only where it
+# acts"; the spreads at D0/V within 0.4 %, the crystallized fraction within 0.7 %, the plastic work
+# within 0.4 % of the 9 um x 32 um substrate at 12 per diameter, 150 m/s).
+#   sphv run materials/36NHTU.yaml --scene docs/scenes/narrow_absorbing_substrate.yaml --out runs/narrow
+substrate:
+  thickness: 9 um
+  width: 20 um
+  bottom: absorbing
+  sides: absorbing
