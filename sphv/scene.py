@@ -25,8 +25,9 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
                                        # waves leave instead of reflecting (case B1); viscous-spring:
                                        # those dashpots and, on the same rows, springs with the static
                                        # stiffness of the iron below (Boussinesq's, sphv.boundaries.
-                                       # boussinesq_stiffness): the drop's quasi-static load is carried
-                                       # as by a deeper substrate (case B3; 3D and (r, z) only)
+                                       # boussinesq_stiffness; case B3; 3D and (r, z) only); under the
+                                       # preview drop a 6 um block on it answers as the clamped one does,
+                                       # a 9 um one as on the absorbing bottom (README)
       mechanical_depth: null           # e.g. 3 um: the substrate moves only above this depth and within
       mechanical_radius: null          # this distance of the impact axis; beyond, it is clamped (at rest,
                                        # its stress still evolving where a moving particle is within reach)
@@ -40,7 +41,9 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
                                        # at that depth (the iron below stays thermal only)
       sides: free                      # absorbing: the block's outer side faces (not the symmetry planes)
                                        # carry the absorbing bottom's dashpots: waves leave sideways too,
-                                       # so a narrower block can stand in for a wide one
+                                       # so a narrower block can stand in for a wide one (quarter 3D:
+                                       # 9 x 20 um gives the 9 x 32 um answer at 0.44 of its wall time;
+                                       # docs/scenes/narrow_absorbing_substrate.yaml)
       absorbing_rows: 4                # particle rows the dashpots (and springs) are spread over, with a
                                        # quadratic ramp (B1: 4 reflect least at fine resolution; a coarse
                                        # scene's 4 rows are a thick damped layer under the crater)
