@@ -185,7 +185,7 @@ def case_b3(quick=False):
     _, iron = seed_material()
     cp, cs = elastic_wave_speeds(iron, REGISTRY.plugin("eos", "linear").obj())
     out = []
-    Ns = (80, 160) if quick else (80, 160, 320)
+    Ns = (80, 160, 320)             # three levels for the order in the quick set too (the quick set: P only)
     for wave in (("P",) if quick else ("P", "S")):
         c = cp if wave == "P" else cs
         K = SPRING_A * 2.0 * iron.density * c ** 2 / WIDTH
@@ -206,19 +206,19 @@ def case_b3(quick=False):
                           "order": order, "richardson_first_order": extrapolated,
                           "energy_reflected_without_springs": R0, "stiffness_Pa_per_m": K})
         r.checks = [
-            Check(f"|R_E - R_E of the continuum| at {Ns[-1]} rows", errs[-1], "<=", 0.02 if not quick else 0.035,
+            Check(f"|R_E - R_E of the continuum| at {Ns[-1]} rows", errs[-1], "<=", 0.02,
                   "the springs sit on the dashpots' 4-row layer, so the boundary they make lies ~1.5 dx above "
                   "the plane: a first-order error, measured 0.043 / 0.025 / 0.013 (P) and 0.039 / 0.025 / 0.013 "
                   "(S) at 80 / 160 / 320 rows; the bound leaves half of the finest level's again"),
             Check("observed order of the error", order, ">=", 0.6,
                   "first order expected (the layer's thickness is 4 dx); measured 0.77 and 0.92 between "
                   "consecutive levels"),
-            *([Check("|first-order Richardson R_E (160, 320 rows) - continuum|", abs(extrapolated - ref), "<=", 0.005,
-                     "if the error is the layer's first-order one, the extrapolation removes it: measured 0.0011 "
-                     "(P), 0.0019 (S), against 0.013 at 320 rows; 10 % more K would move R_E by 0.008")]
-              if not quick else []),
+            Check("|first-order Richardson R_E (160, 320 rows) - continuum|", abs(extrapolated - ref), "<=", 0.005,
+                  "if the error is the layer's first-order one, the extrapolation removes it: measured 0.0014 "
+                  "(P), 0.0019 (S), against 0.013 at 320 rows; 10 % more K would move R_E by 0.008"),
             Check(f"energy reflected without the springs (control, {Ns[-1]} rows)", R0, "<=", 0.05,
-                  "the control: B1's dashpots alone reflect ~1 %, so what B3 measures is the springs' stiffness"),
+                  "the control: B1's dashpots alone reflect 0.2 % at 320 rows (measured), so what B3 measures is the "
+                  "springs' stiffness"),
             Check(f"|energy balance| at {Ns[-1]} rows (radiated and spring energy booked)",
                   abs(r.levels[-1].errors["energy_error"]), "<=", 0.01, "as B1 (measured 2e-4)"),
         ]
