@@ -52,7 +52,7 @@ def field_bytes(sc) -> dict[str, int]:
     if (sub.bottom in ("absorbing", "viscous-spring") or sub.mechanical_interface != "clamped"
             or sub.sides == "absorbing"):
         out["absorb"] = 24
-    if "viscous-spring" in (sc.substrate.bottom, sc.substrate.mechanical_interface):
+    if "viscous-spring" in (sub.bottom, sub.mechanical_interface):
         out["anchor"], out["x_anchor"] = 24, 24
     if sc.physics.phase != "none":
         out.update(_PHASE_FIELDS)

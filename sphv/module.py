@@ -23,7 +23,9 @@ The other hooks default to doing nothing: ``allocate(p)`` (create the fields it 
 values a module derives from the run so far or from the state at allocation, which a restart's
 allocation would derive anew from a different state; tests/test_restart_state.py compares every
 attribute of every module and sub-plug-in after a restart).  ``carries_momentum``: the module owns the kinetic energy
-(``kinetic_energy(p)``, and ``surface_energy(p)``, the surface energy gained since the start); at most one does.  ``dt_refresh``: how often a costly time-step bound is
+(``kinetic_energy(p)``; ``surface_energy(p)``, the surface energy gained since the start; ``spring_energy(p)``,
+the energy held in a viscous-spring boundary's springs; ``radiated_energy()``, the energy carried out through
+an absorbing boundary: Solver.total_energy sums them); at most one does.  ``dt_refresh``: how often a costly time-step bound is
 re-evaluated (the solver sets 10 when particles move).  ``geometry``: the scene's geometry object
 (sphv.geometry), set by the solver before ``allocate``; volumes and masses come from it.
 ``geometries``: the geometries (their registered names) the module supports; the solver refuses a

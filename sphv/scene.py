@@ -446,13 +446,18 @@ def resolve_material(sc: Scene, which: str):
                      file=sc.source, key=f"{which}.material")
 
 
+def _half_width(sc: Scene) -> float:
+    """The substrate block's half width as laid out, m: a whole number of spacings, symmetric."""
+    return float(np.round(0.5 * sc.substrate.width / sc.dx) * sc.dx)
+
+
 def positions(sc: Scene):
     """Particle centres of the substrate and the drop for the scene's geometry; (x, is_drop)."""
     from .particles import lattice
     check_memory(sc)               # a Scene made without scene_from_dict is checked here, before the lattice
     dim, dx = sc.dim, sc.dx
     R = 0.5 * sc.drop.diameter
-    half = np.round(0.5 * sc.substrate.width / dx) * dx          # a whole number of spacings, symmetric
+    half = _half_width(sc)
     thick = np.round(sc.substrate.thickness / dx) * dx
     lat = dim - 1
     blk = lattice([-half] * lat + [-thick], [half] * lat + [0.0], dx)
@@ -624,7 +629,7 @@ def _absorbing_sides(sc, x, dx, dim, sub, off):
     a quarter and in (r, z) only the + faces: the others are symmetry planes or the axis), summed
     where they meet; none on the particles ``off``."""
     from .boundaries import absorbing_layer, elastic_wave_speeds
-    half = np.round(0.5 * sc.substrate.width / dx) * dx
+    half = _half_width(sc)
     one_sided = sc.geometry in ("quarter", "axisymmetric")
     cp, cs = elastic_wave_speeds(sub, scene_eos(sc))
     g = np.zeros((len(x), 3))
