@@ -40,9 +40,31 @@ def _ceiling():
     return None, None
 
 
-def ceiling_sweep(ceil, x_unit, seed=0):
+_STRICT = {}
+
+
+def strict_sweep(ceil):
+    """The ceiling's own loop (``sweep``) compiled as sphv compiles every loop of its own: without ``fastmath``
+    (``tests/test_threads.py::test_no_sphv_loop_uses_fastmath``; fastmath's reassociation gave results one ulp
+    apart between a process that compiled a loop and one that loaded it from numba's cache).  The shared
+    ceiling is compiled with ``fastmath=True``, whose ``reassoc`` lets LLVM vectorise the sum over the
+    neighbours; the same source without it took 1.85-2.36 x as long on this machine (2026-12-17, one process,
+    1 thread; ``reassoc`` alone recovers all of it, ``contract``, ``arcp``, ``nnan``/``ninf`` nothing), and
+    sphv's sweeps, whose pair terms branch, gain nothing from it (the half-pair sweep with ``reassoc``: 1.06 x
+    its time).  A ratio to this sweep is the share of the attainable speed that sphv's loops reach under the
+    reproducibility rule they keep; a ratio to ``ceil.sweep`` includes the rule's price."""
+    key = id(ceil)
+    if key not in _STRICT:
+        from numba import njit
+        _STRICT[key] = njit(parallel=True)(ceil.sweep.py_func)
+    return _STRICT[key]
+
+
+def ceiling_sweep(ceil, x_unit, seed=0, strict=False):
     """The ceiling's sweep on positions ``x_unit`` (lattice spacing 1, h = 1.3) as a zero-argument
-    callable, its neighbour list built and the sweep run once (compiled, caches warm)."""
+    callable, its neighbour list built and the sweep run once (compiled, caches warm); ``strict``: the
+    same loop compiled without fastmath (:func:`strict_sweep`)."""
+    sweep = strict_sweep(ceil) if strict else ceil.sweep
     rng = np.random.default_rng(seed)
     x = np.ascontiguousarray(x_unit, dtype=np.float64)
     n = x.shape[0]
@@ -54,16 +76,16 @@ def ceiling_sweep(ceil, x_unit, seed=0):
     de = np.zeros(n)
 
     def run():
-        ceil.sweep(x, m, m, sig, q, off, nbr, 1.3, acc, de)
+        sweep(x, m, m, sig, q, off, nbr, 1.3, acc, de)
     run()
     run.neighbours = len(nbr) / max(n, 1)          # the ceiling's neighbours a particle on these positions
     return run
 
 
-def ceiling_rate(ceil, x_unit, repeats, seed=0):
+def ceiling_rate(ceil, x_unit, repeats, seed=0, strict=False):
     """particle-loops/s of the ceiling's sweep on positions ``x_unit`` (lattice spacing 1, h = 1.3),
-    timed now, in this process and with the current thread count."""
-    return len(x_unit) / _median_time(ceiling_sweep(ceil, x_unit, seed), repeats)
+    timed now, in this process and with the current thread count (``strict``: :func:`strict_sweep`)."""
+    return len(x_unit) / _median_time(ceiling_sweep(ceil, x_unit, seed, strict), repeats)
 
 
 def interleaved(ceiling_fn, fn, repeats):

@@ -4,7 +4,8 @@ stage, the impact stage's particle-steps per second and evaluations per second, 
 ceiling (../shared/bench/pairloop_ceiling.py) on a lattice of the same particle count, timed in
 the same process, as the yardstick: before and after the run, and interleaved with it (one ceiling
 sweep every EVERY steps; the median of the blocks' ratios, which the machine's drift over the run
-does not move).  Results: ``OUT/impact.json``."""
+does not move); and against the ceiling's loop compiled without fastmath, as sphv's loops are
+(benchmarks.conduction.strict_sweep).  Results: ``OUT/impact.json``."""
 from __future__ import annotations
 
 import json
@@ -65,8 +66,9 @@ def main(quick=False, out=Path("reports/bench")):
     # before it; the median of the blocks' ratios is quoted (the sweeps' own time is taken out of the wall)
     from sphv.solver import Solver
     cfn = ceiling_sweep(ceil, xc)
-    blocks, own, cands = [], [], []
-    state = {"t": None, "evals": 0, "ceiling_s": 0.0, "rate": None, "own_rate": None}
+    sfn = ceiling_sweep(ceil, xc, strict=True)      # the same loop compiled without fastmath, as sphv's are
+    blocks, own, cands, strict = [], [], [], []
+    state = {"t": None, "evals": 0, "ceiling_s": 0.0, "rate": None, "own_rate": None, "strict_rate": None}
     orig_step = Solver.step
 
     def step(self, dt):
@@ -80,6 +82,9 @@ def main(quick=False, out=Path("reports/bench")):
                 rate = self.p.n_real * state["evals"] / (now - state["t"])
                 blocks.append(rate / state["rate"])
                 own.append(rate / state["own_rate"])
+                strict.append(rate / state["strict_rate"])
+            s0 = time.perf_counter()
+            sfn()
             c0 = time.perf_counter()
             cfn()
             c1 = time.perf_counter()
@@ -89,7 +94,7 @@ def main(quick=False, out=Path("reports/bench")):
             c3 = time.perf_counter()
             cands.append(nc)
             state.update(t=c3, evals=0, rate=len(xc) / (c1 - c0), own_rate=self.p.n_real / (c3 - c2),
-                         ceiling_s=state["ceiling_s"] + c3 - c0)
+                         strict_rate=len(xc) / (c0 - s0), ceiling_s=state["ceiling_s"] + c3 - s0)
     Solver.step = step
     try:
         with tempfile.TemporaryDirectory() as tmp:
@@ -115,6 +120,7 @@ def main(quick=False, out=Path("reports/bench")):
            "ratio_interleaved_range": [float(np.min(blocks)), float(np.max(blocks))] if blocks else None,
            "interleaved_blocks": len(blocks),
            "ratio_own_lists_median": float(np.median(own)) if own else float("nan"),
+           "ratio_strict_median": float(np.median(strict)) if strict else float("nan"),
            "candidates_per_particle": float(np.median(cands)) if cands else float("nan"),
            "ceiling_neighbours_per_particle": cfn.neighbours,
            "estimate_s": ex["cost_estimate_s"], "energy_error_max": summ["energy_error_max"]}
@@ -127,6 +133,9 @@ def main(quick=False, out=Path("reports/bench")):
     if blocks:
         print(f"  interleaved: median {res['ratio_interleaved_median']:.3f} of the ceiling over {len(blocks)} blocks "
               f"of {EVERY} steps (range {res['ratio_interleaved_range'][0]:.3f}-{res['ratio_interleaved_range'][1]:.3f})")
+    if strict:
+        print(f"  against the ceiling's loop compiled without fastmath (as sphv's loops are), interleaved: median "
+              f"{res['ratio_strict_median']:.3f}")
     if own:
         print(f"  against the ceiling's sweep on the run's own lists ({res['candidates_per_particle']:.0f} candidates a "
               f"particle, the lattice's {res['ceiling_neighbours_per_particle']:.0f}): median "

@@ -13,7 +13,8 @@ Step time, particle-steps per second, with 1 and 2 threads, for scenes that swit
 
 as a ratio to ../shared/bench/pairloop_ceiling.py's sweep timed in the same process, each step right
 after a ceiling sweep (the median of the pairs' ratios: ``interleaved``; target for the full
-thermo-mechanical step: >= 0.3 with 2 threads), and the memory per particle (particle arrays plus the
+thermo-mechanical step: >= 0.3 with 2 threads), the same against the ceiling's loop compiled without
+fastmath as sphv's are (``*_ratio_strict``: benchmarks.conduction.strict_sweep), and the memory per particle (particle arrays plus the
 neighbour list) in bytes.  Results: ``OUT/mechanics.json``.
 """
 from __future__ import annotations
@@ -86,7 +87,8 @@ def run(nside=47, repeats=5):
         with threads(count) as used:
             row = {"threads": used}
             cfn = ceiling_sweep(ceil, x / dx) if ceil is not None else None
-            tcs = []
+            sfn = ceiling_sweep(ceil, x / dx, strict=True) if ceil is not None else None
+            tcs, tss = [], []
             for kind, s in solvers.items():
                 dt = 1e-16
                 s.step(dt)                       # warm (compiled, caches filled)
@@ -96,10 +98,14 @@ def run(nside=47, repeats=5):
                     ratio, ts, tc = interleaved(cfn, lambda: s.step(dt), repeats)
                     row[f"{kind}_ratio"] = ratio
                     tcs.append(tc)
+                    # and against the same loop compiled without fastmath, as sphv's loops are
+                    row[f"{kind}_ratio_strict"], _, tsc = interleaved(sfn, lambda: s.step(dt), repeats)
+                    tss.append(tsc)
                 row[f"{kind}_step_s"] = ts
                 row[f"{kind}_steps_per_s"] = n / ts
             if tcs:
                 row["ceiling_loops_per_s"] = n / float(np.median(tcs))
+                row["ceiling_strict_loops_per_s"] = n / float(np.median(tss))
             out["runs"].append(row)
     return out
 

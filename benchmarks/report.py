@@ -67,12 +67,18 @@ def _bar(rec):
 def _mechanics(rec):
     kinds = [k for k in ("conduction", "fluid", "solid", "thermo-mechanics", "solid-riemann", "solid-half",
                          "thermo-mechanics-half") if k + "_step_s" in rec["runs"][0]]
+    strict = "ceiling_strict_loops_per_s" in rec["runs"][0]
     rows = ["| threads | ceiling, loops/s | " + " | ".join(kinds) + " |", "|---" * (len(kinds) + 2) + "|"]
     for r in rec["runs"]:
-        rows.append(f"| {r['threads']} | {_f(r.get('ceiling_loops_per_s'))} | "
-                    + " | ".join(f"{r[k + '_step_s']:.3f} s ({_f(r.get(k + '_ratio'), '.2f')})" for k in kinds) + " |")
+        ceil = _f(r.get('ceiling_loops_per_s')) + (f" ({_f(r['ceiling_strict_loops_per_s'])})" if strict else "")
+        rows.append(f"| {r['threads']} | {ceil} | "
+                    + " | ".join(f"{r[k + '_step_s']:.3f} s ({_f(r.get(k + '_ratio'), '.2f')}"
+                                 + (f"; {_f(r.get(k + '_ratio_strict'), '.2f')}" if strict else "") + ")"
+                                 for k in kinds) + " |")
     return [f"**3D step** (`sphv bench mechanics`): {rec['particles']} particles of 36NHTU at 1380 K, cubic spline "
-            f"h = 1.3 dx, lists with the 20 % skin, swept cut to 1.04 x the support; step time (particle-steps/s over the ceiling's loops/s). "
+            f"h = 1.3 dx, lists with the 20 % skin, swept cut to 1.04 x the support; step time (particle-steps/s over the ceiling's loops/s"
+            + ("; then over the same loop's compiled without fastmath, as sphv's loops are, whose rate is the ceiling column's "
+               "second figure" if strict else "") + "). "
             f"Neighbour rebuild {rec['neighbour_rebuild_s']:.2f} s.", "", *rows]
 
 
@@ -90,6 +96,8 @@ def _impact(rec):
                f"candidates a particle, mirror ghosts among them, against the lattice's "
                f"{rec['ceiling_neighbours_per_particle']:.0f}), interleaved as well: **{rec['ratio_own_lists_median']:.3f}**"
                if math.isfinite(rec.get("ratio_own_lists_median", math.nan)) else "")
+            + (f"; against the lattice ceiling's loop compiled without fastmath, as sphv's loops are, interleaved: "
+               f"**{rec['ratio_strict_median']:.3f}**" if math.isfinite(rec.get("ratio_strict_median", math.nan)) else "")
             + f"; thermal stage {rec['thermal_simulated_ns']:.0f} ns in {rec['wall_thermal_s']:.2f} s; "
             f"whole run {rec['wall_total_s']:.1f} s (`sphv run --explain` estimated {rec['estimate_s']:.0f} s); "
             f"largest energy error {rec['energy_error_max']:.2%}."]

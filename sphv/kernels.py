@@ -48,6 +48,30 @@ def _p6(a):
 
 
 @njit(cache=True, inline="always")
+def _quintic_w(q):
+    """The quintic spline's w(q) without a branch on q: every piece is computed and the one that applies is
+    selected (on the ranges 1-2, 2-3 and beyond the support the truncated powers max(2 - q, 0)^5 and
+    max(3 - q, 0)^5 are exactly the pieces' terms or +0.0, so each value has the bits of the piecewise
+    form).  A neighbour's q is random from pair to pair, so the three-way branch was mispredicted about
+    every other pair: 19 % of a normal sweep over the preview drop's lists (issue 14)."""
+    q2 = q * q
+    inner = 66.0 - 60.0 * q2 + 30.0 * q2 * q2 - 10.0 * q2 * q2 * q
+    outer = _p5(max(3.0 - q, 0.0)) - 6.0 * _p5(max(2.0 - q, 0.0))
+    return inner if q < 1.0 else outer
+
+
+@njit(cache=True, inline="always")
+def _quintic_fac(q):
+    """The quintic's (dw/dq)/q, selected as :func:`_quintic_w`: the outer piece divides by max(q, 1), which
+    is q wherever it is selected (q = 0 divides by nothing), and is written as 5 (6 b^4 - a^4) / q, the
+    same bits as -5 (a^4 - 6 b^4) / q, so that beyond the support it is +0.0, not -0.0."""
+    q2 = q * q
+    inner = -120.0 + 120.0 * q2 - 50.0 * q2 * q
+    outer = 5.0 * (6.0 * _p4(max(2.0 - q, 0.0)) - _p4(max(3.0 - q, 0.0))) / max(q, 1.0)   # +0.0 beyond the support
+    return inner if q < 1.0 else outer
+
+
+@njit(cache=True, inline="always")
 def _builtin_w(kid, dim, q):
     """Dimensionless kernel shape w(q); zero outside the support."""
     if kid == CUBIC:
@@ -58,16 +82,7 @@ def _builtin_w(kid, dim, q):
             return 0.25 * t * t * t
         return 0.0
     if kid == QUINTIC:
-        if q < 1.0:
-            q2 = q * q
-            return 66.0 - 60.0 * q2 + 30.0 * q2 * q2 - 10.0 * q2 * q2 * q
-        if q < 2.0:
-            a = 3.0 - q
-            b = 2.0 - q
-            return _p5(a) - 6.0 * _p5(b)
-        if q < 3.0:
-            return _p5(3.0 - q)
-        return 0.0
+        return _quintic_w(q)
     if q >= 2.0:
         return 0.0
     t = 1.0 - 0.5 * q
@@ -92,16 +107,7 @@ def _builtin_fac(kid, dim, q):
             return -0.75 * t * t / q
         return 0.0
     if kid == QUINTIC:
-        if q < 1.0:
-            q2 = q * q
-            return -120.0 + 120.0 * q2 - 50.0 * q2 * q
-        if q < 2.0:
-            a = 3.0 - q
-            b = 2.0 - q
-            return -5.0 * (_p4(a) - 6.0 * _p4(b)) / q
-        if q < 3.0:
-            return -5.0 * _p4(3.0 - q) / q
-        return 0.0
+        return _quintic_fac(q)
     if q >= 2.0:
         return 0.0
     t = 1.0 - 0.5 * q

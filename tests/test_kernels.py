@@ -1,5 +1,6 @@
 """Kernel properties: normalisation by quadrature, compact support, radial symmetry, gradient
 antisymmetry, and lattice moments."""
+import functools
 import math
 
 import numpy as np
@@ -87,3 +88,54 @@ def test_lattice_moments(name, dim):
     grad = k.grad(xij, h, dim)
     M = np.einsum("ja,jb->ab", g, grad)
     assert np.allclose(M, np.eye(dim), atol=1e-3)
+
+
+# --- the quintic's branch-free form (sphv.kernels._quintic_w / _quintic_fac) ---------------------------------
+def _quintic_piecewise(q):
+    """(w, (dw/dq)/q) of the quintic as Morris et al. write it, piece by piece (the form sphv evaluated before
+    the pieces were selected without a branch): the reference for every bit."""
+    if q < 1.0:
+        q2 = q * q
+        return 66.0 - 60.0 * q2 + 30.0 * q2 * q2 - 10.0 * q2 * q2 * q, -120.0 + 120.0 * q2 - 50.0 * q2 * q
+    if q < 2.0:
+        a, b = 3.0 - q, 2.0 - q
+        a2, b2 = a * a, b * b
+        return a * (a2 * a2) - 6.0 * (b * (b2 * b2)), -5.0 * (a2 * a2 - 6.0 * (b2 * b2)) / q
+    if q < 3.0:
+        a = 3.0 - q
+        a2 = a * a
+        return a * (a2 * a2), -5.0 * (a2 * a2) / q
+    return 0.0, 0.0
+
+
+@functools.lru_cache(maxsize=None)
+def _compiled_quintic():
+    from numba import njit
+    from sphv.kernels import QUINTIC, kernel_fac, kernel_w
+
+    @njit
+    def both(q):
+        w = np.empty(q.shape[0])
+        f = np.empty(q.shape[0])
+        for k in range(q.shape[0]):
+            w[k] = kernel_w(QUINTIC, 3, q[k])
+            f[k] = kernel_fac(QUINTIC, 3, q[k])
+        return w, f
+    return both
+
+
+_EDGES = [0.0, 1.0, 2.0, 3.0, 5e-324, 1e-300, 0.5]
+_EDGES += [float(np.nextafter(e, s)) for e in (1.0, 2.0, 3.0) for s in (0.0, 4.0)]
+
+
+@settings(max_examples=40, deadline=None)
+@given(qs=st.lists(st.one_of(st.floats(0.0, 4.0), st.sampled_from(_EDGES)), min_size=1, max_size=200))
+def test_quintic_branch_free_form_has_the_piecewise_bits(qs):
+    """The quintic's compiled w and (dw/dq)/q equal the piecewise formulas bit for bit (the sign of a zero
+    included), at random q and at the pieces' edges, so selecting the pieces without a branch changed no
+    result of any sweep: a failure here means a result-changing edit to the kernel."""
+    q = np.array(qs)
+    w, f = _compiled_quintic()(q)
+    ref = np.array([_quintic_piecewise(v) for v in qs])
+    assert w.tobytes() == ref[:, 0].tobytes(), "w(q) differs from the piecewise form"
+    assert f.tobytes() == ref[:, 1].tobytes(), "(dw/dq)/q differs from the piecewise form"
