@@ -77,8 +77,8 @@ def _mechanics(rec):
                                  for k in kinds) + " |")
     return [f"**3D step** (`sphv bench mechanics`): {rec['particles']} particles of 36NHTU at 1380 K, cubic spline "
             f"h = 1.3 dx, lists with the 20 % skin, swept cut to 1.04 x the support; step time (particle-steps/s over the ceiling's loops/s"
-            + ("; then over the same loop's compiled without fastmath, as sphv's loops are, whose rate is the ceiling column's "
-               "second figure" if strict else "") + "). "
+            + ("; then over the same loop compiled without fastmath, as sphv's loops are, whose rate is the ceiling "
+               "column's second figure" if strict else "") + "). "
             f"Neighbour rebuild {rec['neighbour_rebuild_s']:.2f} s.", "", *rows]
 
 

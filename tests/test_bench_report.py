@@ -53,3 +53,28 @@ def test_a_readme_without_markers_is_refused(tmp_path):
 def test_the_project_readme_has_the_generated_section():
     text = (ROOT / "README.md").read_text()
     assert text.count(report.START) == 1 and text.count(report.END) == 1
+
+
+def test_the_strict_ceiling_is_the_ceilings_own_loop_without_fastmath():
+    """benchmarks.conduction.strict_sweep: the shared ceiling's loop, compiled without fastmath as sphv's loops
+    are, computes the same sums (to the reassociation's round-off) and carries no fastmath flag."""
+    import numpy as np
+    import pytest
+    from benchmarks.conduction import _ceiling, strict_sweep
+    from sphv.particles import lattice
+    ceil, _ = _ceiling()
+    if ceil is None:
+        pytest.skip("../shared/bench/pairloop_ceiling.py is not beside this checkout")
+    strict = strict_sweep(ceil)
+    assert ceil.sweep.targetoptions.get("fastmath") and not strict.targetoptions.get("fastmath")
+    rng = np.random.default_rng(3)
+    x = lattice([0, 0, 0], [8, 8, 8], 1.0) + 0.01 * rng.standard_normal((512, 3))
+    off, nbr = ceil._neighbours(x, 1.3)
+    m, sig, q = np.ones(len(x)), rng.random((len(x), 6)), rng.random((len(x), 3))
+    out = []
+    for f in (ceil.sweep, strict):
+        acc, de = np.zeros((len(x), 3)), np.zeros(len(x))
+        f(x, m, m, sig, q, off, nbr, 1.3, acc, de)
+        out.append((acc, de))
+    # a sum of ~75 terms of either sign reassociated: a few ulps of the terms' size (|terms| <= ~10)
+    assert np.allclose(out[0][0], out[1][0], rtol=0, atol=1e-12) and np.allclose(out[0][1], out[1][1], rtol=0, atol=1e-12)
