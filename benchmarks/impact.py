@@ -5,10 +5,12 @@ ceiling (../shared/bench/pairloop_ceiling.py) on a lattice of the same particle 
 the same process, as the yardstick: before and after the run, and interleaved with it (one ceiling
 sweep every EVERY steps; the median of the blocks' ratios, which the machine's drift over the run
 does not move); and against the ceiling's loop compiled without fastmath, as sphv's loops are
-(benchmarks.conduction.strict_sweep).  Results: ``OUT/impact.json``."""
+(benchmarks.conduction.strict_sweep); and its half-pair momentum sweep alone, on one call's copied state,
+against both (what the step would reach if it did nothing else).  Results: ``OUT/impact.json``."""
 from __future__ import annotations
 
 import json
+import math
 import tempfile
 import time
 from pathlib import Path
@@ -20,6 +22,9 @@ from .conduction import _ceiling, ceiling_rate, ceiling_sweep
 
 #: impact steps between two interleaved ceiling sweeps
 EVERY = 100
+#: the half-pair momentum sweep's call whose arguments are kept and timed alone after the run (the preview
+#: at 12/D calls it ~2 900 times, at 8/D ~1 900)
+SWEEP_CALL = 1000
 
 
 def own_list_ceiling(ceil, solver):
@@ -43,6 +48,29 @@ def own_list_ceiling(ceil, solver):
     def run():            # compiled already: the lattice's sweep (ceiling_sweep) has the same types
         ceil.sweep(x, m, m, sig, q, off, nl.nbr, hc, acc, de)
     return run, nl.off[nr] / max(nr, 1)
+
+
+def sweep_alone(args, sweep, cfn, sfn, n_lattice, repeats=20):
+    """(particle-evaluations/s of the half-pair momentum sweep alone on ``args`` over the ceiling's sweeps/s,
+    the same over the strict ceiling's): each call timed between a ceiling sweep and a strict ceiling sweep
+    on the lattice, the medians of the ratios; NaN without ``args`` (the run made fewer calls)."""
+    if args is None:
+        return float("nan"), float("nan")
+    n = args[7]
+    sweep(*args)
+    rf, rs = [], []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        cfn()
+        t1 = time.perf_counter()
+        sweep(*args)
+        t2 = time.perf_counter()
+        sfn()
+        t3 = time.perf_counter()
+        rate = n / (t2 - t1)
+        rf.append(rate * (t1 - t0) / n_lattice)
+        rs.append(rate * (t3 - t2) / n_lattice)
+    return float(np.median(rf)), float(np.median(rs))
 
 
 def main(quick=False, out=Path("reports/bench")):
@@ -96,6 +124,19 @@ def main(quick=False, out=Path("reports/bench")):
             state.update(t=c3, evals=0, rate=len(xc) / (c1 - c0), own_rate=self.p.n_real / (c3 - c2),
                          strict_rate=len(xc) / (c0 - s0), ceiling_s=state["ceiling_s"] + c3 - s0)
     Solver.step = step
+    # the momentum sweep alone: one call's arguments copied, to be timed after the run between the two ceilings
+    import copy
+
+    import sphv.mechanics.halfpair as halfpair
+    orig_half = halfpair._momentum_sweep_half
+    kept = {"calls": 0}
+
+    def half(*args):
+        kept["calls"] += 1
+        if kept["calls"] == SWEEP_CALL:
+            kept["args"] = copy.deepcopy(args)
+        return orig_half(*args)
+    halfpair._momentum_sweep_half = half
     try:
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
@@ -103,6 +144,8 @@ def main(quick=False, out=Path("reports/bench")):
             total = time.perf_counter() - t0
     finally:
         Solver.step = orig_step
+        halfpair._momentum_sweep_half = orig_half
+    alone, alone_strict = sweep_alone(kept.get("args"), orig_half, cfn, sfn, len(xc))
     summ["wall_s"]["impact"] -= state["ceiling_s"]
     total -= state["ceiling_s"]
     n = summ["particles"]
@@ -121,6 +164,7 @@ def main(quick=False, out=Path("reports/bench")):
            "interleaved_blocks": len(blocks),
            "ratio_own_lists_median": float(np.median(own)) if own else float("nan"),
            "ratio_strict_median": float(np.median(strict)) if strict else float("nan"),
+           "ratio_sweep_alone": alone, "ratio_sweep_alone_strict": alone_strict,
            "candidates_per_particle": float(np.median(cands)) if cands else float("nan"),
            "ceiling_neighbours_per_particle": cfn.neighbours,
            "estimate_s": ex["cost_estimate_s"], "energy_error_max": summ["energy_error_max"]}
@@ -136,6 +180,9 @@ def main(quick=False, out=Path("reports/bench")):
     if strict:
         print(f"  against the ceiling's loop compiled without fastmath (as sphv's loops are), interleaved: median "
               f"{res['ratio_strict_median']:.3f}")
+    if math.isfinite(alone):
+        print(f"  its half-pair momentum sweep alone (call {SWEEP_CALL}'s state): {alone:.3f} of the ceiling, "
+              f"{alone_strict:.3f} of the strict one")
     if own:
         print(f"  against the ceiling's sweep on the run's own lists ({res['candidates_per_particle']:.0f} candidates a "
               f"particle, the lattice's {res['ceiling_neighbours_per_particle']:.0f}): median "

@@ -98,6 +98,9 @@ def _impact(rec):
                if math.isfinite(rec.get("ratio_own_lists_median", math.nan)) else "")
             + (f"; against the lattice ceiling's loop compiled without fastmath, as sphv's loops are, interleaved: "
                f"**{rec['ratio_strict_median']:.3f}**" if math.isfinite(rec.get("ratio_strict_median", math.nan)) else "")
+            + (f"; its half-pair momentum sweep alone (one call's state, timed between the two ceilings' sweeps): "
+               f"{rec['ratio_sweep_alone']:.3f} of the ceiling, {rec['ratio_sweep_alone_strict']:.3f} of the strict one"
+               if math.isfinite(rec.get("ratio_sweep_alone", math.nan)) else "")
             + f"; thermal stage {rec['thermal_simulated_ns']:.0f} ns in {rec['wall_thermal_s']:.2f} s; "
             f"whole run {rec['wall_total_s']:.1f} s (`sphv run --explain` estimated {rec['estimate_s']:.0f} s); "
             f"largest energy error {rec['energy_error_max']:.2%}."]
