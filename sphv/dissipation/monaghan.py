@@ -28,14 +28,18 @@ MonaghanAV = namedtuple("MonaghanAV", "alpha beta h eta2 cs fav Lr", defaults=(N
 def _monaghan_pair(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho):
     # v_ij . x_ij = -r J, J the normal jump along e_ab (reconstructed: sphv.dissipation.reconstruction)
     vr = -reconstructed_jump(model.Lr, i, j, d0, d1, d2, u0 * d0 + u1 * d1 + u2 * d2)
-    if vr < 0.0:
-        cs, fav = model.cs, model.fav
-        mu = model.h * vr / (r2 + model.eta2)
-        pi = (0.5 * (fav[i] + fav[j]) * (-model.alpha * 0.5 * (cs[i] + cs[j]) * mu + model.beta * mu * mu)
-              / (0.5 * (rho[i] + rho[j])))
-        mp = m[j] * pi
-        return -(mp * w0), -(mp * w1), -(mp * w2), -(0.5 * m[j] * pi * (u0 * w0 + u1 * w1 + u2 * w2))
-    return 0.0, 0.0, 0.0, 0.0
+    # computed for every pair and selected for the approaching ones (vr < 0), not branched on: whether a
+    # neighbour approaches is random from pair to pair, and the branch's mispredictions cost more than the
+    # arithmetic (the half-pair sweep on the preview's state 0.933 of its time, the same bits; the Taylor bar,
+    # where nearly every pair approaches, 1.01-1.02).  The divisors are positive for any pair (eta2 > 0).
+    cs, fav = model.cs, model.fav
+    mu = model.h * vr / (r2 + model.eta2)
+    pi = (0.5 * (fav[i] + fav[j]) * (-model.alpha * 0.5 * (cs[i] + cs[j]) * mu + model.beta * mu * mu)
+          / (0.5 * (rho[i] + rho[j])))
+    mp = m[j] * pi
+    on = vr < 0.0
+    return ((-(mp * w0)) if on else 0.0, (-(mp * w1)) if on else 0.0, (-(mp * w2)) if on else 0.0,
+            (-(0.5 * m[j] * pi * (u0 * w0 + u1 * w1 + u2 * w2))) if on else 0.0)
 
 
 @njit(parallel=True, cache=True)
