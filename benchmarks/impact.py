@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .conduction import _ceiling, ceiling_rate, ceiling_sweep
+from .conduction import _ceiling, ceiling_rate, ceiling_sweep, interleaved
 
 #: impact steps between two interleaved ceiling sweeps
 EVERY = 100
@@ -52,25 +52,16 @@ def own_list_ceiling(ceil, solver):
 
 def sweep_alone(args, sweep, cfn, sfn, n_lattice, repeats=20):
     """(particle-evaluations/s of the half-pair momentum sweep alone on ``args`` over the ceiling's sweeps/s,
-    the same over the strict ceiling's): each call timed between a ceiling sweep and a strict ceiling sweep
-    on the lattice, the medians of the ratios; NaN without ``args`` (the run made fewer calls)."""
+    the same over the strict ceiling's): each call timed right after a sweep of that ceiling on the lattice
+    (benchmarks.conduction.interleaved), the medians of the ratios; NaN without ``args`` (the run made fewer
+    calls)."""
     if args is None:
         return float("nan"), float("nan")
-    n = args[7]
-    sweep(*args)
-    rf, rs = [], []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        cfn()
-        t1 = time.perf_counter()
-        sweep(*args)
-        t2 = time.perf_counter()
-        sfn()
-        t3 = time.perf_counter()
-        rate = n / (t2 - t1)
-        rf.append(rate * (t1 - t0) / n_lattice)
-        rs.append(rate * (t3 - t2) / n_lattice)
-    return float(np.median(rf)), float(np.median(rs))
+    n_real = args[7]                                 # the sweep's n_real argument
+    fn = lambda: sweep(*args)                        # noqa: E731
+    fn()
+    per = n_real / n_lattice                         # rate ratio = (n_real / t_sweep) / (n_lattice / t_ceiling)
+    return interleaved(cfn, fn, repeats)[0] * per, interleaved(sfn, fn, repeats)[0] * per
 
 
 def main(quick=False, out=Path("reports/bench")):
