@@ -15,6 +15,11 @@ a checkout or an install whose cache is warm (a ``git pull`` that changes ``kern
 and the repository's ``tests``, ``verification`` and ``benchmarks`` beside it where they exist) also
 carries a digest of that tree's Python sources, so an edit anywhere in it recompiles every cached
 function of it once.  :func:`track` adds a tree (a plug-in package with inlined terms can use it).
+
+Third: the compile flavour (:mod:`sphv.jit`, ``SPHV_INLINE``) changes the machine code but neither the
+source nor the signature, so a function compiled with ``inline="never"`` keeps its cache in files of its
+own (``...py311.inline-never.nbi``): the test suite's flavour and the default never load or evict
+each other's code.
 """
 from __future__ import annotations
 
@@ -23,6 +28,8 @@ import warnings
 from pathlib import Path
 
 from numba.core import caching
+
+from .jit import INLINE
 
 _orig = caching.IndexDataCacheFile._load_index
 _warned = set()
@@ -93,3 +100,16 @@ track(_PKG)
 if (_PKG.parent / "pyproject.toml").is_file():        # a source checkout: its tests, cases and benchmarks too
     for _sub in ("tests", "verification", "benchmarks"):
         track(_PKG.parent / _sub)
+
+
+# --- one set of cache files per compile flavour ----------------------------------------------------------
+_orig_index_init = caching.IndexDataCacheFile.__init__
+
+
+def _index_init(self, cache_path, filename_base, source_stamp):
+    _orig_index_init(self, cache_path, f"{filename_base}.inline-{INLINE}" if INLINE != "always" else filename_base,
+                     source_stamp)
+
+
+if INLINE != "always" and getattr(caching.IndexDataCacheFile.__init__, "__module__", "") != __name__:
+    caching.IndexDataCacheFile.__init__ = _index_init

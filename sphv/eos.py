@@ -23,11 +23,12 @@ from numba.extending import overload
 
 from .errors import InputError
 from .registry import Param, register
+from .jit import INLINE
 
 LINEAR, TAIT, MIE_GRUNEISEN = 0, 1, 2
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _hugoniot(c, rho):
     """Mie-Gruneisen reference curve: eta = 1 - rho0/rho, P_H(eta) and dP_H/deta."""
     rho0, c0, s = c[1], c[2], c[3]
@@ -39,7 +40,7 @@ def _hugoniot(c, rho):
     return eta, k0 * eta, k0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def eos_pressure(c, rho, de):
     kind = int(c[0])
     rho0 = c[1]
@@ -53,7 +54,7 @@ def eos_pressure(c, rho, de):
     return ph * (1.0 - 0.5 * g0 * eta) + g0 * rho0 * de
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def eos_sound_speed(c, rho, de):
     """Adiabatic sound speed (dP/drho at constant entropy, with the Gruneisen term), m/s."""
     kind = int(c[0])
@@ -82,13 +83,13 @@ def sound_speed(model, c, rho, de):
     return _eval_c(model, np.asarray(c, float), float(rho), float(de))
 
 
-@overload(pressure, inline="always")
+@overload(pressure, inline=INLINE)
 def _ov_pressure(model, c, rho, de):
     if isinstance(model, types.Integer):
         return lambda model, c, rho, de: eos_pressure(c, rho, de)
 
 
-@overload(sound_speed, inline="always")
+@overload(sound_speed, inline=INLINE)
 def _ov_sound_speed(model, c, rho, de):
     if isinstance(model, types.Integer):
         return lambda model, c, rho, de: eos_sound_speed(c, rho, de)

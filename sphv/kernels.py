@@ -26,28 +26,29 @@ from numba import njit, types
 from numba.extending import overload
 
 from .registry import register
+from .jit import INLINE
 
 CUBIC, QUINTIC, WENDLAND2, WENDLAND4 = 0, 1, 2, 3
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _p4(a):
     """a^4 as (a^2)^2: the same bits as numba's integer power, without its loop."""
     a2 = a * a
     return a2 * a2
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _p5(a):
     return a * _p4(a)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _p6(a):
     return (a * a) * _p4(a)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _quintic_w(q):
     """The quintic spline's w(q) without a branch on q: every piece is computed and the one that applies is
     selected (on the ranges 1-2, 2-3 and beyond the support the truncated powers max(2 - q, 0)^5 and
@@ -60,7 +61,7 @@ def _quintic_w(q):
     return inner if q < 1.0 else outer
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _quintic_fac(q):
     """The quintic's (dw/dq)/q, selected as :func:`_quintic_w`: the outer piece divides by max(q, 1), which
     is q wherever it is selected (q = 0 divides by nothing), and is written as 5 (6 b^4 - a^4) / q, the
@@ -71,7 +72,7 @@ def _quintic_fac(q):
     return inner if q < 1.0 else outer
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _builtin_w(kid, dim, q):
     """Dimensionless kernel shape w(q); zero outside the support."""
     if kid == CUBIC:
@@ -96,7 +97,7 @@ def _builtin_w(kid, dim, q):
     return _p6(t) * (1.0 + 3.0 * q + 35.0 / 12.0 * q * q)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _builtin_fac(kid, dim, q):
     """(dw/dq)/q, finite at q = 0; zero outside the support."""
     if kid == CUBIC:
@@ -134,13 +135,13 @@ def kernel_fac(kid, dim, q):
     return _PLUGIN_SHAPES[type(kid)][1](dim, q)
 
 
-@overload(kernel_w, inline="always")
+@overload(kernel_w, inline=INLINE)
 def _ov_builtin_w(kid, dim, q):
     if isinstance(kid, types.Integer):
         return lambda kid, dim, q: _builtin_w(kid, dim, q)
 
 
-@overload(kernel_fac, inline="always")
+@overload(kernel_fac, inline=INLINE)
 def _ov_builtin_fac(kid, dim, q):
     if isinstance(kid, types.Integer):
         return lambda kid, dim, q: _builtin_fac(kid, dim, q)
@@ -213,11 +214,13 @@ def new_kernel(name: str, w, fac, *, kid_type, support: float, sigma, h_factor: 
     it can be cached and found again); its instance is the kernel's ``kid``, and ``kernel_w`` /
     ``kernel_fac`` are overloaded on its type.  Example (a package's ``mykernel.py``)::
 
+        from sphv.jit import INLINE          # sphv's compile flavour (the test suite's: "never")
+
         Gauss = namedtuple("Gauss", ())
 
-        @njit(inline="always")
+        @njit(inline=INLINE)
         def w(dim, q): ...
-        @njit(inline="always")
+        @njit(inline=INLINE)
         def fac(dim, q): ...
 
         new_kernel("gauss", w, fac, kid_type=Gauss, support=3.0, sigma=(...), h_factor=1.0)
@@ -226,12 +229,12 @@ def new_kernel(name: str, w, fac, *, kid_type, support: float, sigma, h_factor: 
         raise ValueError(f"kernel type {kid_type.__name__} is registered twice")
     _PLUGIN_SHAPES[kid_type] = (w, fac)
 
-    @overload(kernel_w, inline="always")
+    @overload(kernel_w, inline=INLINE)
     def _ov_w(kid, dim, q):
         if isinstance(kid, types.BaseNamedTuple) and kid.instance_class is kid_type:
             return lambda kid, dim, q: w(dim, q)
 
-    @overload(kernel_fac, inline="always")
+    @overload(kernel_fac, inline=INLINE)
     def _ov_fac(kid, dim, q):
         if isinstance(kid, types.BaseNamedTuple) and kid.instance_class is kid_type:
             return lambda kid, dim, q: fac(dim, q)

@@ -10,7 +10,7 @@ their three components in every dimension (a 1D bar can carry a transverse shear
 an anti-plane one): only the gradient's columns beyond the dimension are dropped.  Skipping a
 product with an exactly zero gradient component leaves every sum unchanged, bit for bit.
 
-**Terms.**  A pair term is a small ``@njit(inline="always")`` function of one pair (i, j) that
+**Terms.**  A pair term is a small ``@njit(inline=INLINE)`` function (:mod:`sphv.jit`) of one pair (i, j) that
 receives the shared geometry from :func:`separation` (x_ij, r^2) and the kernel factor, and returns
 its contribution; a sweep adds the contributions of the terms it is given.  A term's data travel
 as one argument, a named tuple; a term that is off is passed as ``None`` and numba prunes its
@@ -29,6 +29,7 @@ from numba import njit, types
 from numba.extending import overload
 
 from .neighbours import _min_image
+from .jit import INLINE
 
 
 def box_of(length, dim: int) -> tuple:
@@ -36,14 +37,14 @@ def box_of(length, dim: int) -> tuple:
     return tuple(float(v) for v in np.asarray(length, float)[:dim])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def period(box, a):
     """The period of axis ``a`` (0.0 beyond the dimension; an index that is not a literal, so a
     branch that is never taken still types)."""
     return box[a] if a < len(box) else 0.0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def separation(x, i, j, box):
     """(d0, d1, d2, r2): x_i - x_j (minimum image in a periodic box) and its square length; the
     components beyond the dimension are 0.0 and never computed."""
@@ -79,14 +80,14 @@ def ring_circumference(ring, i):
     return 2.0 * np.pi * ring[i]
 
 
-@overload(ring_factor, inline="always")
+@overload(ring_factor, inline=INLINE)
 def _ring_factor(ring, i, j):
     if isinstance(ring, types.NoneType):
         return lambda ring, i, j: 1.0
     return lambda ring, i, j: np.pi * (ring[i] + ring[j])
 
 
-@overload(ring_circumference, inline="always")
+@overload(ring_circumference, inline=INLINE)
 def _ring_circumference(ring, i):
     if isinstance(ring, types.NoneType):
         return lambda ring, i: 1.0

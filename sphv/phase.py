@@ -36,6 +36,7 @@ from numba import njit, prange
 
 from .errors import InputError
 from .registry import Param, register
+from .jit import INLINE
 
 SOLID, MUSHY, LIQUID = 0, 1, 2
 
@@ -77,7 +78,7 @@ def _tables(materials):
     return cs, cl, Tm, L, ks, kl
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def enthalpy_potential(T, m, Tm, ks, kl):
     """Kirchhoff potential of the enthalpy model, W/m: k_s (T - T_m) below T_m, k_l (T - T_m) above
     (k_s T for a material that never melts)."""
@@ -141,7 +142,7 @@ def enthalpy_energy_array(T, liquid, mat, cs, cl, Tm, L):
     return out
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def apparent_potential(T, m, Tm, ks, kl, dT):
     """Kirchhoff potential of the apparent model, W/m: the integral of k from T_m to T, with k
     rising linearly from k_s to k_l across [T_m - dT/2, T_m + dT/2]."""

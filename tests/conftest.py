@@ -8,8 +8,16 @@ one another. Two processes at once each running 300 steps of the 256-particle ri
 (``verification.stress.ringing_energy_gain``) took 39.5 / 37.9 s with two threads each and 1.6 / 1.5 s
 with one (1.3 s with two threads alone; 2026-12-17). Results do not depend on the thread count
 (``tests/test_threads.py``, and the in-process comparisons below, which set the count themselves up to
-the pool's size ``numba.config.NUMBA_NUM_THREADS``). A subprocess a test starts keeps numba's default."""
+the pool's size ``numba.config.NUMBA_NUM_THREADS``). A subprocess a test starts keeps numba's default.
+
+The suite compiles sphv's terms with ``SPHV_INLINE=never`` (:mod:`sphv.jit`; set here, before sphv is
+imported, unless the environment names a flavour; subprocesses inherit it): the same bits, each term
+compiled once instead of re-typed inside every sweep. The suite compiles about 80 sweep specialisations,
+and from an empty numba cache the half-pair property test alone took 205 s with numba's inlining and 60 s
+without (2026-12-18). ``tests/test_jit_flavours.py`` checks that the default flavour gives the same bits."""
 import os
+
+os.environ.setdefault("SPHV_INLINE", "never")
 
 import pytest
 from hypothesis import settings

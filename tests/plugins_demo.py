@@ -13,6 +13,7 @@ from scipy.integrate import quad
 
 from sphv.dissipation import Dissipation, pair_model
 from sphv.eos import EOS, pressure, sound_speed
+from sphv.jit import INLINE
 from sphv.kernels import KERNELS, new_kernel
 from sphv.registry import REGISTRY, Param, register
 
@@ -23,12 +24,12 @@ GaussKid = namedtuple("GaussKid", ())
 _GAUSS_CUT = np.exp(-9.0)
 
 
-@njit(inline="always")
+@njit(inline=INLINE)
 def _gauss_w(dim, q):
     return np.exp(-q * q) - _GAUSS_CUT if q < 3.0 else 0.0
 
 
-@njit(inline="always")
+@njit(inline=INLINE)
 def _gauss_fac(dim, q):
     return -2.0 * np.exp(-q * q) if q < 3.0 else 0.0
 
@@ -48,13 +49,13 @@ GAUSS = new_kernel("test-gauss", _gauss_w, _gauss_fac, kid_type=GaussKid, suppor
 MurnaghanModel = namedtuple("MurnaghanModel", "n")
 
 
-@overload(pressure, inline="always")
+@overload(pressure, inline=INLINE)
 def _murnaghan_p(model, c, rho, de):
     if isinstance(model, types.BaseNamedTuple) and model.instance_class is MurnaghanModel:
         return lambda model, c, rho, de: c[2] / model.n * ((rho / c[1]) ** model.n - 1.0)
 
 
-@overload(sound_speed, inline="always")
+@overload(sound_speed, inline=INLINE)
 def _murnaghan_c(model, c, rho, de):
     if isinstance(model, types.BaseNamedTuple) and model.instance_class is MurnaghanModel:
         return lambda model, c, rho, de: np.sqrt(c[2] / c[1] * (rho / c[1]) ** (model.n - 1.0))

@@ -31,6 +31,7 @@ added to the continuity equation's -rho_i tr L (not used with summation density)
 from __future__ import annotations
 
 from ..registry import register
+from ..jit import INLINE
 
 
 def pair_dissipation(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho):
@@ -60,7 +61,7 @@ def _overload_for(generic, cls):
     from numba.extending import overload
 
     def deco(impl):
-        @overload(generic, inline="always")
+        @overload(generic, inline=INLINE)
         def _ov(model, i, j, d0, d1, d2, r2, w0, w1, w2, u0, u1, u2, m, rho):
             if isinstance(model, types.BaseNamedTuple) and model.instance_class is cls:
                 return impl

@@ -31,6 +31,7 @@ from numba import types
 from numba.extending import overload
 
 from ..registry import Param
+from ..jit import INLINE
 
 #: the option both dissipation models take (sphv.dissipation.monaghan, .riemann)
 RECONSTRUCTION = Param("reconstruction", "none", "1", "none: the pair term sees the pair's whole normal velocity "
@@ -45,7 +46,7 @@ def reconstructed_jump(Lr, i, j, d0, d1, d2, jump):
     raise NotImplementedError
 
 
-@overload(reconstructed_jump, inline="always")
+@overload(reconstructed_jump, inline=INLINE)
 def _reconstructed_jump(Lr, i, j, d0, d1, d2, jump):
     if isinstance(Lr, types.NoneType):
         return lambda Lr, i, j, d0, d1, d2, jump: jump

@@ -36,6 +36,7 @@ from ..neighbours import counting_sort
 from ..pairs import separation
 from ..thermal.pairwise import heat_pair
 from .momentum import _artificial_stress_pair, _axis_times_b, _row_times_b, _stress_pair, _stress_row0_j, _viscous_pair
+from ..jit import INLINE
 
 
 @njit(cache=True)
@@ -80,7 +81,7 @@ def slabs(x, n_real, width, dim):
 NBUF = 18
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _slab_pass(k, box, x, v, m, rho, sig, B, n_real, off, nbr, kid, h, s, diss, art, heat, xsph, slab, order,
                start, buf, bad, aq, axis_q, visc):
     ih = 1.0 / h

@@ -45,12 +45,13 @@ from ..dissipation import pair_continuity, pair_dissipation
 from ..kernels import kernel_fac, kernel_w
 from ..pairs import separation
 from ..thermal.pairwise import heat_pair
+from ..jit import INLINE
 
 #: smallest eigenvalue of the moment matrix for which the corrected gradient is used (else B = I)
 LAMBDA_MIN = 0.2
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _smallest_eigenvalue(a00, a11, a22, a01, a02, a12, dim):
     """Smallest eigenvalue of a symmetric matrix (the dim x dim block; closed forms)."""
     if dim == 1:
@@ -73,7 +74,7 @@ def _smallest_eigenvalue(a00, a11, a22, a01, a02, a12, dim):
     return q + 2.0 * pp * np.cos(phi + 2.0 * np.pi / 3.0)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _tension(w, eps, rho):
     return -eps * w / (rho * rho) if w > 0.0 else 0.0
 
@@ -178,7 +179,7 @@ ArtificialStress = namedtuple("ArtificialStress", "R n w_dp")
 XSPH = namedtuple("XSPH", "eps norm")
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _stress_pair(sig, B, i, j, c, w0, w1, w2, box):
     """c (sigma_a + sigma_b) . grad W, or with the corrected gradient c (sigma_a B_a + sigma_b B_b) . grad W.
     Every row (the three components of the force: a 1D or 2D body may shear out of its plane), only
@@ -207,7 +208,7 @@ def _stress_pair(sig, B, i, j, c, w0, w1, w2, box):
             c * (sig[i, 4] * t0 + sig[i, 5] * t1 + sig[i, 2] * t2 + sig[j, 4] * b0 + sig[j, 5] * b1 + sig[j, 2] * b2))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _artificial_stress_pair(art, i, j, wq, mj, w0, w1, w2, box):
     """m_b (R_a + R_b) f^n . grad W with f = w(q) / w(dp) (Monaghan 2000): every row, the columns
     within the dimension."""
@@ -231,7 +232,7 @@ def _artificial_stress_pair(art, i, j, wq, mj, w0, w1, w2, box):
 PairViscosity = namedtuple("PairViscosity", "mu")
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _viscous_pair(visc, i, j, d0, d1, d2, r2, f, u0, u1, u2, m, rho):
     """One pair's viscous acceleration of i and heating (per unit mass of i): the Laplacian part
     (1/rho) div(mu grad v) of a Newtonian melt's (1/rho) div(2 mu dev D) (Morris, Fox & Zhu 1997),
@@ -257,7 +258,7 @@ def _viscous_pair(visc, i, j, d0, d1, d2, r2, f, u0, u1, u2, m, rho):
     return a0, a1, a2, 0.5 * (a0 * u0 + a1 * u1 + a2 * u2)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _stress_row0_j(sig, B, j, c, w0, w1, w2, box):
     """c (sigma_b . grad W)_0, or c (sigma_b B_b . grad W)_0: the r-row of b's share of the stress term."""
     if B is None:
@@ -270,7 +271,7 @@ def _stress_row0_j(sig, B, j, c, w0, w1, w2, box):
     return c * (sig[j, 0] * b0 + sig[j, 3] * b1 + sig[j, 4] * b2)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _row_times_b(L, B, i, k, r0, r1, r2):
     """Row (r0, r1, r2) of the velocity gradient times the symmetric B_a, into L[i, k:k + 3]."""
     L[i, k] = r0 * B[i, 0] + r1 * B[i, 3] + r2 * B[i, 4]
@@ -278,7 +279,7 @@ def _row_times_b(L, B, i, k, r0, r1, r2):
     L[i, k + 2] = r0 * B[i, 4] + r1 * B[i, 5] + r2 * B[i, 2]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _axis_times_b(axis_q, B, i, q0, q1):
     """The (r, z) axis term's (Q_0, Q_1) into axis_q[i]: as L, the gradient columns times B_a when corrected."""
     if B is not None:

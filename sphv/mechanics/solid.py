@@ -31,6 +31,7 @@ from ..pairs import box_of
 from ..thermal.pairwise import PairHeat
 from .momentum import (XSPH, ArtificialStress, PairViscosity, artificial_stress_tensor, corrected_gradient_matrix,
                        dormant_rows, heat_rows, momentum_sweep)
+from ..jit import INLINE
 
 
 @njit(parallel=True, cache=True)
@@ -150,13 +151,13 @@ def viscous_power(L, V, mu, liquid, n, pairwise):
     return acc
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _nmax(a, b):
     """max(a, b) with NaN sticky, as NumPy's max and maximum (a blow-up's NaN must reach the time step's guard)."""
     return b if (b > a or b != b) else a
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _nmin(a, b):
     return b if (b < a or b != b) else a
 

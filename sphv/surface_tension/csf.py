@@ -45,6 +45,7 @@ from ..kernels import kernel_fac, kernel_w
 from ..pairs import separation
 from ..registry import Param, register
 from . import SurfaceTension, lattice_spacing, material_sigma, melt_halo
+from ..jit import INLINE
 
 
 @njit(parallel=True, cache=True)
@@ -82,7 +83,7 @@ def normal_sweep(box, x, m, rho, n_real, off, nbr, kid, h, s, normal, w0=0.0, co
             conc[i] = cc
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def reliability(a, h, thr):
     """Morris's reliable-normal indicator, made continuous: 0 below |n| h = thr / 2, 1 above 3 thr / 2,
     a smoothstep between (a hard switch turns a particle's force on and off as its |n| crosses the
@@ -95,7 +96,7 @@ def reliability(a, h, thr):
     return t * t * (3.0 - 2.0 * t)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def reliable_normal(normal, j, h, thr):
     """(|n_j|, N_j): particle j's normal length and its reliability."""
     nj = np.sqrt(normal[j, 0] ** 2 + normal[j, 1] ** 2 + normal[j, 2] ** 2)

@@ -51,12 +51,13 @@ from ..kernels import kernel_fac, kernel_w
 from ..pairs import separation
 from ..registry import Param, register
 from . import SurfaceTension, lattice_spacing, material_sigma
+from ..jit import INLINE
 
 _K = 1.5 * np.pi
 COSINE, BALANCED = 0, 1
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _psi(shape, kid, dim, r, R, h, norm, a):
     """The unit pair potential psi(r) (per unit strength and V_a V_b) of either shape; ``norm``: the
     kernel's sigma_d / h^d, ``a``: the balanced shape's constant."""
@@ -66,7 +67,7 @@ def _psi(shape, kid, dim, r, R, h, norm, a):
     return norm * kernel_w(kid, dim, q) * (a - q * q)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def _force(shape, kid, dim, r, R, h, norm, a):
     """-(d psi / dr) / r: the pair force on a along x_ab is s V_a V_b times this times x_ab."""
     if shape == COSINE:

@@ -36,9 +36,10 @@ from ..kernels import kernel_fac
 from ..module import Module
 from ..pairs import box_of, ring_factor, separation
 from ..registry import Param, register
+from ..jit import INLINE
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def pair_conduction(Ti, Tj, ki, kj, ui, uj, same, kir):
     """2 k_ab (T_i - T_j) of one pair, W/m: the Kirchhoff difference 2 (u_i - u_j) for two particles
     of one material when the phase model provides u (``kir``), else the harmonic mean
@@ -51,7 +52,7 @@ def pair_conduction(Ti, Tj, ki, kj, ui, uj, same, kir):
     return 0.0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def pair_conductance(ki, kj, same, kir):
     """The pair's 2 k_ab for the Gershgorin bound: with the Kirchhoff form the linearised exchange
     couples k_i (diagonal) and k_j (off-diagonal), so k_i + k_j bounds its row."""
@@ -61,7 +62,7 @@ def pair_conductance(ki, kj, same, kir):
     return 4.0 * ki * kj / ks if ks > 0.0 else 0.0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def pair_F(x, i, j, box, kid, h, s, eta2):
     d0, d1, d2, r2 = separation(x, i, j, box)
     return s * kernel_fac(kid, len(box), np.sqrt(r2) / h) * r2 / (r2 + eta2), r2
@@ -73,7 +74,7 @@ def pair_F(x, i, j, box, kid, h, s, eta2):
 PairHeat = namedtuple("PairHeat", "T k u mat kir M eta2 ring", defaults=(None,))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline=INLINE)
 def heat_pair(heat, i, j, m, rho, f, r2):
     """One pair's share of rho_a de_a/dt (f: s fac(q), the kernel-gradient factor of the sweep)."""
     qc = pair_conduction(heat.T[i], heat.T[j], heat.k[i], heat.k[j], heat.u[i], heat.u[j],
