@@ -17,9 +17,9 @@ carries a digest of that tree's Python sources, so an edit anywhere in it recomp
 function of it once.  :func:`track` adds a tree (a plug-in package with inlined terms can use it).
 
 Third: the compile flavour (:mod:`sphv.jit`, ``SPHV_INLINE``) changes the machine code but neither the
-source nor the signature, so a function compiled with ``inline="never"`` keeps its cache in files of its
-own (``...py311.inline-never.nbi``): the test suite's flavour and the default never load or evict
-each other's code.
+source nor the signature, so a function of a tracked tree compiled with ``inline="never"`` keeps its cache in
+files of its own (``...py311.inline-never.nbi``): the test suite's flavour and the default never load
+or evict each other's code.
 """
 from __future__ import annotations
 
@@ -103,13 +103,15 @@ if (_PKG.parent / "pyproject.toml").is_file():        # a source checkout: its t
 
 
 # --- one set of cache files per compile flavour ----------------------------------------------------------
-_orig_index_init = caching.IndexDataCacheFile.__init__
+_orig_filename_base = caching.CacheImpl.get_filename_base
 
 
-def _index_init(self, cache_path, filename_base, source_stamp):
-    _orig_index_init(self, cache_path, f"{filename_base}.inline-{INLINE}" if INLINE != "always" else filename_base,
-                     source_stamp)
+def _get_filename_base(self, fullname, abiflags):
+    base = _orig_filename_base(self, fullname, abiflags)
+    if _tree_of(getattr(self.locator, "_py_file", None)) is None:     # not sphv's, nor a tracked tree's
+        return base
+    return f"{base}.inline-{INLINE}"
 
 
-if INLINE != "always" and getattr(caching.IndexDataCacheFile.__init__, "__module__", "") != __name__:
-    caching.IndexDataCacheFile.__init__ = _index_init
+if INLINE != "always" and getattr(caching.CacheImpl.get_filename_base, "__module__", "") != __name__:
+    caching.CacheImpl.get_filename_base = _get_filename_base
