@@ -32,7 +32,8 @@ def machine() -> dict:
                 break
     except OSError:
         pass
-    return {"cpu": cpu, "cores": os.cpu_count(), "numba_threads": numba.config.NUMBA_NUM_THREADS,
+    from sphv.jit import INLINE
+    return {"cpu": cpu, "cores": os.cpu_count(), "numba_threads": numba.config.NUMBA_NUM_THREADS, "inline": INLINE,
             "python": platform.python_version(), "numba": numba.__version__, "system": platform.platform()}
 
 

@@ -6,7 +6,7 @@ mirrors, source terms), ``boundaries`` (walls, ghosts), ``eos``, ``dissipation/`
 ``regularisation/`` (particle shifting), ``mechanics/``
 (the seed preset), ``thermal/`` (conduction schemes), ``phase`` (energy laws), ``integrators``,
 ``solver`` (assembles modules), ``materials`` and ``units`` (YAML input), ``registry`` (plug-ins by
-kind and name), ``cli`` (the ``sphv`` command).
+kind and name), ``jit`` (how the terms compile into the sweeps), ``cli`` (the ``sphv`` command).
 """
 from . import _cache  # noqa: F401  (a numba cache index naming a plug-in that is gone is a miss, not a crash)
 

@@ -157,6 +157,10 @@ def cmd_bench(args) -> int:
     if args.name == "report":
         mod.main(out=Path(args.out), readme=args.readme)
     else:
+        from .jit import INLINE
+        if INLINE != "always":       # the figures would not be the default build's
+            print(f"sphv bench: SPHV_INLINE={INLINE}: the sweeps run 8-19 % slower than the default (always); "
+                  "unset it for figures to quote", file=sys.stderr)
         mod.main(quick=args.quick, out=Path(args.out))
     return 0
 

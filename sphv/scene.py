@@ -43,7 +43,9 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
                                        # carry the absorbing bottom's dashpots: waves leave sideways too,
                                        # so a narrower block can stand in for a wide one (quarter 3D:
                                        # 9 x 20 um gives the 9 x 32 um answer at 0.44 of its wall time;
-                                       # docs/scenes/narrow_absorbing_substrate.yaml)
+                                       # docs/scenes/narrow_absorbing_substrate.yaml); in (r, z) a free
+                                       # side ring reflects back onto the axis: 32 um with absorbing sides
+                                       # stands for 128 um with free ones (README, "the side ring")
       absorbing_rows: 4                # particle rows the dashpots (and springs) are spread over, with a
                                        # quadratic ramp (B1: 4 reflect least at fine resolution; a coarse
                                        # scene's 4 rows are a thick damped layer under the crater)
