@@ -4,6 +4,8 @@ rerun `sphv stress` after a change of the numerics and update them here (the REA
 section has the full map)."""
 from __future__ import annotations
 
+import numpy as np
+
 #: the drop impact, (r, z), 8/D, 15 ns, fixed dt = f x the solver's step (cfl 0.3): the largest f at which
 #: the energy error stayed within 4 % and no guard tripped, by (integrator, dissipation) (`sphv stress
 #: --sweep time_step`, 2026-12-15; the forward-Euler scheme is unstable for undamped waves, so its
@@ -36,6 +38,35 @@ def _deficit(n) -> str:
     at = max([k for k in RESOLUTION_SPREAD_DEFICIT if k <= n] or [min(RESOLUTION_SPREAD_DEFICIT)])
     return (f"{-100 * RESOLUTION_SPREAD_DEFICIT[at]:.0f} % below its {RESOLUTION_REFERENCE}/D value at {at}/D in "
             "(r, z), 150 m/s")
+
+
+#: (r, z) with free sides: the substrate's side ring reflects the impact's surface wave back onto the axis
+#: (a cylinder focuses what it reflects), and a free block is converged in width only once that reflection
+#: returns late.  Measured (150 m/s, 9 um of iron on the absorbing bottom, 32/D; 2026-12-18, README "(r, z):
+#: the side ring"): the rms spread at D0/V on 32 / 64 / 128 um free blocks reads -0.9 / -0.4 / -0.0 %
+#: against 256 um, their reflections returning after 2 r / c_R = 0.20 / 0.41 / 0.81 D0/V.
+SIDE_RETURN_CONVERGED = 0.8       # D0/V
+
+
+def rayleigh_speed(c_s: float, nu: float) -> float:
+    """c_R, m/s: the Rayleigh wave speed, the root of Rayleigh's equation (2 - x)^2 = 4 sqrt((1 - a x)(1 - x))
+    in x = (c_R / c_s)^2, a = (c_s / c_p)^2 = (1 - 2 nu) / (2 (1 - nu)), for Poisson's ratio 0 <= nu < 0.5."""
+    from scipy.optimize import brentq
+    a = (1.0 - 2.0 * nu) / (2.0 * (1.0 - nu))
+    x = brentq(lambda x: (2.0 - x) ** 2 - 4.0 * np.sqrt((1.0 - a * x) * (1.0 - x)), 0.5, 1.0 - 1e-15, xtol=1e-15)
+    return c_s * float(np.sqrt(x))
+
+
+def side_return_time(sc) -> float:
+    """2 r_side / c_R, s: when the surface wave of the impact, reflected by the block's side at its half
+    width, is back on the axis."""
+    from .boundaries import elastic_wave_speeds, poisson_ratio
+    from .scene import _half_width, resolve_material, scene_eos
+    sub, eos = resolve_material(sc, "substrate"), scene_eos(sc)
+    c_s = elastic_wave_speeds(sub, eos)[1]
+    if c_s <= 0.0:                  # no shear modulus: no surface wave
+        return float("inf")
+    return 2.0 * _half_width(sc) / rayleigh_speed(c_s, poisson_ratio(sub, eos))
 
 
 def scene_warnings(sc) -> list[str]:
@@ -75,4 +106,14 @@ def scene_warnings(sc) -> list[str]:
                    "preview drop (thermal only below 4 / 3 um of a 9 um substrate) the rms spread at D0/V moved by "
                    "+7.8 / +12 % and the crystallized fraction at D0/V fell from 0.105 to 0.061 / 0.035 (README, the "
                    "drop-impact study): for wave problems, not for the drop's answer")
+    if sc.geometry == "axisymmetric" and sub.sides == "free":
+        tau = sc.drop.diameter / sc.drop.velocity
+        t = side_return_time(sc)
+        if t < SIDE_RETURN_CONVERGED * tau:
+            out.append(f"substrate.sides: free in (r, z): the side ring at r = {sc.substrate.width * 5e5:g} um reflects "
+                       f"the impact's surface wave back onto the axis after {t * 1e9:.3g} ns ({t / tau:.2g} D0/V, before "
+                       f"the measures at contact + D0/V); measured at 32/D, 150 m/s, a 32 um free block read the rms "
+                       f"spread at D0/V 0.9 % low and the crystallized fraction 3.8 % low against a 128 um one (its "
+                       f"reflection back after 0.82 D0/V; this warning below {SIDE_RETURN_CONVERGED:g}); substrate.sides: absorbing on 32 um "
+                       "gives the wide block's spread within 0.4 % (README, \"(r, z): the side ring\")")
     return out

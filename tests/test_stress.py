@@ -5,6 +5,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
@@ -62,9 +63,10 @@ def test_explain_warns_outside_the_mapped_region():
     assert any("velocity" in x for x in w) and any("particles per diameter" in x for x in w)
     assert any("cfl" in x and "euler" in x for x in w)      # forward Euler is stable only below the default step
     # 16/D runs well but its spread is 16 % short of 32/D's (the resolution map): said; 32/D is inside
-    w = explain(load_scene(None, overrides={"drop.particles_per_diameter": 16, "geometry": "axisymmetric"}))["warnings"]
+    rz = {"geometry": "axisymmetric", "substrate.sides": "absorbing"}
+    w = explain(load_scene(None, overrides={"drop.particles_per_diameter": 16, **rz}))["warnings"]
     assert len(w) == 1 and "16 % below" in w[0]
-    w = explain(load_scene(None, overrides={"drop.particles_per_diameter": 32, "geometry": "axisymmetric"}))["warnings"]
+    w = explain(load_scene(None, overrides={"drop.particles_per_diameter": 32, **rz}))["warnings"]
     assert w == []
 
 
@@ -72,7 +74,7 @@ def test_explain_warns_for_an_integrator_that_feeds_undamped_modes():
     """Heun (or Euler) with a pair dissipation that leaves small oscillations undamped gains energy on
     long runs (tests/test_integrators.py): explain says so and names rk3; rk3, or Monaghan's term, is quiet."""
     from sphv.scene import explain, load_scene
-    base = {"drop.particles_per_diameter": 32, "geometry": "axisymmetric"}
+    base = {"drop.particles_per_diameter": 32, "geometry": "axisymmetric", "substrate.sides": "absorbing"}
     for diss in ("riemann", "none"):
         w = explain(load_scene(None, overrides={**base, "physics.dissipation": diss}))["warnings"]
         assert len(w) == 1 and "rk3" in w[0] and diss in w[0], w
@@ -83,7 +85,35 @@ def test_explain_warns_for_an_integrator_that_feeds_undamped_modes():
 
 def test_explain_warns_that_an_absorbing_interface_moves_the_drops_answer():
     from sphv.scene import explain, load_scene
-    base = {"drop.particles_per_diameter": 32, "geometry": "axisymmetric", "substrate.mechanical_depth": "4 um"}
+    base = {"drop.particles_per_diameter": 32, "geometry": "axisymmetric", "substrate.mechanical_depth": "4 um",
+            "substrate.sides": "absorbing"}
     assert explain(load_scene(None, overrides=base))["warnings"] == []
     w = explain(load_scene(None, overrides={**base, "substrate.mechanical_interface": "absorbing"}))["warnings"]
     assert len(w) == 1 and "mechanical_interface" in w[0] and "static stiffness" in w[0]
+
+
+def test_explain_warns_that_a_free_side_ring_reflects_onto_the_axis():
+    """(r, z), free sides: the side ring's reflection converges on the splat; a block whose surface wave is
+    back before 0.8 D0/V is warned of (measured: 32 / 64 um free read the spread at D0/V 0.9 / 0.4 % low
+    against 128 / 256 um). The return time is 2 r / c_R, c_R from Viktorov's formula: checked here against
+    the closed-form roots of Rayleigh's equation."""
+    from sphv.scene import explain, load_scene
+    from sphv.stability import rayleigh_speed, side_return_time
+    # squared, Rayleigh's equation is the cubic x^3 - 8 x^2 + (24 - 16 a) x - 16 (1 - a) = 0, x = (c_R / c_s)^2,
+    # a = (c_s / c_p)^2: nu = 0 (a = 1/2) factors as (x - 2)(x^2 - 6 x + 4), x = 3 - sqrt 5; nu = 1/4 (a = 1/3)
+    # as (x - 4)(3 x^2 - 12 x + 8), x = 2 - 2 / sqrt 3 (Rayleigh 1885: c_R = 0.9194 c_s); nu -> 1/2 (a = 0):
+    # the cubic's root in (0, 1) by numpy's companion matrix, 0.9553^2
+    incompressible = [r.real for r in np.roots([1.0, -8.0, 24.0, -16.0]) if abs(r.imag) < 1e-12 and 0 < r.real < 1]
+    for nu, x in ((0.0, 3.0 - np.sqrt(5.0)), (0.25, 2.0 - 2.0 / np.sqrt(3.0)), (0.5 - 1e-12, incompressible[0])):
+        assert abs(rayleigh_speed(1.0, nu) - np.sqrt(x)) < 1e-9, nu
+    rz = {"geometry": "axisymmetric", "drop.particles_per_diameter": 32}
+    for width, sides, warned in (("32 um", "free", True), ("64 um", "free", True), ("128 um", "free", False),
+                                 ("32 um", "absorbing", False)):
+        sc = load_scene(None, overrides={**rz, "substrate.width": width, "substrate.sides": sides})
+        w = [x for x in explain(sc)["warnings"] if "side ring" in x]
+        assert bool(w) == warned, (width, sides, w)
+    sc = load_scene(None, overrides=rz)
+    t = side_return_time(sc)
+    assert 10e-9 < t < 12e-9          # 2 x 16 um at c_R ~ 2.9 km/s (iron: G 82 GPa, 7 870 kg/m^3, nu 0.18)
+    assert not [x for x in explain(load_scene(None, overrides={"drop.particles_per_diameter": 32}))["warnings"]
+                if "side ring" in x]                  # a quarter's flat faces do not focus: no warning
