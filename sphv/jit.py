@@ -6,7 +6,9 @@ sweep.  That is what the benchmarks measure and what ``sphv run`` uses: on the h
 it is 8-19 % faster than ``"never"`` (``benchmarks.ab_half``, 1 thread, 2026-12-18: Taylor bar 1.14,
 quarter 3D 1.09, (r, z) 1.19 the time with ``"never"``), and it costs compile time: numba re-types every
 inlined body at every call site, so one sweep specialisation takes 3-4 x longer to compile (the half-pair
-property test, 8 sweep compiles from an empty cache: 205 s against 60 s).
+property test, 8 sweep compiles from an empty cache: 205 s against 60 s).  Inlining only the leaves (kernel,
+pair geometry, EOS) and calling the terms compiled it in 84 s but left the sweep at 1.22 / 1.085 / 1.19 the
+time: the speed is in inlining the terms themselves.
 
 ``"never"``: each term is compiled once as its own function and called (LLVM still inlines what it
 judges small).  The results are the same bits: no sphv loop may reassociate floating point (no
