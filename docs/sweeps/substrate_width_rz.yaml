@@ -22,6 +22,10 @@ points:
   - {substrate.width: 32 um, substrate.sides: free}
   - {substrate.width: 64 um, substrate.sides: free}
   - {substrate.width: 128 um, substrate.sides: free}
+  - {substrate.width: 256 um, substrate.sides: free}    # 19 000 particles at 32/D
   - {substrate.width: 20 um, substrate.sides: absorbing}
+  - {substrate.width: 24 um, substrate.sides: absorbing}
   - {substrate.width: 32 um, substrate.sides: absorbing}
+  - {substrate.width: 48 um, substrate.sides: absorbing}
+  - {substrate.width: 64 um, substrate.sides: absorbing}
 out: runs/substrate-width-rz
