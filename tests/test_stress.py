@@ -114,6 +114,6 @@ def test_explain_warns_that_a_free_side_ring_reflects_onto_the_axis():
         assert bool(w) == warned, (width, sides, w)
     sc = load_scene(None, overrides=rz)
     t = side_return_time(sc)
-    assert 10e-9 < t < 12e-9          # 2 x 16 um at c_R ~ 2.9 km/s (iron: G 82 GPa, 7 870 kg/m^3, nu 0.18)
+    assert 10e-9 < t < 12e-9          # 2 x 16 um at c_R ~ 2.9 km/s (iron: G 82 GPa, 7 870 kg/m^3, nu 0.18: 2.92 km/s)
     assert not [x for x in explain(load_scene(None, overrides={"drop.particles_per_diameter": 32}))["warnings"]
                 if "side ring" in x]                  # a quarter's flat faces do not focus: no warning
