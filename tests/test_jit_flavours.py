@@ -50,3 +50,10 @@ def test_both_inline_flavours_give_the_same_bits(tmp_path):
         assert np.array_equal(a, res["never"][k]), k
     half = sorted(p.name for p in cache.rglob("halfpair._momentum_sweep_half-*.nbi"))
     assert len(half) == 2 and sum(p.endswith(".inline-never.nbi") for p in half) == 1, half
+
+
+def test_an_unknown_flavour_is_named_and_the_default_used():
+    r = subprocess.run([sys.executable, "-c", "import sphv.jit as j; print(j.INLINE)"], cwd=ROOT,
+                       env=dict(os.environ, SPHV_INLINE="sometimes"), capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0 and r.stdout.strip() == "always", r.stderr
+    assert "SPHV_INLINE='sometimes'" in r.stderr and "always, never" in r.stderr
