@@ -107,10 +107,11 @@ def scene_warnings(sc) -> list[str]:
                    "+7.8 / +12 % and the crystallized fraction at D0/V fell from 0.105 to 0.061 / 0.035 (README, the "
                    "drop-impact study): for wave problems, not for the drop's answer")
     if sc.geometry == "axisymmetric" and sub.sides == "free":
+        from .scene import _half_width
         tau = sc.drop.diameter / sc.drop.velocity
         t = side_return_time(sc)
         if t < SIDE_RETURN_CONVERGED * tau:
-            out.append(f"substrate.sides: free in (r, z): the side ring at r = {sc.substrate.width * 5e5:g} um reflects "
+            out.append(f"substrate.sides: free in (r, z): the side ring at r = {_half_width(sc) * 1e6:.3g} um reflects "
                        f"the impact's surface wave back onto the axis after {t * 1e9:.3g} ns ({t / tau:.2g} D0/V, before "
                        f"the measures at contact + D0/V); measured at 32/D, 150 m/s, a 32 um free block read the rms "
                        f"spread at D0/V 0.9 % low and the crystallized fraction 3.8 % low against a 128 um one (its "

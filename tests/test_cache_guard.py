@@ -67,7 +67,9 @@ def test_an_edit_to_an_inlined_function_in_another_file_recompiles_the_cached_ca
     (pkg / "__init__.py").write_text("")
     (pkg / "terms.py").write_text(_INLINED.format(value="2.0"))
     (pkg / "sweeps.py").write_text(_SWEEP)
-    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"), PYTHONPATH=str(tmp_path))
+    # the default compile flavour: under the suite's SPHV_INLINE=never a tracked tree's functions cache to files
+    # of their own (sphv._cache), and the last line below would then pass by those names, not by the stamp
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"), PYTHONPATH=str(tmp_path), SPHV_INLINE="always")
     tracked = "import sphv._cache as c; c.track('tracked'); from tracked.sweeps import sweep; print(sweep(1.0))"
     bare = "from tracked.sweeps import sweep; print(sweep(1.0))"
     assert _run(tracked, env, tmp_path) == "3.0"
