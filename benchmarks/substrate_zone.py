@@ -25,11 +25,13 @@ def profile(run: Path, step: float = 1e-6) -> dict:
     """The depth table of one run folder (see the module's docstring)."""
     import meshio
     run = Path(run)
+    if not (run / "scene.json").is_file():
+        raise FileNotFoundError(f"{run / 'scene.json'}: not found (expected a finished `sphv run` output folder)")
     scene = json.loads((run / "scene.json").read_text())["scene"]
     geometry = scene.get("geometry", "quarter")
     frames = sorted((run / "frames").glob("*.vtu"))
     if not frames:
-        raise SystemExit(f"{run}: no frames/*.vtu (a run with frames: its output's default)")
+        raise FileNotFoundError(f"{run / 'frames'}: no *.vtu frames (expected a finished `sphv run` output folder)")
     first, last = meshio.read(frames[0]), meshio.read(frames[-1])
     mat = first.point_data["material"]
     sub = mat == mat.max()
@@ -53,7 +55,11 @@ def profile(run: Path, step: float = 1e-6) -> dict:
 
 def main(argv=None):
     for run in (argv if argv is not None else sys.argv[1:]):
-        rec = profile(Path(run))
+        try:
+            rec = profile(Path(run))
+        except (FileNotFoundError, KeyError) as err:
+            print(f"error: {err}", file=sys.stderr)
+            raise SystemExit(2)
         print(f"{rec['run']}: {rec['geometry']}, {rec['particles']} particles, {rec['substrate']} of them "
               f"substrate, {rec['frames']} frames")
         print("| below | substrate particles | substrate's plastic work | particle-evaluations, at most |")
