@@ -1,6 +1,8 @@
 """Where a drop run's substrate does its plastic work, and what a coarser substrate below a depth could save.
 
     python3 -m benchmarks.substrate_zone RUN_DIR [RUN_DIR ...]
+    python3 -m benchmarks.substrate_zone --interface
+
 
 Reads a finished ``sphv run``'s ``scene.json`` and ``frames/*.vtu`` (the substrate is the material with the
 higher index, as every drop scene numbers it).  For each depth d (1 um steps) it prints the share of the
@@ -11,6 +13,13 @@ particles' count over the count with the zone below d coarsened by 2 on each lat
 at the same time step (the step is set by the fine particles).  It is an upper bound: it leaves out the
 interface's transition rows and the wider lists of the fine particles next to coarse ones.  Issue 14's
 "coarser substrate with depth" is judged by it (README, "Where issue 14 stands").
+
+``--interface``: what such a substrate's resolution interface does to the kernel's moments, on a 2D lattice
+(fine spacing dx above z = 0, 2 dx below, periodic in x; the quintic at h = dx and 2 dx): for each row
+near the interface the kernel-gradient sum g = sum_j V_j grad_i W_ij times h_i (zero on a uniform lattice; a
+uniform stress sigma turns it into the force density 2 sigma g in the symmetric momentum equation) and the
+first moment M_zz = -sum_j V_j z_ij d/dz_i W_ij (1 where the gradient is consistent), for the two symmetric
+pairings: W at h_ij = (h_i + h_j) / 2, and the mean of W(h_i) and W(h_j).
 """
 from __future__ import annotations
 
@@ -53,8 +62,47 @@ def profile(run: Path, step: float = 1e-6) -> dict:
             "rows": rows}
 
 
+def interface(pairing: str = "h", fine_rows: int = 12, coarse_rows: int = 8, columns: int = 24) -> list:
+    """(z / dx, g_z h_i, M_zz) per lattice row near a 2:1 interface (see the module's docstring)."""
+    from sphv.kernels import quintic as kern
+    dx = 1.0
+    xf = np.array([((i + 0.5) * dx, (k + 0.5) * dx) for k in range(fine_rows) for i in range(columns)])
+    xc = np.array([((i + 0.5) * 2 * dx, -(k + 0.5) * 2 * dx) for k in range(coarse_rows) for i in range(columns // 2)])
+    x = np.vstack([xf, xc])
+    vol = np.r_[np.full(len(xf), dx * dx), np.full(len(xc), 4 * dx * dx)]
+    h = np.r_[np.full(len(xf), dx), np.full(len(xc), 2 * dx)]
+    period = columns * dx
+    g, mzz = np.zeros(len(x)), np.zeros(len(x))
+    for i in range(len(x)):
+        d = x[i] - x
+        d[:, 0] -= period * np.round(d[:, 0] / period)
+        if pairing == "h":
+            hij = 0.5 * (h[i] + h)
+            dwdz = np.array([kern.grad(d[j:j + 1], hij[j], 2)[0, 1] for j in range(len(x))])
+        else:
+            dwdz = 0.5 * np.array([kern.grad(d[j:j + 1], h[i], 2)[0, 1] + kern.grad(d[j:j + 1], h[j], 2)[0, 1]
+                                   for j in range(len(x))])
+        dwdz[i] = 0.0
+        g[i] = (vol * dwdz).sum() * h[i]
+        mzz[i] = -(vol * d[:, 1] * dwdz).sum()
+    z = x[:, 1]
+    rows = []
+    for zr in np.unique(np.round(z, 9)):
+        on = np.isclose(z, zr)
+        if abs(zr) < 8 * dx:
+            rows.append((float(zr), float(g[on].mean()), float(mzz[on].mean())))
+    return rows
+
+
 def main(argv=None):
-    for run in (argv if argv is not None else sys.argv[1:]):
+    argv = list(argv if argv is not None else sys.argv[1:])
+    if argv == ["--interface"]:
+        for pairing, label in (("h", "W at h_ij = (h_i + h_j) / 2"), ("W", "(W(h_i) + W(h_j)) / 2")):
+            print(f"{label}:\n| z / dx | g_z h_i | M_zz |\n|---|---|---|")
+            for zr, gz, m in interface(pairing):
+                print(f"| {zr:+.1f} | {gz:+.4f} | {m:.4f} |")
+        return
+    for run in argv:
         try:
             rec = profile(Path(run))
         except (FileNotFoundError, KeyError) as err:

@@ -54,3 +54,16 @@ def test_a_folder_without_frames_exits_2_with_the_path(tmp_path, capsys):
         main([str(tmp_path)])
     assert e.value.code == 2
     assert str(tmp_path / "frames") in capsys.readouterr().err
+
+
+def test_interface_moments_are_the_lattice_s_away_from_it_and_off_at_it():
+    from benchmarks.substrate_zone import interface
+    rows = {z: (g, m) for z, g, m in interface("h", fine_rows=8, coarse_rows=5, columns=16)}
+    # rows two supports and more from the interface and the free faces: the uniform lattice's sums, the same
+    # on the coarse lattice as on the fine one (a lattice scaled with h)
+    for z in (3.5, 4.5, 5.5, -5.0):
+        assert abs(rows[z][0]) < 1e-12
+        assert rows[z][1] == pytest.approx(rows[4.5][1], rel=1e-12)
+        assert abs(rows[z][1] - 1.0) < 2e-3          # the quintic at h = dx misses 1 by 8e-4 on a square lattice
+    # at the interface the first moment is off by several per cent: what the README states
+    assert max(abs(rows[z][1] - 1.0) for z in (-1.0, 0.5, 1.5)) > 0.05
