@@ -3,7 +3,6 @@
     python3 -m benchmarks.substrate_zone RUN_DIR [RUN_DIR ...]
     python3 -m benchmarks.substrate_zone --interface
 
-
 Reads a finished ``sphv run``'s ``scene.json`` and ``frames/*.vtu`` (the substrate is the material with the
 higher index, as every drop scene numbers it).  For each depth d (1 um steps) it prints the share of the
 substrate's particles below d, the share of the substrate's plastic work done below d at the last frame
@@ -12,7 +11,7 @@ in (r, z)), and the most a substrate twice as coarse below d could save in parti
 particles' count over the count with the zone below d coarsened by 2 on each lattice axis (2^dim fewer there),
 at the same time step (the step is set by the fine particles).  It is an upper bound: it leaves out the
 interface's transition rows and the wider lists of the fine particles next to coarse ones.  Issue 14's
-"coarser substrate with depth" is judged by it (README, "Where issue 14 stands").
+"coarser substrate with depth" is judged by it (README, "A coarser substrate with depth").
 
 ``--interface``: what such a substrate's resolution interface does to the kernel's moments, on a 2D lattice
 (fine spacing dx above z = 0, 2 dx below, periodic in x; the quintic at h = dx and 2 dx): for each row
@@ -77,11 +76,9 @@ def interface(pairing: str = "h", fine_rows: int = 12, coarse_rows: int = 8, col
         d = x[i] - x
         d[:, 0] -= period * np.round(d[:, 0] / period)
         if pairing == "h":
-            hij = 0.5 * (h[i] + h)
-            dwdz = np.array([kern.grad(d[j:j + 1], hij[j], 2)[0, 1] for j in range(len(x))])
+            dwdz = kern.grad(d, 0.5 * (h[i] + h), 2)[:, 1]
         else:
-            dwdz = 0.5 * np.array([kern.grad(d[j:j + 1], h[i], 2)[0, 1] + kern.grad(d[j:j + 1], h[j], 2)[0, 1]
-                                   for j in range(len(x))])
+            dwdz = 0.5 * (kern.grad(d, h[i], 2)[:, 1] + kern.grad(d, h, 2)[:, 1])
         dwdz[i] = 0.0
         g[i] = (vol * dwdz).sum() * h[i]
         mzz[i] = -(vol * d[:, 1] * dwdz).sum()
