@@ -3,7 +3,7 @@ in (r, z) and in 2D plane strain, in one process: the particle-evaluations per s
 cost of a particle's evaluation, which issue 12 compares: an (r, z) run should cost what a 2D run of
 the same particle count costs, within 1.3x), their ratio, the steps each takes (the (r, z) step is
 halved beside the axis: the ring's breathing mode), and the pair-loop ceiling
-(../shared/bench/pairloop_ceiling.py) on a 2D lattice of the (r, z) run's particle count.  Two 2D
+(benchmarks/ceiling.py) on a 2D lattice of the (r, z) run's particle count.  Two 2D
 runs: at the same particles per diameter (``2d``: twice the particles, the full width) and at the
 even resolution whose particle count is nearest the (r, z) run's (``2d_equal_count``: the issue's
 comparison; a run's fixed costs per step, the time-step reductions, the splat measures, weigh more

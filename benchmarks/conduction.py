@@ -2,7 +2,7 @@
 
 1. Throughput of one 3D conduction step (47^3 = 103 823 particles, cubic spline, h = 1.3 dx,
    ~75 neighbours, neighbour list built once: the geometry does not move) in particle-steps per
-   second, with 1 and 2 threads, for both schemes, as a ratio to ../shared/bench/pairloop_ceiling.py's
+   second, with 1 and 2 threads, for both schemes, as a ratio to the pair-loop ceiling's (benchmarks/ceiling.py)
    sweep timed in the same process on the same particles.
 2. Cold start (empty numba cache: compile) and warm start (cache filled) of a small conduction run,
    each in a fresh interpreter.
@@ -13,7 +13,6 @@ Results go to ``OUT/conduction.json`` and ``OUT/conduction.png``.
 """
 from __future__ import annotations
 
-import importlib.util
 import json
 import os
 import subprocess
@@ -28,16 +27,9 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def _ceiling():
-    cands = [os.environ.get("SPHV_CEILING"), ROOT.parent / "shared" / "bench" / "pairloop_ceiling.py",
-             ROOT / "shared" / "bench" / "pairloop_ceiling.py"]
-    for c in cands:
-        if c and Path(c).is_file():
-            spec = importlib.util.spec_from_file_location("pairloop_ceiling", c)
-            mod = importlib.util.module_from_spec(spec)
-            sys.modules["pairloop_ceiling"] = mod       # numba's cache must find the module again by name
-            spec.loader.exec_module(mod)
-            return mod, str(c)
-    return None, None
+    """The pair-loop ceiling (:mod:`benchmarks.ceiling`) and its name for the records."""
+    from benchmarks import ceiling
+    return ceiling, "benchmarks/ceiling.py"
 
 
 _STRICT = {}
@@ -46,7 +38,7 @@ _STRICT = {}
 def strict_sweep(ceil):
     """The ceiling's own loop (``sweep``) compiled as sphv compiles every loop of its own: without ``fastmath``
     (``tests/test_threads.py::test_no_sphv_loop_uses_fastmath``; fastmath's reassociation gave results one ulp
-    apart between a process that compiled a loop and one that loaded it from numba's cache).  The shared
+    apart between a process that compiled a loop and one that loaded it from numba's cache).  The
     ceiling is compiled with ``fastmath=True``, whose ``reassoc`` lets LLVM vectorise the sum over the
     neighbours; the same source without it took 1.85-2.36 x as long on this machine (2026-12-17, one process,
     1 thread; ``reassoc`` alone recovers all of it, ``contract``, ``arcp``, ``nnan``/``ninf`` nothing), and

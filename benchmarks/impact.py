@@ -1,7 +1,7 @@
 """Drop-impact benchmark (``sphv bench impact``): the preview run of ``sphv run`` (the built-in
 seed scene at 150 m/s; ``--quick``: 8 particles per diameter instead of 12), its wall time per
 stage, the impact stage's particle-steps per second and evaluations per second, and the pair-loop
-ceiling (../shared/bench/pairloop_ceiling.py) on a lattice of the same particle count, timed in
+ceiling (benchmarks/ceiling.py) on a lattice of the same particle count, timed in
 the same process, as the yardstick: before and after the run, and interleaved with it (one ceiling
 sweep every EVERY steps; the median of the blocks' ratios, which the machine's drift over the run
 does not move); and against the ceiling's loop compiled without fastmath, as sphv's loops are

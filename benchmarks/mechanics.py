@@ -11,7 +11,7 @@ Step time, particle-steps per second, with 1 and 2 threads, for scenes that swit
     solid-riemann     the solid with the riemann pair dissipation instead of Monaghan's (cost ratio)
     solid-half, thermo-mechanics-half   the same with each pair evaluated once (pair_loop: half)
 
-as a ratio to ../shared/bench/pairloop_ceiling.py's sweep timed in the same process, each step right
+as a ratio to the pair-loop ceiling's sweep (benchmarks/ceiling.py) timed in the same process, each step right
 after a ceiling sweep (the median of the pairs' ratios: ``interleaved``; target for the full
 thermo-mechanical step: >= 0.3 with 2 threads), the same against the ceiling's loop compiled without
 fastmath as sphv's are (``*_ratio_strict``: benchmarks.conduction.strict_sweep), and the memory per particle (particle arrays plus the

@@ -4,12 +4,13 @@
     sphv list [KIND]                                            registered plug-ins, parameters, units
     sphv explain FILE.yaml                                      validate a material or scene file, print it in SI
     sphv run MATERIAL.yaml [--velocity V,..] [--resolution N,..] [--scene FILE] [--out DIR] [--restart CKPT]
+             [--stop-after STEPS]
                                                                 the drop-impact study (sphv.impact)
     sphv sweep SWEEP.yaml [--scheduler ADDR] [--workers N] [--threads N] [--retry-failed] [--dry-run]
                                                                 a resumable parameter sweep on Dask (sphv.sweep)
     sphv stress [--quick] [--out DIR] [--sweep NAME ...]        the numerical-stability map (verification.stress)
     sphv bench conduction|stefan|mechanics|impact|bar|tgv|axisymmetric [--quick] [--out DIR]   benchmarks
-    sphv bench report [--out DIR] [--readme README.md]   collect them into one Markdown / JSON report
+    sphv bench report [--out DIR] [--docs]   collect them into one Markdown / JSON report (--docs: for the site)
 
 Bad input gives one message (file, key, expected value and unit) and exit code 2, no traceback.
 """
@@ -155,7 +156,7 @@ def cmd_bench(args) -> int:
     except ModuleNotFoundError:
         raise InputError(f"unknown benchmark '{args.name}'; available: conduction, stefan, mechanics, impact, bar, tgv, axisymmetric, report", key="bench") from None
     if args.name == "report":
-        mod.main(out=Path(args.out), readme=args.readme)
+        mod.main(out=Path(args.out), docs=mod.DOCS if args.docs else None)
     else:
         from .jit import INLINE
         if INLINE != "always":       # the figures would not be the default build's
@@ -209,6 +210,9 @@ def cmd_run(args) -> int:
             o = dict(over, **{"drop.velocity": f"{V!r} m/s", "drop.particles_per_diameter": n})
             sc = load_scene(scene_file, material=material, overrides=o)
             scenes.append(sc.model_copy(update={"name": f"{base.name}-v{V:g}-n{n}"}))
+    if args.stop_after is not None and (len(scenes) > 1 or args.stop_after < 1):
+        raise InputError("--stop-after pauses one run after a positive number of impact steps", key="--stop-after",
+                         expected="a whole number >= 1, with one velocity and one resolution")
     if args.explain:
         for sc in scenes:
             _print_scene(con, sc)
@@ -220,7 +224,16 @@ def cmd_run(args) -> int:
         echo(f"{sc.name}: {ex['particles']} particles, dx = {sc.dx * 1e6:.3g} um, {sc.geometry} -> {out}/")
         for w in ex["warnings"]:          # what sphv explain would say: a scene outside the mapped region
             echo(f"[yellow]warning[/yellow]: {escape(w)}")
-        summ = run_scene(sc, out, quiet=args.quiet, echo=echo)
+        if args.stop_after is not None:
+            from .impact import Interrupted
+            try:
+                summ = run_scene(sc, out, quiet=args.quiet, echo=echo, interrupt_at=("impact", args.stop_after))
+            except Interrupted as stop:         # asked for: a pause, not a failure
+                con.print(f"stopped after {args.stop_after} impact steps as asked (--stop-after); checkpoint "
+                          f"{stop.checkpoint}; resume with: sphv run --restart {stop.checkpoint}", highlight=False)
+                return 0
+        else:
+            summ = run_scene(sc, out, quiet=args.quiet, echo=echo)
         _summary_table(con, [summ], args.quiet)
         return 0
     # a study: the sweep machinery (sphv.sweep) on a local Dask cluster, one folder per point
@@ -339,6 +352,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--out", default="runs/drop", help="output folder (frames, checkpoint, summary, figures)")
     r.add_argument("--restart", help="resume from a checkpoint.npz")
     r.add_argument("--explain", action="store_true", help="print the resolved scene(s) and estimates; run nothing")
+    r.add_argument("--stop-after", type=int, metavar="STEPS",
+                   help="pause after this many impact steps: write the checkpoint and exit 0 (resume with --restart)")
     r.add_argument("--quiet", action="store_true", help="no progress bar or messages (the table still prints)")
     _dask_args(r)
     r.set_defaults(fn=cmd_run)
@@ -360,7 +375,8 @@ def build_parser() -> argparse.ArgumentParser:
                                 "their last results into OUT/report.md and .json")
     b.add_argument("--quick", action="store_true")
     b.add_argument("--out", default="reports/bench", help="results folder (report: where it reads them)")
-    b.add_argument("--readme", help="report: regenerate this README's Benchmarks section from the report")
+    b.add_argument("--docs", action="store_true", help="report: also copy it and the figures to docs/data/bench/, "
+                                                       "which the site's Benchmarks page is generated from")
     b.set_defaults(fn=cmd_bench)
     return ap
 

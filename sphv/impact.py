@@ -450,6 +450,51 @@ class ImpactRun:
         return summ
 
 
+#: Every field of ``summary.json``: name -> (SI unit, meaning).  The docs' outputs page is generated from it,
+#: and ``tests/test_run.py`` checks that a run writes no field it does not name.
+SUMMARY_FIELDS = {
+    "name": ("", "the scene's name"),
+    "velocity_m_s": ("m/s", "impact speed V"),
+    "particles_per_diameter": ("1", "resolution: particles across the drop diameter D0"),
+    "geometry": ("", "quarter, full, 2d or axisymmetric"),
+    "particles": ("1", "real particles at the end (drop and substrate; no images)"),
+    "crystallized_fraction": ("1", "at the end: solid mass of the attached drop / drop mass"),
+    "detached_fraction": ("1", "at the end: drop mass not connected to the substrate / drop mass (sphv.splat)"),
+    "melt_on_substrate_fraction": ("1", "at the end: liquid mass of the attached drop / drop mass"),
+    "crystallized_fraction_end_of_impact": ("1", "the crystallized fraction when the impact stage ended"),
+    "spread_factor_max": ("1", "largest D/D0 over the impact stage (the attached drop's outermost particle)"),
+    "spread_factor_end": ("1", "D/D0 at the end"),
+    "splat_thickness_m": ("m", "the attached drop's height at the axis at the end"),
+    "spread_factor_rms_max": ("1", "largest equivalent-disc spread factor over the impact (second radial moment)"),
+    "spread_factor_rms_end": ("1", "equivalent-disc spread factor at the end"),
+    "tau_s": ("s", "the impact time scale D0/V"),
+    "crystallized_fraction_at_tau": ("1", "crystallized fraction at contact + D0/V (null if the run ended before)"),
+    "crystallized_fraction_at_2tau": ("1", "crystallized fraction at contact + 2 D0/V (null if the run ended before)"),
+    "energy_error_max": ("1", "largest |total energy change| / impact energy over the impact stage"),
+    "azimuthal_asymmetry_end_of_impact": ("1", "3D: largest azimuthal harmonic amplitude of the splat at the end "
+                                               "of the impact (sphv.splat.azimuthal_asymmetry); null otherwise"),
+    "symmetry_break_time_s": ("s", "3D: when that amplitude first passed sphv.splat.ASYMMETRY_BREAK; null: never"),
+    "impact_time_s": ("s", "simulated length of the impact stage"),
+    "impact_stop": ("", "why the impact stage ended: max_speed (the seed's criterion) or max_time"),
+    "impact_steps": ("1", "time steps of the impact stage"),
+    "thermal_time_s": ("s", "simulated length of the thermal stage (null if off)"),
+    "thermal_stop": ("", "why the thermal stage ended: crystallized or max_time"),
+    "simulated_time_s": ("s", "impact + thermal stage"),
+    "wall_s": ("s", "wall time by stage: {setup, impact, thermal, ...}"),
+    "impact_particle_steps_per_s": ("1/s", "throughput of the impact stage: particles x steps / wall time"),
+    "energy_budget_J": ("J", "where the impact energy went at the end of the impact: kinetic, internal, "
+                             "dissipated, plastic work, surface, radiated through absorbing boundaries, ..."),
+    "impact_energy_J": ("J", "the drop's kinetic energy at contact"),
+    "energy_budget_share": ("1", "energy_budget_J as fractions of impact_energy_J"),
+    "frames": ("1", "particle frames written"),
+    "symmetry_reflections": ("1", "particles reflected back across a symmetry plane (0 in a healthy run)"),
+    "surface_energy_floor_share": ("1", "with surface tension: the least surface energy a drop can reach "
+                                        "(-sigma x its whole free area at the start) / impact energy"),
+    "surface_energy_above_floor": ("", "with surface tension: whether the booked surface energy lies above that "
+                                       "floor (false: the force did work no surface could)"),
+}
+
+
 def run_scene(scene: Scene, out, *, quiet=False, echo=print, interrupt_at=None) -> dict:
     return ImpactRun(scene, out, quiet=quiet, echo=echo, interrupt_at=interrupt_at).run()
 

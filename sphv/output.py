@@ -19,6 +19,24 @@ import meshio
 import numpy as np
 
 
+#: Every point-data field of a frame: name -> (SI unit, meaning); the docs' outputs page is generated from it
+#: and ``tests/test_run.py`` checks that a frame holds no field it does not name.
+FRAME_FIELDS = {
+    "temperature": ("K", "temperature T"),
+    "velocity": ("m/s", "velocity, a 3-vector (2D and (r, z): its third component 0)"),
+    "density": ("kg/m^3", "density rho"),
+    "material": ("1", "0 drop, 1 substrate"),
+    "liquid_fraction": ("1", "liquid fraction f (phase-change scenes)"),
+    "phase": ("1", "0 solid, 1 mushy, 2 liquid"),
+    "pressure": ("Pa", "pressure P from the EOS"),
+    "plastic_strain": ("1", "accumulated equivalent plastic strain"),
+    "pair_dissipation_heat": ("J/kg", "heat from the pair dissipation since the start (sum m q: the budget's entry)"),
+    "plastic_work": ("J/kg", "plastic work since the start"),
+    "von_mises": ("Pa", "von Mises stress sqrt(3 J2) of the deviatoric stress"),
+    "attached": ("1", "1: connected to the substrate (sphv.splat), 0: detached"),
+}
+
+
 def von_mises(S):
     S = np.asarray(S)
     J2 = 0.5 * np.sum(S[:, :3] ** 2, axis=1) + np.sum(S[:, 3:] ** 2, axis=1)

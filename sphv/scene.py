@@ -3,22 +3,22 @@ the particle set and solver modules it builds.
 
 A scene file (every key optional; the defaults are the seed's case at 150 m/s, preview resolution):
 
-    name: seed-150
-    drop:
+    name: seed-150                     # the run's name (folders, tables, figures)
+    drop:                              # the impacting drop: material, size, state, speed and resolution
       material: 36NHTU.yaml            # relative to the scene file (or the materials/ folder)
-      diameter: 8 um
-      temperature: 1380 K
+      diameter: 8 um                   # D0
+      temperature: 1380 K              # initial, uniform (above the liquidus: a fully molten drop)
       velocity: 150 m/s                # straight down, -z (-y in 2D)
       particles_per_diameter: 12       # resolution: spacing dx = diameter / particles_per_diameter
       gap: 0 um                        # from the drop's lowest point to the substrate surface (z = 0)
       solid_core: null                 # a partially molten drop: {radius: 2 um, temperature: 1180 K}
       inclusions: null                 # solid inclusions: {volume_fraction: 0.1, diameter: 1 um,
                                        #   temperature: 1180 K, seed: 0}, placed at random, not overlapping
-    substrate:
-      material: iron.yaml
+    substrate:                         # the block the drop hits; its top face is z = 0
+      material: iron.yaml              # relative to the scene file (or the materials/ folder)
       temperature: 300 K               # the seed gives none
       width: 32 um                     # full width of the square (2D: of the strip) block
-      thickness: 6 um
+      thickness: 6 um                  # depth of the block below its surface
       bottom: fixed                    # fixed: the lowest layers (one kernel support) are clamped; free;
                                        # absorbing: Lysmer-Kuhlemeyer dashpots spread over the lowest
                                        # 4 rows (sphv.boundaries.absorbing_layer): the impact's stress
@@ -28,11 +28,12 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
                                        # boussinesq_stiffness; case B3; 3D and (r, z) only); under the
                                        # preview drop a 6 um block on it answers as the clamped one does,
                                        # a 9 um one as on the absorbing bottom (README)
-      mechanical_depth: null           # e.g. 3 um: the substrate moves only above this depth and within
-      mechanical_radius: null          # this distance of the impact axis; beyond, it is clamped (at rest,
-                                       # its stress still evolving where a moving particle is within reach)
-                                       # and conducts heat; clamped particles with only clamped neighbours
-                                       # skip the momentum sweep (null: all of it mechanical)
+      mechanical_depth: null           # e.g. 3 um: the substrate moves only above this depth; below, it is
+                                       # clamped (at rest, its stress still evolving where a moving particle
+                                       # is within reach) and conducts heat; clamped particles with only
+                                       # clamped neighbours skip the momentum sweep (null: all of it mechanical)
+      mechanical_radius: null          # e.g. 6 um: the substrate moves only within this distance of the
+                                       # impact axis, clamped beyond it as below mechanical_depth (null: no limit)
       mechanical_interface: clamped    # absorbing: below mechanical_depth the substrate is thermal only
                                        # (at rest, conducting, and to the mechanics not there), and the
                                        # mechanical part's lowest 4 rows above it carry the absorbing
@@ -51,31 +52,38 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
                                        # scene's 4 rows are a thick damped layer under the crater)
     geometry: quarter                  # quarter: 3D with symmetry planes x = 0, y = 0; full: 3D; 2d: plane strain;
                                        # axisymmetric: (r, z) rings about the impact axis (2D cost)
-    physics:
+    physics:                           # which plug-in of each kind the solver runs (sphv list KIND)
       kernel: quintic                  # lattice first moment 1 at h = dx: no gradient bias (see M3/M5)
-      integrator: heun
-      thermal: pairwise
-      phase: enthalpy
+      integrator: heun                 # time integrator: euler, heun (the seed's predictor-corrector), rk3
+      thermal: pairwise                # heat-conduction scheme (sphv list thermal); null: no conduction
+      thermal_options: {}              # options of that thermal scheme (e.g. {eta: 0.1})
+      phase: enthalpy                  # phase-change model: enthalpy (the seed's), apparent, none
       mechanics: {eos: mie-gruneisen, balsara: true}   # options of the 'seed' mechanics module
                                        # (sphv list mechanics); Balsara: no artificial viscosity in shear;
                                        # a scene's mapping adds to these two and overrides what it names
-      # dissipation: {model: monaghan, alpha: 1.0, beta: 2.0, balsara: true}
+      eos: null                        # an equation of state by name, replacing the preset's eos option
+                                       # (sphv list eos), e.g. {model: tait}
+      dissipation: null                # e.g. {model: monaghan, alpha: 1.0, beta: 2.0, balsara: true}
                                        # a plug-in by kind (sphv list dissipation), or its bare name
                                        # (dissipation: riemann): eos, dissipation, density,
                                        # constitutive, viscosity, regularisation (shifting), surface_tension
                                        # (csf, pairwise: sphv list surface_tension) may each be named so;
                                        # without them the seed preset's options (eos, alpha/beta/balsara,
                                        # density, strength) choose
+      density: null                    # continuity or summation (sphv list density); null: the preset's
+      constitutive: null               # the solid's stress: elastic-plastic, johnson-cook, none
+      viscosity: null                  # the melt's viscous stress: newtonian, pairwise, none
+      regularisation: null             # particle shifting (shifting) or none
       surface_tension: balanced_csf    # the melt's surface tension (sigma from the drop's material file;
                                        # sphv list surface_tension); null: none, as in the seed
-    stop:
+    stop:                              # when the impact stage ends
       max_speed: 50 m/s                # the seed's criterion, over the particles attached to the substrate
                                        # (or half the impact speed, if lower: sphv.impact.impact_stop_speed)
       max_time: 300 ns                 # cap of the impact stage
-    thermal_stage:
+    thermal_stage:                     # after the impact: conduction and phase change only
       enabled: true                    # then conduction + phase change only, until the attached drop is solid
-      max_time: 3 us
-    output:
+      max_time: 3 us                   # cap of the thermal stage
+    output:                            # what the run writes, and how often
       frame_every: 10 ns               # particle frames (VTU + PVD) during the impact
       thermal_frames: 10               # frames over the thermal stage
       checkpoint_every: 250            # steps
@@ -121,8 +129,8 @@ class _Strict(BaseModel):
 class SolidCoreSpec(_Strict):
     """A solid core at the drop's centre (a partially molten spray particle)."""
     model_config = ConfigDict(extra="forbid", validate_default=True)
-    radius: float
-    temperature: float = "1180 K"
+    radius: float = Field(description="radius of the solid core, centred in the drop")
+    temperature: float = Field("1180 K", description="its initial temperature (below the solidus: solid)")
     _r = field_validator("radius", mode="before")(_q("m"))
     _t = field_validator("temperature", mode="before")(_q("K"))
 
@@ -130,10 +138,10 @@ class SolidCoreSpec(_Strict):
 class InclusionsSpec(_Strict):
     """Solid spherical inclusions at random places in the drop (non-overlapping, wholly inside it)."""
     model_config = ConfigDict(extra="forbid", validate_default=True)
-    volume_fraction: float = Field(gt=0.0, lt=0.5)
-    diameter: float = "1 um"
-    temperature: float = "1180 K"
-    seed: int = 0
+    volume_fraction: float = Field(gt=0.0, lt=0.5, description="inclusions' share of the drop volume")
+    diameter: float = Field("1 um", description="diameter of each inclusion")
+    temperature: float = Field("1180 K", description="their initial temperature (below the solidus: solid)")
+    seed: int = Field(0, description="seed of the random placement")
     _d = field_validator("diameter", mode="before")(_q("m"))
     _t = field_validator("temperature", mode="before")(_q("K"))
 

@@ -43,6 +43,8 @@ def smoke(tmp_path_factory):
 def test_smoke_outputs(smoke):
     out, r = smoke
     s = json.loads((out / "summary.json").read_text())
+    from sphv.impact import SUMMARY_FIELDS
+    assert set(s) <= set(SUMMARY_FIELDS), set(s) - set(SUMMARY_FIELDS)     # the docs' outputs page names each
     assert "crystal" in r.stdout and "detached" in r.stdout          # the printed table
     for f in ("particles.pvd", "checkpoint.npz", "cross_section.png", "energy.png", "spread.png", "history.json",
               "scene.json"):
@@ -87,6 +89,8 @@ def test_frames_read_with_vtk(smoke):
         g = r.GetOutput()
         pd = g.GetPointData()
         names = {pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays())}
+        from sphv.output import FRAME_FIELDS
+        assert names <= set(FRAME_FIELDS), names - set(FRAME_FIELDS)     # the docs' outputs page names each
         assert {"temperature", "phase", "liquid_fraction", "velocity", "pressure", "von_mises", "plastic_strain",
                 "material"} <= names
         n = n or g.GetNumberOfPoints()

@@ -203,8 +203,9 @@ def write_report(results, out: Path, quick: bool, plot=None) -> None:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     import numba
+    from sphv.provenance import machine
     record = {"quick": quick, "threads": numba.get_num_threads(),
-              "date": time.strftime("%Y-%m-%dT%H:%M:%S"),
+              "date": time.strftime("%Y-%m-%dT%H:%M:%S"), "machine": machine(),
               "results": [r.to_json() for r in results]}
     (out / "verification.json").write_text(json.dumps(record, indent=1, default=float))
     from .figures import plot_results

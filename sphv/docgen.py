@@ -1,0 +1,456 @@
+"""The documentation site's generated pages: written from the code and from the records commands wrote,
+so that they cannot drift from either.
+
+Each function returns one page's Markdown.  ``docs/hooks/generate.py`` (an MkDocs hook) adds them to the
+site at build time; nothing generated is committed.  The pages and their sources:
+
+============================  =========================================================================
+``reference/plugins.md``      the registry (:data:`sphv.registry.REGISTRY`): every kind, name and
+                              :class:`~sphv.registry.Param` (unit, admitted values, default, reason)
+``reference/scene.md``        the scene's pydantic models (:mod:`sphv.scene`), the units table and the
+                              commented scene file in the module's docstring
+``reference/materials.md``    :data:`sphv.materials.PROPERTIES` and the shipped material files
+``reference/cli.md``          the argument parser (:func:`sphv.cli.build_parser`)
+``reference/outputs.md``      :data:`sphv.impact.SUMMARY_FIELDS`, :data:`sphv.output.FRAME_FIELDS` and the
+                              run folder's files
+``verification/index.md``     the JSON report ``sphv verify`` wrote (``docs/data/verification``)
+``benchmarks/index.md``       the JSON report ``sphv bench report`` wrote (``docs/data/bench``)
+============================  =========================================================================
+
+A missing description is an error here, not an empty cell: :func:`scene_key_docs` raises when a scene key
+has no comment in the scene docstring, so adding a key without documenting it fails the docs build.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+DATA = ROOT / "docs" / "data"
+
+
+def _cell(text) -> str:
+    """Text for one Markdown table cell: one line, pipes escaped."""
+    return " ".join(str(text).split()).replace("|", "\\|")
+
+
+def _code(text) -> str:
+    return f"`{text}`" if text not in (None, "") else ""
+
+
+# ----------------------------------------------------------------------------------------------------------
+# plug-ins
+# ----------------------------------------------------------------------------------------------------------
+KIND_TEXT = {
+    "kernel": "smoothing kernels $W(r, h)$ (`physics.kernel`)",
+    "eos": "equations of state $P(\\rho, e)$ (`physics.eos`, or the seed preset's `eos` option)",
+    "dissipation": "pair dissipation: artificial viscosity or Riemann solvers (`physics.dissipation`)",
+    "density": "how density evolves (`physics.density`)",
+    "constitutive": "the solid's deviatoric stress (`physics.constitutive`)",
+    "viscosity": "the melt's viscous stress (`physics.viscosity`)",
+    "regularisation": "particle regularisation, e.g. shifting (`physics.regularisation`)",
+    "surface_tension": "surface tension of the melt (`physics.surface_tension`)",
+    "mechanics": "the mechanics module: a preset over the kinds above (`physics.mechanics`)",
+    "thermal": "heat conduction schemes (`physics.thermal`)",
+    "phase": "phase-change (Stefan) models (`physics.phase`)",
+    "integrator": "time integrators (`physics.integrator`)",
+    "geometry": "geometries of the particle set (a scene's `geometry` chooses)",
+    "case": "verification cases (`sphv verify --case NAME`)",
+}
+
+
+def _registry():
+    from verification.harness import load_cases
+
+    from .registry import REGISTRY
+    load_cases()
+    return REGISTRY
+
+
+def plugins_page() -> str:
+    reg = _registry()
+    out = ["# Plug-ins and their parameters", "",
+           "Generated from the registry (`sphv.registry.REGISTRY`) at build time: every registered plug-in, by "
+           "kind, with each parameter's unit, the values it admits, its default and the reason for its range. "
+           "`sphv list [KIND]` prints the same in a terminal. A scene chooses a plug-in by name, e.g. "
+           "`physics: {dissipation: {model: riemann}}`; an option is given beside `model`.", ""]
+    kinds = reg.kinds()
+    out += ["| kind | what it is | names |", "|---|---|---|"]
+    for kind in kinds:
+        out.append(f"| [`{kind}`](#kind-{kind}) | {_cell(KIND_TEXT.get(kind, ''))} | "
+                   + ", ".join(f"`{n}`" for n in reg.names(kind)) + " |")
+    out.append("")
+    for kind in kinds:
+        out += [f"## `{kind}` {{ #kind-{kind} }}", "", KIND_TEXT.get(kind, "") + ".", ""]
+        for name in reg.names(kind):
+            pl = reg.plugin(kind, name)
+            out += [f"### `{kind}: {name}` {{ #{kind}-{name.lower().replace('_', '-')} }}", "",
+                    (pl.doc or "(no description)") + f" *Module:* `{pl.module}`.", ""]
+            if not pl.params:
+                out += ["No parameters.", ""]
+                continue
+            out += ["| parameter | default | unit | admits | meaning | why this range |", "|---|---|---|---|---|---|"]
+            for p in pl.params:
+                out.append(f"| `{p.name}` | `{p.default!r}` | {_cell(p.unit)} | {_cell(p.expected())} | "
+                           f"{_cell(p.doc)} | {_cell(p.why)} |")
+            out.append("")
+    return "\n".join(out) + "\n"
+
+
+# ----------------------------------------------------------------------------------------------------------
+# scene keys
+# ----------------------------------------------------------------------------------------------------------
+def _scene_yaml_block() -> list[str]:
+    """The commented scene file in :mod:`sphv.scene`'s docstring (its indented block)."""
+    from . import scene
+    lines = (scene.__doc__ or "").splitlines()
+    start = next(i for i, ln in enumerate(lines) if ln.startswith("    name:"))
+    block = []
+    for ln in lines[start:]:
+        if ln.strip() and not ln.startswith("    "):
+            break
+        block.append(ln[4:])
+    while block and not block[-1].strip():
+        block.pop()
+    return block
+
+
+def scene_key_docs() -> dict[str, str]:
+    """Dotted scene key -> its comment in the scene docstring (continuation lines joined)."""
+    docs: dict[str, str] = {}
+    stack: list[tuple[int, str]] = []
+    last = None
+    for ln in _scene_yaml_block():
+        if not ln.strip():
+            continue
+        code, _, comment = ln.partition("#")
+        if not code.strip():                       # a comment line: continues the key above it
+            if last is not None and comment.strip():
+                docs[last] = (docs[last] + " " + comment.strip()).strip()
+            continue
+        indent = len(code) - len(code.lstrip())
+        key = code.strip().split(":", 1)[0].strip()
+        while stack and stack[-1][0] >= indent:
+            stack.pop()
+        dotted = ".".join([s for _, s in stack] + [key])
+        stack.append((indent, key))
+        docs[dotted] = comment.strip()
+        last = dotted
+    return docs
+
+
+def scene_fields() -> list[tuple[str, object, str, str | None]]:
+    """(dotted key, default, type text, the field's own description) for every field of the scene's models, nested models expanded."""
+    import typing
+
+    from pydantic import BaseModel
+
+    from .scene import Scene
+    rows = []
+
+    def walk(model, prefix):
+        for name, f in model.model_fields.items():
+            if prefix == "" and name in ("source", "base_dir"):
+                continue                        # set by the loader, not by a scene file
+            key = f"{prefix}{name}"
+            ann = f.annotation
+            subs = [a for a in typing.get_args(ann) if isinstance(a, type) and issubclass(a, BaseModel)]
+            if isinstance(ann, type) and issubclass(ann, BaseModel):
+                subs = [ann]
+            default = f.default if f.default_factory is None else f.default_factory()
+            if isinstance(default, BaseModel):
+                default = None
+            elif f.is_required():
+                default = "(required)"
+            rows.append((key, default, _type_text(ann), f.description))
+            for sub in subs:
+                walk(sub, key + ".")
+    walk(Scene, "")
+    return rows
+
+
+def _type_text(ann) -> str:
+    import typing
+    if typing.get_origin(ann) is typing.Literal:
+        return "one of " + ", ".join(str(a) for a in typing.get_args(ann))
+    text = getattr(ann, "__name__", None) or str(ann)
+    return text.replace("typing.", "").replace("sphv.scene.", "")
+
+
+def scene_page() -> str:
+    from .scene import _UNITS
+    docs = scene_key_docs()
+    fields = scene_fields()
+    for key, _, _, desc in fields:
+        if desc:                              # a nested model's fields describe themselves (Field(description=))
+            docs[key] = desc
+    missing = [k for k, _, _, _ in fields if not docs.get(k)]
+    if missing:
+        raise ValueError("scene keys without a description in sphv/scene.py's docstring: " + ", ".join(missing))
+    out = ["# Scene keys", "",
+           "Generated from the scene's pydantic models (`sphv.scene.Scene`) and the commented scene file in "
+           "`sphv/scene.py`, at build time. Every key is optional: a missing key takes the default, which is the "
+           "seed's case at 150 m/s at the preview resolution. A dimensional value is written with its unit "
+           "(`8 um`, `150 m/s`, `1380 K`) and converted to SI with pint; a bare number is read in the unit "
+           "shown. `sphv explain SCENE.yaml` validates a file and prints it in SI with the run's estimates; "
+           "a bad key or value stops with one message naming the file, the key, what was expected and the unit "
+           "(exit code 2).", "",
+           "The physics plug-ins a scene names under `physics:` and their options are on "
+           "[Plug-ins](plugins.md).", ""]
+    sections: dict[str, list] = {}
+    for key, default, typ, _ in fields:
+        sections.setdefault(key.split(".")[0] if "." in key else "(top level)", []).append((key, default, typ))
+    for sec, rows in sections.items():
+        out += [f"## `{sec}`" if sec != "(top level)" else "## Top level", "",
+                "| key | default | unit | type | meaning |", "|---|---|---|---|---|"]
+        for key, default, typ in rows:
+            d = "" if default is None else f"`{default}`"
+            out.append(f"| `{key}` | {d} | {_cell(_UNITS.get(key, ''))} | {_cell(typ)} | {_cell(docs[key])} |")
+        out.append("")
+    out += ["## A scene file with every key", "", "The scene file as `sphv/scene.py` documents it, every key at "
+            "its default:", "", "```yaml", *_scene_yaml_block(), "```", ""]
+    return "\n".join(out)
+
+
+# ----------------------------------------------------------------------------------------------------------
+# materials
+# ----------------------------------------------------------------------------------------------------------
+def materials_page() -> str:
+    from .materials import PROPERTIES, load_material
+    out = ["# Material keys", "",
+           "Generated from `sphv.materials.PROPERTIES` (the schema of a material file) and the files in "
+           "`materials/`. A material file is a flat YAML mapping of these keys to quantities with units "
+           "(`density: 7.87 g/cm^3`), plus `name`, `description` and `references` (key -> citation). "
+           "`sphv explain FILE.yaml` prints a file in SI.", "",
+           "| key | SI unit | required | meaning |", "|---|---|---|---|"]
+    for key, p in PROPERTIES.items():
+        out.append(f"| `{key}` | {_cell(p.unit)} | {'yes' if p.required else 'no'} | {_cell(p.doc)} |")
+    out.append("")
+    for path in sorted((ROOT / "materials").glob("*.yaml")):
+        mat = load_material(path)
+        out += [f"## `materials/{path.name}`: {mat.name}", "", _cell(getattr(mat, "description", "") or ""), "",
+                "| key | value (SI) | unit | source |", "|---|---|---|---|"]
+        for key, (val, unit) in mat.resolved().items():
+            if val is None:
+                continue
+            out.append(f"| `{key}` | {val:.6g} | {_cell(unit)} | {_cell(mat.references.get(key, ''))} |")
+        out.append("")
+    return "\n".join(out)
+
+
+# ----------------------------------------------------------------------------------------------------------
+# command line
+# ----------------------------------------------------------------------------------------------------------
+def cli_commands() -> dict:
+    """{command: (help, [(flags, help, default, choices), ...])} from the argument parser."""
+    import argparse
+
+    from .cli import build_parser
+    ap = build_parser()
+    sub = next(a for a in ap._actions if isinstance(a, argparse._SubParsersAction))
+    helps = {ca.dest: ca.help for ca in sub._choices_actions}
+    out = {}
+    for name, p in sub.choices.items():
+        args = []
+        for a in p._actions:
+            if isinstance(a, argparse._HelpAction):
+                continue
+            flags = ", ".join(a.option_strings) or a.dest.upper()
+            args.append((flags, a.help or "", a.default, a.choices, not a.option_strings))
+        out[name] = (helps.get(name, ""), args, p.format_usage().strip())
+    return out
+
+
+def cli_page() -> str:
+    out = ["# Command line", "",
+           "Generated from `sphv.cli.build_parser()` at build time. Bad input stops with one message (file, key, "
+           "expected value and unit) and exit code 2; an interrupted run writes a checkpoint and exits 130.", ""]
+    for name, (help_, args, usage) in cli_commands().items():
+        out += [f"## `sphv {name}` {{ #sphv-{name} }}", "", _cell(help_) + ".", "", "```text", usage, "```", "",
+                "| argument | meaning | default | choices |", "|---|---|---|---|"]
+        for flags, h, default, choices, positional in args:
+            d = "" if default in (None, False) or positional else f"`{default}`"
+            c = ", ".join(f"`{x}`" for x in choices) if choices else ""
+            out.append(f"| `{flags}` | {_cell(h)} | {d} | {c} |")
+        out.append("")
+    return "\n".join(out)
+
+
+# ----------------------------------------------------------------------------------------------------------
+# outputs
+# ----------------------------------------------------------------------------------------------------------
+RUN_FILES = {
+    "summary.json": "the run's answers: one JSON object, the fields below",
+    "history.json": "the measures every few steps (time, spread factors, fractions, energy error, budget shares)",
+    "scene.json": "the resolved scene and its estimates, as `sphv explain` prints them",
+    "particles.pvd": "ParaView's collection of the frames (open this one)",
+    "frames/*.vtu": "one particle frame each (VTK XML unstructured grid of vertices), the fields below",
+    "frames3d/*.vtu, particles3d.pvd": "(r, z) scenes with `output.revolve`: the frames revolved into 3D",
+    "checkpoint.npz": "the last checkpoint (NumPy arrays and the run's metadata); `sphv run --restart` resumes it",
+    "cross_section.png, energy.png, spread.png": "figures: the final cross-section, the energy budget, the spread",
+}
+
+
+def outputs_page() -> str:
+    from .impact import SUMMARY_FIELDS
+    from .output import FRAME_FIELDS
+    out = ["# Outputs", "",
+           "Generated from `sphv.impact.SUMMARY_FIELDS` and `sphv.output.FRAME_FIELDS` at build time; the "
+           "test suite checks that a run writes no field these tables do not name. All values are SI.", "",
+           "## The run folder", "", "| file | what it holds |", "|---|---|"]
+    out += [f"| `{k}` | {_cell(v)} |" for k, v in RUN_FILES.items()]
+    out += ["", "## `summary.json` { #summary-json }", "", "| field | unit | meaning |", "|---|---|---|"]
+    out += [f"| `{k}` | {_cell(u)} | {_cell(d)} |" for k, (u, d) in SUMMARY_FIELDS.items()]
+    out += ["", "## Frame fields (ParaView) { #frame-fields }", "",
+            "Point data of every `frames/*.vtu`; the points are the particles' positions (m).", "",
+            "| field | unit | meaning |", "|---|---|---|"]
+    out += [f"| `{k}` | {_cell(u)} | {_cell(d)} |" for k, (u, d) in FRAME_FIELDS.items()]
+    out.append("")
+    return "\n".join(out)
+
+
+# ----------------------------------------------------------------------------------------------------------
+# verification and benchmarks, from the records the commands wrote
+# ----------------------------------------------------------------------------------------------------------
+def _machine_line(m: dict | None) -> str:
+    if not m:
+        return "machine not recorded"
+    return (f"{m.get('cpu', '?')}, {m.get('cores', '?')} cores, numba {m.get('numba', '?')} "
+            f"({m.get('numba_threads', '?')} threads, compile flavour {m.get('inline', '?')}), Python "
+            f"{m.get('python', '?')}, source revision `{m.get('revision') or 'unknown'}`")
+
+
+def _num(v, fmt=".3g") -> str:
+    try:
+        return format(float(v), fmt)
+    except (TypeError, ValueError):
+        return "-"
+
+
+def verification_page(folder: Path = DATA / "verification") -> tuple[str, list[Path]]:
+    """The page and the figure files it shows (to be copied beside it)."""
+    reg = _registry()
+    path = Path(folder) / "verification.json"
+    out = ["# Verification results", ""]
+    if not path.is_file():
+        return "\n".join(out + [f"No report: run `sphv verify --quick --out {folder}`.", ""]), []
+    rec = json.loads(path.read_text())
+    results = rec["results"]
+    counts = {}
+    for r in results:
+        counts[r["status"]] = counts.get(r["status"], 0) + 1
+    out += [f"Generated from `{path.relative_to(ROOT) if path.is_relative_to(ROOT) else path}`, which "
+            f"`sphv verify {'--quick ' if rec.get('quick') else ''}--out {folder.relative_to(ROOT) if folder.is_relative_to(ROOT) else folder}` "
+            f"wrote on **{rec.get('date', '?')}** ({rec.get('threads', '?')} numba threads; "
+            f"{_machine_line(rec.get('machine'))}). "
+            f"It is the {'quick' if rec.get('quick') else 'full'} set: "
+            + ", ".join(f"{v} {k}" for k, v in sorted(counts.items())) + " results.", "",
+            "A result PASSes when every check holds; it is an expected failure (XFAIL) when the one check it "
+            "declares waived fails for the mechanism named beside it, every other check still enforced; FAIL "
+            "otherwise. Each check's tolerance is chosen from the numerics, and the reason is written beside it "
+            "(the *why* column). How to run it: [Run and read the verification](../how-to/verification.md).",
+            "", "## Summary", "", "| case | variant | status | levels | L2, finest | observed order (L2) | wall s |",
+            "|---|---|---|---|---|---|---|"]
+    ran = []
+    for r in results:
+        lv = r.get("levels") or []
+        l2 = lv[-1]["errors"].get("L2") if lv else None
+        order = (r.get("orders") or {}).get("L2")
+        levels = ", ".join(str(x["n"]) for x in lv)
+        wall = sum(x.get("wall_s", 0.0) for x in lv)
+        out.append(f"| [{r['case']}](#case-{r['case'].lower()}) | {_cell(r['variant'])} | **{r['status']}** | "
+                   f"{levels} | {_num(l2)} | {_num(order, '.2f')} | {wall:.1f} |")
+        ran.append(r["case"])
+    not_run = [c for c in reg.names("case") if c not in ran]
+    if not_run:
+        out += ["", "Registered cases not in this record (the full set runs them: `sphv verify`): "
+                + ", ".join(f"{c} ({_cell(reg.plugin('case', c).doc)})" for c in not_run) + "."]
+    figs = []
+    by_case: dict[str, list] = {}
+    for r in results:
+        by_case.setdefault(r["case"], []).append(r)
+    for case, rs in by_case.items():
+        doc = reg.plugin("case", case).doc if case in reg.names("case") else ""
+        out += ["", f"## {case} {{ #case-{case.lower()} }}", "", _cell(doc), ""]
+        for r in rs:
+            out += [f"### {case} {_cell(r['variant'])}: {r['status']}", "", f"*{_cell(r['title'])}.* "
+                    f"Reference: {_cell(r['reference'])}.", ""]
+            if r.get("expected_failure"):
+                out += [f"!!! warning \"Expected failure\"", f"    {_cell(r['expected_failure'])}", ""]
+            if r.get("levels"):
+                norms = list(r["levels"][0]["errors"])
+                out += ["| n | dx (m) | particles | " + " | ".join(norms) + " | wall s |",
+                        "|---" * (4 + len(norms)) + "|"]
+                for x in r["levels"]:
+                    out.append(f"| {x['n']} | {_num(x['dx'])} | {x.get('particles', '')} | "
+                               + " | ".join(_num(x["errors"][k]) for k in norms) + f" | {x.get('wall_s', 0):.2f} |")
+                orders = r.get("orders") or {}
+                if orders:
+                    out += ["", "Observed orders (least squares over the levels): "
+                            + ", ".join(f"{k} {_num(v, '.2f')}" for k, v in orders.items()) + "."]
+                out.append("")
+            out += ["| check | value | | tolerance | holds | why this tolerance |", "|---|---|---|---|---|---|"]
+            for c in r["checks"]:
+                mark = "yes" if c["passed"] else ("no (declared)" if c.get("expected_to_fail") else "**no**")
+                out.append(f"| {_cell(c['name'])} | {_num(c['value'], '.4g')} | {c['op']} | {_num(c['tol'], 'g')} | "
+                           f"{mark} | {_cell(c['reason'])} |")
+            out.append("")
+        for png in sorted(Path(folder).glob(f"{case}*.png")):
+            figs.append(png)
+            out += [f"![{case}: {png.stem}]({png.name})", ""]
+    return "\n".join(out) + "\n", figs
+
+
+def benchmarks_page(folder: Path = DATA / "bench") -> tuple[str, list[Path]]:
+    from benchmarks.report import markdown
+    path = Path(folder) / "report.json"
+    out = ["# Benchmarks", "",
+           "How fast sphv is, measured against a bound: the project's pair-loop ceiling (`benchmarks/ceiling.py`), "
+           "a minimal numba loop over a prebuilt neighbour list with the arithmetic of one momentum and energy "
+           "sweep and nothing else, which no solver step can beat. Every ratio below is one measured in the same "
+           "run, since the machine is shared and noisy; compare ratios, not times across runs.", ""]
+    if not path.is_file():
+        return "\n".join(out + [f"No report: run the benchmarks, then `sphv bench report --docs`.", ""]), []
+    rep = json.loads(path.read_text())
+    rel = path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
+    out += [f"Generated from `{rel}`, which `sphv bench report` wrote on **{rep.get('generated', '?')}** "
+            f"({_machine_line(rep.get('machine'))}); each benchmark's own date is beside it.", "",
+            markdown(rep), ""]
+    figs = sorted(Path(folder).glob("*.png"))
+    for png in figs:
+        out += [f"![{png.stem}]({png.name})", ""]
+    return "\n".join(out), figs
+
+
+#: page path -> function returning its Markdown (or (Markdown, figure files))
+PAGES = {
+    "reference/plugins.md": plugins_page,
+    "reference/scene.md": scene_page,
+    "reference/materials.md": materials_page,
+    "reference/cli.md": cli_page,
+    "reference/outputs.md": outputs_page,
+    "verification/index.md": verification_page,
+    "benchmarks/index.md": benchmarks_page,
+}
+
+
+def generate() -> dict[str, str | bytes]:
+    """Every generated file of the site: {path under docs/: text or bytes}."""
+    files: dict[str, str | bytes] = {}
+    for page, fn in PAGES.items():
+        res = fn()
+        text, figs = res if isinstance(res, tuple) else (res, [])
+        files[page] = text
+        for png in figs:
+            files[str(Path(page).parent / png.name)] = png.read_bytes()
+    return files
+
+
+if __name__ == "__main__":          # python -m sphv.docgen DIR: write the generated pages there, to read them
+    import sys
+    dest = Path(sys.argv[1] if len(sys.argv) > 1 else "build/generated")
+    for rel, content in generate().items():
+        f = dest / rel
+        f.parent.mkdir(parents=True, exist_ok=True)
+        (f.write_bytes if isinstance(content, bytes) else f.write_text)(content)
+        print(f)
