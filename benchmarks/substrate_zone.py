@@ -11,7 +11,7 @@ in (r, z)), and the most a substrate twice as coarse below d could save in parti
 particles' count over the count with the zone below d coarsened by 2 on each lattice axis (2^dim fewer there),
 at the same time step (the step is set by the fine particles).  It is an upper bound: it leaves out the
 interface's transition rows and the wider lists of the fine particles next to coarse ones.  Issue 14's
-"coarser substrate with depth" is judged by it (README, "A coarser substrate with depth").
+"coarser substrate with depth" is judged by it (docs/journal, "A coarser substrate with depth").
 
 ``--interface``: what such a substrate's resolution interface does to the kernel's moments, on a 2D lattice
 (fine spacing dx above z = 0, 2 dx below, periodic in x; the quintic at h = dx and 2 dx): for each row

@@ -1,7 +1,7 @@
 # 36NHTU steel drop of the seed paper (Gerasimov, Cherepanov, Krektuleva, Barashkov,
 # "Simulation of viscous melt drop crystallization by the SPH method"), values as the seed gives
 # them, taken there from Kikoin, Table of Physical Quantities (Atomizdat, 1976).
-# Known inconsistencies (../shared/REFERENCES.md section 0): E and G imply nu = 0.43 and
+# Known inconsistencies (docs/references.md §0): E and G imply nu = 0.43 and
 # K = 467 GPa (about 3x real steel); T_m = 1280 K and L = 84 J/g are well below iron's values.
 # sphv uses them as given, to reproduce the seed.
 name: 36NHTU steel (seed values)
@@ -26,12 +26,12 @@ references:
   youngs_modulus: seed paper
   shear_modulus: seed paper
   yield_stress: seed paper, dynamic yield Y0
-  surface_tension: REFERENCES.md 4a (typical liquid steel value used there for We); not in the seed
-  sound_speed: SS 304 Hugoniot, Kinslow (REFERENCES.md 6) [V there]; a stand-in, not 36NHTU data
-  hugoniot_slope: SS 304 Hugoniot, Kinslow (REFERENCES.md 6)
-  gruneisen: SS 304, Kinslow (REFERENCES.md 6)
+  surface_tension: docs/references.md §4a (typical liquid steel value used there for We); not in the seed
+  sound_speed: SS 304 Hugoniot, Kinslow (docs/references.md §6) [V there]; a stand-in, not 36NHTU data
+  hugoniot_slope: SS 304 Hugoniot, Kinslow (docs/references.md §6)
+  gruneisen: SS 304, Kinslow (docs/references.md §6)
 # Mie-Gruneisen parameters: the seed gives none; a stainless steel Hugoniot (SS 304, Kinslow, as
-# collected in REFERENCES.md section 6) stands in for the Fe-Ni alloy.
+# collected in docs/references.md §6) stands in for the Fe-Ni alloy.
 sound_speed: 4569 m/s
 hugoniot_slope: 1.49
 gruneisen: 2.17

@@ -4,7 +4,7 @@ over a per-material constants row, selected by an integer kind inside jitted loo
     linear         P = K (rho/rho0 - 1)                                c^2 = K / rho0
     tait           P = B ((rho/rho0)^gamma - 1),  B = rho0 c0^2/gamma   c^2 = c0^2 (rho/rho0)^(gamma-1)
     mie-gruneisen  eta = 1 - rho0/rho;  P_H = rho0 c0^2 eta/(1 - s eta)^2 (eta > 0), rho0 c0^2 eta (eta <= 0)
-                   P = P_H (1 - Gamma0 eta / 2) + Gamma0 rho0 de      (REFERENCES.md 6; Gamma rho = Gamma0 rho0)
+                   P = P_H (1 - Gamma0 eta / 2) + Gamma0 rho0 de      (docs/references.md §6; Gamma rho = Gamma0 rho0)
 
 ``de`` is the specific internal energy above the particle's initial state (so a body starts at zero
 pressure whatever its temperature; thermal expansion is not modelled).  Constants row layout:

@@ -97,7 +97,7 @@ class Axisymmetric(_Geometry):
     direction, each standing for its ring (mass m = 2 pi r rho dA, so every budget, sum m e or
     sum m v^2 / 2, is the 3D body's).
 
-    The pair sweeps run in 2D on the *ring-weighted* fields (REFERENCES.md 10c; García-Senz et al.
+    The pair sweeps run in 2D on the *ring-weighted* fields (docs/references.md §10c; García-Senz et al.
     2012, Omang et al. 2006): a module that supports the geometry passes
 
     * the areal density ``eta = 2 pi r rho`` where a Cartesian sweep takes rho, so that the volume

@@ -83,7 +83,7 @@ def surface_energy_floor(sigma: float, diameter: float, volume: float, dim: int)
     the scene simulates, so a quarter scene's quarter).  The capillary force books its work as surface
     energy, sigma (A - A0) with A >= 0 the free area now (the melt on the substrate is no free surface:
     the contact angle is 90 degrees), so a booked surface energy below this is a force that did work
-    no surface could: the check that caught the half reading's defect in the (r, z) impact (README,
+    no surface could: the check that caught the half reading's defect in the (r, z) impact (docs/journal,
     "The half reading's impact defect")."""
     return -sigma * (2.0 * dim / diameter) * volume
 
@@ -404,7 +404,7 @@ class ImpactRun:
         if not ok and not self.quiet:
             self.echo(f"warning: the capillary force booked a surface energy of {budget['surface_J'] / ke0:+.2%} of "
                       f"the impact energy, below the least a drop can reach ({floor:+.2%}: its whole free area at the "
-                      f"start); the force did work no surface could (README, \"The half reading's impact defect\")")
+                      f"start); the force did work no surface could (docs/journal, \"The half reading's impact defect\")")
         return {"surface_energy_floor_share": floor, "surface_energy_above_floor": bool(ok)}
 
     def _summary(self, final: Solver, writer) -> dict:

@@ -91,7 +91,7 @@ class SSPRK3:
     times dt stays below sqrt(3) does not grow, where Heun's |R(iy)|^2 = 1 + y^4/4 grows for every y
     (``tests/test_integrators.py``).  A scheme whose dissipation vanishes faster than quadratically for
     small jumps (the limited Riemann solver) needs it over long runs: with Heun at the default step
-    the noise grows until the dissipation balances it and the total energy creeps up (README,
+    the noise grows until the dissipation balances it and the total energy creeps up (docs/journal,
     "Stability")."""
 
     evaluations = 3

@@ -128,7 +128,7 @@ def scene_memory(sc, ppd: int | None = None) -> dict:
       the stage's own copy and the Solver's), with its own ghosts and its own list (no skin).
 
     The larger stage peak is the estimate.  For the default scene this is about 4 kB a particle
-    (README "Benchmarks": 477 B of particle arrays and 914 B of neighbour list a particle for the
+    (docs/journal "Benchmarks": 477 B of particle arrays and 914 B of neighbour list a particle for the
     3D mechanics step with the cubic kernel, 113 candidates).  Not counted: the interpreter, numba
     and the imported libraries (a few hundred MB, fixed), the transient copies of frame output and
     checkpoints (fields of the real particles, less than a neighbour list).

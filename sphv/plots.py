@@ -126,7 +126,7 @@ def study_figure(rows, out: Path, finals=()):
     """Crystallized (at the end of the impact stage and at the end of the run) and detached
     fractions, and the maximum spread factor (the largest distance and, dashed, the equivalent disc),
     against impact velocity (one line per resolution),
-    beside the splat correlations of REFERENCES.md section 4; and the end-of-impact cross-sections
+    beside the splat correlations of docs/references.md §4; and the end-of-impact cross-sections
     (rows: velocity, columns: resolution)."""
     plt = _plt()
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.2))
@@ -149,7 +149,7 @@ def study_figure(rows, out: Path, finals=()):
         axs[1].plot(Vs, 0.5 * Re ** 0.25, "k:", label="Pasandideh-Fard et al. 1996, We → ∞: 0.5 Re^0.25")
         axs[1].plot(Vs, 1.16 * Re ** 0.125, "k-.", lw=0.8, label="Jones 1971: 1.16 Re^0.125")
     axs[1].plot([100, 150, 200], [1.79, 1.97, 2.12], "ks", mfc="none",
-                label="Pasandideh-Fard et al. 1998 with solidification\n(recalled form, REFERENCES.md 4d, unverified)")
+                label="Pasandideh-Fard et al. 1998 with solidification\n(recalled form, docs/references.md §4d, unverified)")
     axs[0].axhline(0.2, c="0.5", lw=0.8, ls=":")
     axs[0].text(Vs[0], 0.21, "seed: < 20 % above ~150 m/s", fontsize=7, color="0.4")
     axs[0].set_xlabel("impact velocity (m/s)")

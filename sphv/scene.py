@@ -27,7 +27,7 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
                                        # stiffness of the iron below (Boussinesq's, sphv.boundaries.
                                        # boussinesq_stiffness; case B3; 3D and (r, z) only); under the
                                        # preview drop a 6 um block on it answers as the clamped one does,
-                                       # a 9 um one as on the absorbing bottom (README)
+                                       # a 9 um one as on the absorbing bottom (docs/journal)
       mechanical_depth: null           # e.g. 3 um: the substrate moves only above this depth; below, it is
                                        # clamped (at rest, its stress still evolving where a moving particle
                                        # is within reach) and conducts heat; clamped particles with only
@@ -46,7 +46,7 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
                                        # 9 x 20 um gives the 9 x 32 um answer at 0.44 of its wall time;
                                        # docs/scenes/narrow_absorbing_substrate.yaml); in (r, z) a free
                                        # side ring reflects back onto the axis: 32 um with absorbing sides
-                                       # stands for 128 um with free ones (README, "the side ring")
+                                       # stands for 128 um with free ones (docs/journal, "the side ring")
       absorbing_rows: 4                # particle rows the dashpots (and springs) are spread over, with a
                                        # quadratic ramp (B1: 4 reflect least at fine resolution; a coarse
                                        # scene's 4 rows are a thick damped layer under the crater)
@@ -213,7 +213,7 @@ class SubstrateSpec(_Strict):
 PRESET_MECHANICS = {"eos": "mie-gruneisen", "balsara": True}
 
 
-#: the drop study's surface tension, the model chosen on T1-T4 (README, "Which model is the default": where it
+#: the drop study's surface tension, the model chosen on T1-T4 (docs/journal, "Which model is the default": where it
 #: passes and where it does not); a scene turns it off with ``physics: {surface_tension: null}``
 DEFAULT_SURFACE_TENSION = "balanced_csf"
 
@@ -231,7 +231,7 @@ class PhysicsSpec(_Strict):
     constitutive: dict[str, Any] | str | None = None
     viscosity: dict[str, Any] | str | None = None
     regularisation: dict[str, Any] | str | None = None
-    # the melt's surface tension (sphv list surface_tension; README, "Surface tension and its verification"):
+    # the melt's surface tension (sphv list surface_tension; docs/journal, "Surface tension and its verification"):
     # on by default since 2026-12-16 (balanced_csf, chosen on T1-T4); null turns it off (the seed's runs)
     surface_tension: dict[str, Any] | str | None = DEFAULT_SURFACE_TENSION
 

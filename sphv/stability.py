@@ -1,6 +1,6 @@
 """Where sphv's schemes were mapped stable and accurate (`sphv stress`, verification/stress.py), and
 the warnings `sphv explain` gives for a scene outside that region.  The numbers are measurements;
-rerun `sphv stress` after a change of the numerics and update them here (the README's Stability
+rerun `sphv stress` after a change of the numerics and update them here (the journal's Stability
 section has the full map)."""
 from __future__ import annotations
 
@@ -42,7 +42,7 @@ def _deficit(n) -> str:
 
 #: (r, z) with free sides: the substrate's side ring reflects the impact's surface wave back onto the axis
 #: (a cylinder focuses what it reflects), and a free block is converged in width only once that reflection
-#: returns late.  Measured (150 m/s, 9 um of iron on the absorbing bottom, 32/D; 2026-12-18, README "(r, z):
+#: returns late.  Measured (150 m/s, 9 um of iron on the absorbing bottom, 32/D; 2026-12-18, docs/journal "(r, z):
 #: the side ring"): the rms spread at D0/V on 32 / 64 / 128 um free blocks reads -0.9 / -0.4 / -0.0 %
 #: against 256 um, their reflections returning after 2 r / c_R = 0.20 / 0.41 / 0.81 D0/V.
 SIDE_RETURN_CONVERGED = 0.8       # D0/V
@@ -104,7 +104,7 @@ def scene_warnings(sc) -> list[str]:
         out.append(f"substrate.mechanical_interface: absorbing below {sub.mechanical_depth * 1e6:g} um: a dashpot has "
                    "no static stiffness, and the drop's load is quasi-static for the layer above it; measured on the "
                    "preview drop (thermal only below 4 / 3 um of a 9 um substrate) the rms spread at D0/V moved by "
-                   "+7.8 / +12 % and the crystallized fraction at D0/V fell from 0.105 to 0.061 / 0.035 (README, the "
+                   "+7.8 / +12 % and the crystallized fraction at D0/V fell from 0.105 to 0.061 / 0.035 (docs/journal, the "
                    "drop-impact study): for wave problems, not for the drop's answer")
     if sc.geometry == "axisymmetric" and sub.sides == "free":
         from .scene import _half_width
@@ -116,5 +116,5 @@ def scene_warnings(sc) -> list[str]:
                        f"the measures at contact + D0/V); measured at 32/D, 150 m/s, a 32 um free block read the rms "
                        f"spread at D0/V 0.9 % low and the crystallized fraction 3.8 % low against a 128 um one (its "
                        f"reflection back after 0.82 D0/V; this warning below {SIDE_RETURN_CONVERGED:g}); substrate.sides: absorbing on 32 um "
-                       "gives the wide block's spread within 0.4 % (README, \"(r, z): the side ring\")")
+                       "gives the wide block's spread within 0.4 % (docs/journal, \"(r, z): the side ring\")")
     return out

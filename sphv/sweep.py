@@ -265,7 +265,7 @@ def oversubscribed(workers: int, threads: int, cores: int | None = None) -> str 
     """A warning when a local cluster's ``workers`` x ``threads`` numba threads exceed the cores, else None.
     numba's parallel regions then wait on threads that another worker has taken: two workers of two
     threads on two cores ran a 256-particle ringing block 25 times slower than one thread each
-    (README, "Running the tests")."""
+    (docs/journal, "Running the tests")."""
     cores = cores or _cores()
     if workers * threads <= cores:
         return None
@@ -446,7 +446,7 @@ def observed_order(n, f):
 
 
 #: the order assumed where three levels give none in [P_MIN, P_MAX] (monotone): SPH with free
-#: surfaces and shocks is first order (REFERENCES.md; the drop study's increments halve at most as
+#: surfaces and shocks is first order (docs/references.md; the drop study's increments halve at most as
 #: the spacing halves); with this assumption the safety factor is 3 (Roache's two-level GCI)
 P_ASSUMED, P_MIN, P_MAX = 1.0, 0.5, 4.0
 

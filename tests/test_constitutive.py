@@ -1,5 +1,5 @@
 """J2 radial return on a homogeneously loaded material point (the constitutive core of M6):
-uniaxial strain reaches the elastic limit Y (1 - nu)/(1 - 2 nu) (REFERENCES.md 5e), pure shear
+uniaxial strain reaches the elastic limit Y (1 - nu)/(1 - 2 nu) (docs/references.md §5e), pure shear
 saturates at Y/sqrt(3), a rigid rotation only rotates the stress (Jaumann objectivity), and the
 plastic strain increment accounts for the stress that the return removed."""
 import numpy as np

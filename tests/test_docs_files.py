@@ -1,4 +1,4 @@
-"""Every scene and sweep file the README points to under docs/ still loads: a renamed or removed key
+"""Every scene and sweep file the docs point to under docs/ still loads: a renamed or removed key
 would otherwise surface only when a reader runs the command beside it."""
 from pathlib import Path
 

@@ -1,6 +1,6 @@
 """Equations of state against independent relations: the seed's E and G give K = 466.7 GPa
-(REFERENCES.md 0); the Mie-Gruneisen EOS reproduces the Rankine-Hugoniot shock pressure
-rho0 U_s u_p with U_s = c0 + s u_p (REFERENCES.md 6: 1.83 GPa at u_p = 50 m/s for SS 304); the
+(docs/references.md §0); the Mie-Gruneisen EOS reproduces the Rankine-Hugoniot shock pressure
+rho0 U_s u_p with U_s = c0 + s u_p (docs/references.md §6: 1.83 GPa at u_p = 50 m/s for SS 304); the
 sound speed is the isentropic derivative dP/drho at de = P drho / rho^2."""
 from pathlib import Path
 
@@ -20,12 +20,12 @@ def test_linear_bulk_modulus_from_seed_E_and_G():
     lin = REGISTRY.get("eos", "linear")()
     c = lin.constants(STEEL)
     assert c[2] == pytest.approx(466.67e9, rel=1e-4)
-    assert lin.sound_speed(STEEL, STEEL.density) == pytest.approx(7700.4, rel=1e-4)   # REFERENCES.md 0: ~7700 m/s
+    assert lin.sound_speed(STEEL, STEEL.density) == pytest.approx(7700.4, rel=1e-4)   # docs/references.md §0: ~7700 m/s
 
 
 @pytest.mark.parametrize("V,p_ref", [(100.0, 1.83e9), (150.0, 2.77e9), (200.0, 3.73e9), (2000.0, 47.8e9)])
 def test_mie_gruneisen_on_the_hugoniot(V, p_ref):
-    """Symmetric steel-on-steel impact: u_p = V/2; P_H = rho0 (c0 + s u_p) u_p (REFERENCES.md 6 table)."""
+    """Symmetric steel-on-steel impact: u_p = V/2; P_H = rho0 (c0 + s u_p) u_p (docs/references.md §6 table)."""
     mg = REGISTRY.get("eos", "mie-gruneisen")()
     rho0, c0, s = STEEL.density, STEEL.sound_speed, STEEL.hugoniot_slope
     up = V / 2

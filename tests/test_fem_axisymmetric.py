@@ -1,6 +1,6 @@
 """The r-weighted (axisymmetric) scikit-fem reference that A4 judges the (r, z) SPH against is itself
 checked against an analytic solution: a sphere cooling with its surface held at Ts (the Fourier series
-of Carslaw & Jaeger, REFERENCES.md 10c), no phase change (iron below its melting point)."""
+of Carslaw & Jaeger, docs/references.md §10c), no phase change (iron below its melting point)."""
 import numpy as np
 import pytest
 

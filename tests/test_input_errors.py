@@ -26,7 +26,7 @@ def test_shipped_materials_load():
     assert steel.latent_heat == pytest.approx(84000.0)
     assert steel.heat_capacity == pytest.approx(560.0)
     assert steel.viscosity == pytest.approx(5.4e-3)
-    assert steel.diffusivity == pytest.approx(6.3532e-6, rel=1e-4)      # REFERENCES.md section 0
+    assert steel.diffusivity == pytest.approx(6.3532e-6, rel=1e-4)      # docs/references.md §0
     iron = load_material(ROOT / "materials" / "iron.yaml")
     assert iron.conductivity == pytest.approx(80.2)
 

@@ -1,5 +1,5 @@
 """The Johnson-Cook constitutive kind (`physics.constitutive: johnson-cook`): its flow stress against
-the formula of Johnson & Cook (1983) evaluated independently here (REFERENCES.md 5e: Armco iron
+the formula of Johnson & Cook (1983) evaluated independently here (docs/references.md §5e: Armco iron
 A = 175 MPa, B = 380 MPa, n = 0.32, C = 0.060, m = 0.55), the radial return landing on it, a
 material point in pure shear following the hardening curve, and, with hardening, rate and softening
 all off, the seed's perfectly plastic J2 to the last bit on a drop run."""
@@ -10,7 +10,7 @@ from hypothesis import given, settings, strategies as st
 from sphv.mechanics.kinds import JohnsonCook
 from sphv.mechanics.solid import plastic_return
 
-A, B, N, C, M = 175e6, 380e6, 0.32, 0.060, 0.55      # Armco iron (Johnson & Cook 1983; REFERENCES.md 5e)
+A, B, N, C, M = 175e6, 380e6, 0.32, 0.060, 0.55      # Armco iron (Johnson & Cook 1983; docs/references.md §5e)
 T0, TM, RATE0, G = 300.0, 1811.0, 1.0, 82e9
 
 

@@ -39,7 +39,7 @@ def test_estimate_matches_what_the_solver_allocates(over):
 
 
 def test_default_scene_bytes_per_particle():
-    """About 4 kB a particle for the default scene: 486 B of fields (README: 477 B for the benchmark's
+    """About 4 kB a particle for the default scene: 486 B of fields (docs/journal: 477 B for the benchmark's
     block, which has no clamp flag) and the 1.56 kB neighbour list of the quintic's 195 candidates,
     held twice at a rebuild and at the switch to the thermal stage."""
     sc = load_scene(None, material=MAT, overrides={"drop.particles_per_diameter": 40})

@@ -65,5 +65,5 @@ def test_interface_moments_are_the_lattice_s_away_from_it_and_off_at_it():
         assert abs(rows[z][0]) < 1e-12
         assert rows[z][1] == pytest.approx(rows[4.5][1], rel=1e-12)
         assert abs(rows[z][1] - 1.0) < 2e-3          # the quintic at h = dx misses 1 by 8e-4 on a square lattice
-    # at the interface the first moment is off by several per cent: what the README states
+    # at the interface the first moment is off by several per cent: what the docs/journal states
     assert max(abs(rows[z][1] - 1.0) for z in (-1.0, 0.5, 1.5)) > 0.05

@@ -346,7 +346,7 @@ def test_balanced_csf_keeps_an_rz_drop_quiet_under_the_riemann_solver():
     Riemann solver, for 0.3 of its mode-2 period (20 per diameter): with the balanced CSF the
     fastest particle stays below 0.05 of the capillary speed sqrt(sigma / (rho R)) (measured 0.017).
     The reliable-layer CSF (csf) runs away there (15 m/s, twice the capillary speed, by 0.3 periods;
-    README, T2)."""
+    docs/journal, T2)."""
     from verification.cases.surface_tension import R_DROP, capillary_drop, rayleigh_omega
     s, mech, melt = capillary_drop("balanced_csf", 20, 2, laplace_start=True, dissipation="riemann",
                                    geometry="axisymmetric")
@@ -363,7 +363,7 @@ def test_balanced_csf_keeps_a_static_rz_drop_at_rest_under_a_weak_viscosity():
     1.5 us ~ 1.3 periods): its fastest particle below 5e-3 of the capillary speed.  Measured 5.8e-4 with
     the carried curvature; 3.0e-2 (and growing) when the curvature faded to zero a few spacings inside the
     surface: the force then did steady work on a parasitic circulation there, which read as a mode-2
-    anti-damping of ~0.8 Lamb rates (README, T2)."""
+    anti-damping of ~0.8 Lamb rates (docs/journal, T2)."""
     from verification.cases.surface_tension import R_DROP, capillary_drop
     s, mech, melt = capillary_drop("balanced_csf", 20, 2, laplace_start=True, geometry="axisymmetric",
                                    dissipation={"model": "monaghan", "alpha": 0.01, "beta": 0.02})
@@ -487,7 +487,7 @@ def test_an_off_particle_reading_stays_within_twice_the_particles_curvatures(see
     |kappa| <= 2 (|k| (2 - w) + w |n_r| / r), w = min(r / h, 1) the axis blend.  This is the check that
     the (r, z) impact's defect would have failed: a melt particle 0.8 dx from the axis on the wall of a
     hole there read 800 / dx, its ring's radius put across the axis by a depth estimate of 1.7 h, and the
-    capillary work ended at -2.9 % of the impact energy (README, "The half reading's impact defect")."""
+    capillary work ended at -2.9 % of the impact energy (docs/journal, "The half reading's impact defect")."""
     from sphv.surface_tension.csf import curvature_sweep
     s, mech = _holed_rz_drop(seed)
     p, nl, st_m = s.p, s.nl, mech.surface_tension
@@ -575,7 +575,7 @@ def test_the_default_scene_has_the_verified_surface_tension():
     on = build(load_scene(None, overrides={"geometry": "2d", "drop.particles_per_diameter": 8}))
     st = on[1][0].surface_tension
     assert st.active and st.name == DEFAULT_SURFACE_TENSION == "balanced_csf"
-    # half the force's depth: the reading that passes T1 and T2 in every geometry (README)
+    # half the force's depth: the reading that passes T1 and T2 in every geometry (docs/journal)
     assert st.describe()["curvature_at"] == "half_force_depth" and st.reads_concentration
     assert st.sigma[0] == pytest.approx(1.8)
     off = build(load_scene(None, overrides={"geometry": "2d", "drop.particles_per_diameter": 8,
@@ -645,7 +645,7 @@ def test_the_force_depth_lengthens_the_period_at_first_order():
     the melt less, so Rayleigh's omega^2 is read times the force-weighted mean of (r / R)^(n - 1): a period
     factor above 1 that falls at first order in dx / R (the centroid a fixed ~0.7 dx deep) and doubles from
     mode 2 to mode 3.  It predicts the surface-read 2D period (1.038 at 20 per diameter, measured 1.038;
-    README, "Where the curvature is read"); here the factor itself, from the start's forces only."""
+    docs/journal, "Where the curvature is read"); here the factor itself, from the start's forces only."""
     from verification.cases.surface_tension import capillary_drop, force_depth_period_factor
     lv = (20, 30, 40)
     f2, f3 = [], []

@@ -222,7 +222,7 @@ def _free_port():
 
 @pytest.mark.slow
 def test_sweep_on_a_separately_started_scheduler(tmp_path):
-    """The README's cluster recipe: `dask scheduler` and `dask worker` as separate processes, then
+    """The journal's cluster recipe: `dask scheduler` and `dask worker` as separate processes, then
     `sphv sweep FILE --scheduler tcp://HOST:PORT`; the three good points run there."""
     dask = shutil.which("dask")
     assert dask, "the dask command line (dask[distributed]) is a test dependency"

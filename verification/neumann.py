@@ -1,4 +1,4 @@
-"""Neumann similarity solutions of the 1D Stefan problem (REFERENCES.md section 2; Carslaw & Jaeger
+"""Neumann similarity solutions of the 1D Stefan problem (docs/references.md §2; Carslaw & Jaeger
 1959 §11.2, Crank 1984 ch. 3), solved here with scipy's brentq, independently of sphv.
 
 Geometry: a wall at x = 0 held at T_w, the growing phase next to it, the front at

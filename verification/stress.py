@@ -487,7 +487,7 @@ def sweep_contrast(quick):
     """Two half-spaces in contact (1D, 36NHTU steel at 1380 K against a copy at 300 K whose
     conductivity and density are scaled), pairwise conduction: the contact temperature against the
     analytic T_c = (e1 T1 + e2 T2) / (e1 + e2), e = sqrt(k rho c), and the profile's L2 error against
-    the erf solution (REFERENCES.md 1b), each of T1 - T2."""
+    the erf solution (docs/references.md §1b), each of T1 - T2."""
     from scipy.special import erf
 
     from .cases.common import box_walls, run_level

@@ -2,7 +2,7 @@
 # absorbing bottom, impact stage only, every point run to 80 ns so that all reach contact + D0/V = 53 ns).
 # A free side in (r, z) is a cylinder about the impact axis: what it reflects converges back onto the
 # splat, so a free block must be wide before its answer stops moving, and an absorbing ring
-# (substrate.sides: absorbing) gives that answer on a narrow one (README, "(r, z): the side ring").
+# (substrate.sides: absorbing) gives that answer on a narrow one (docs/journal, "(r, z): the side ring").
 # The figures at 0.5 and 1 D0/V are read from each point's history.json (sphv.impact.at_time).
 #   sphv sweep docs/sweeps/substrate_width_rz.yaml --workers 2
 name: substrate-width-rz

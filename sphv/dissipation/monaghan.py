@@ -1,4 +1,4 @@
-"""Monaghan's artificial viscosity (Monaghan 1992, REFERENCES.md 5d) with the optional Balsara switch.
+"""Monaghan's artificial viscosity (Monaghan 1992, docs/references.md §5d) with the optional Balsara switch.
 
     Pi_ab = fbar_ab (-alpha cbar_ab mu_ab + beta mu_ab^2) / rhobar_ab    for approaching pairs (v_ab . x_ab < 0)
     mu_ab = h v_ab . x_ab / (r_ab^2 + 0.01 h^2)

@@ -1,6 +1,6 @@
 """Limited linear reconstruction of a pair's velocity jump, for the pair dissipation (MUSCL-type, as in
 Godunov SPH: Inutsuka 2002, J. Comput. Phys. 179; in an artificial viscosity: Frontiere, Raskin & Owen
-2017, J. Comput. Phys. 332 (CRKSPH), Rosswog 2020, ApJ 898 (MAGMA2); REFERENCES.md 10b).
+2017, J. Comput. Phys. 332 (CRKSPH), Rosswog 2020, ApJ 898 (MAGMA2); docs/references.md §10b).
 
 A dissipation term acts on the normal velocity jump of a pair, J = (v_a - v_b) . e_ab with
 e_ab = (x_b - x_a) / r.  In a smooth flow most of J is the linear part of the velocity field, which a

@@ -1,6 +1,6 @@
 """A low-dissipation acoustic Riemann solver as the pair dissipation (Zhang, Hu & Adams 2017,
 "A weakly compressible SPH method based on a low-dissipation Riemann solver", J. Comput. Phys. 335,
-605-620; REFERENCES.md 10b).
+605-620; docs/references.md §10b).
 
 Along the line of centres e_ab = (x_b - x_a)/r of each pair, the left state is a, the right b:
 pressures P_a, P_b, normal velocities U_L = v_a . e_ab, U_R = v_b . e_ab, acoustic impedances

@@ -1,7 +1,7 @@
 """Constitutive updates as pure numba functions of one material point.
 
 ``elastic_plastic_update``: hypoelastic deviatoric stress with the Jaumann rate and von Mises yield
-by radial return (Wilkins 1964; REFERENCES.md 5e), perfectly plastic at Y:
+by radial return (Wilkins 1964; docs/references.md §5e), perfectly plastic at Y:
 
     s* = s + dt (2 G (D - tr(D) I/3) + s W^T + W s)      D, W: symmetric / skew parts of L
     J2 = s* : s* / 2;   if sqrt(3 J2) > Y:  s = s* Y / sqrt(3 J2),  d eps_p = (sqrt(3 J2) - Y) / (3 G)

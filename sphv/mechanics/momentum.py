@@ -12,7 +12,7 @@ Angular momentum is exact for isotropic stress (pressure) and the artificial vis
 pair forces); an anisotropic deviatoric stress makes the pair force non-central and breaks it
 (Bonet & Lok 1999 restore it with a corrected kernel gradient).
 
-Artificial viscosity (Monaghan 1992, REFERENCES.md 5d): Pi_ab = (-alpha cbar mu + beta mu^2)/rhobar
+Artificial viscosity (Monaghan 1992, docs/references.md §5d): Pi_ab = (-alpha cbar mu + beta mu^2)/rhobar
 for approaching pairs, mu = h v_ab . x_ab / (r^2 + 0.01 h^2).
 
 Corrected gradient (``gradient: corrected``; Randles & Libersky 1996, Bonet & Lok 1999): with the

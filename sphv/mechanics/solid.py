@@ -251,7 +251,7 @@ def step_limits(cs, v, dvdt, rho, mu, x, nr, h, axis):
           "run two-coloured so the result does not depend on the thread count; equal to gather to round-off; "
           "sphv.mechanics.halfpair; not with the Riemann continuity term or a dormant zone, where gather runs) or "
           "gather (each particle visits its neighbours and writes to itself: every pair twice).  half is the default "
-          "since 2026-12-16: 1.3-1.7x faster on one thread, 1.0-1.5x on two (README, Performance)",
+          "since 2026-12-16: 1.3-1.7x faster on one thread, 1.0-1.5x on two (docs/journal, Performance)",
           choices=("gather", "half")),
 ])
 class Mechanics(Module):

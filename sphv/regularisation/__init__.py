@@ -1,7 +1,7 @@
 """Particle regularisation (registry kind ``regularisation``): a correction of the particle
 arrangement after each step, so that a flow keeps an ordered, isotropic particle distribution
 (plain weakly compressible SPH lets it degrade into strings and clumps, and the flow loses its
-energy to that noise: REFERENCES.md 10f, the Taylor-Green vortex).
+energy to that noise: docs/references.md §10f, the Taylor-Green vortex).
 
 A model is a plug-in class (subclass of :class:`Regularisation`) whose ``apply(p, nl, mech, dt)``
 moves the real particles it acts on after a step (after the plastic return, before the neighbour

@@ -1,6 +1,6 @@
 """Particle shifting with free-surface detection (Lind, Xu, Stansby & Rogers 2012, J. Comput. Phys.
 231, 1499-1523; the delta-plus-SPH form of Sun, Colagrossi, Marrone & Zhang 2017, Comput. Methods
-Appl. Mech. Engrg. 315, 25-49; REFERENCES.md 10f).
+Appl. Mech. Engrg. 315, 25-49; docs/references.md §10f).
 
 After each step every particle that the model acts on (the melt; with ``solids: true`` also the
 solid) moves by

@@ -113,7 +113,7 @@ START_SWEEPS = 5000
           "mean) against the reliable neighbours' curvature, as a fraction of a flat surface's outer layer: on the "
           "surface it smooths the particle-to-particle noise of Morris's curvature (a share ~ lam / (1 + lam)); "
           "inside it carries the surface's curvature into the body, so the force stays the uniform pressure's "
-          "where the curvature is uniform (README, T2)", low=0.0, low_open=True, high=1.0,
+          "where the curvature is uniform (docs/journal, T2)", low=0.0, low_open=True, high=1.0,
           why="0 would leave the inner particles no curvature (the fade to zero that drove a parasitic "
               "circulation); above 1 the previous values outweigh the surface's own curvature on the surface"),
 ])

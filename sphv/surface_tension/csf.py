@@ -1,5 +1,5 @@
 """Continuum surface force on a free surface (Brackbill, Kothe & Zemach 1992; Morris 2000, Int. J.
-Numer. Meth. Fluids 33, 333; REFERENCES.md 10d).
+Numer. Meth. Fluids 33, 333; docs/references.md §10d).
 
 Three passes (ordered stages, each a gather-only sweep):
 
@@ -261,7 +261,7 @@ def flat_surface_gradient(kernel, dim: int, h: float, dx: float) -> np.ndarray:
 def force_depth(weights, dx: float) -> float:
     """The force-weighted mean depth below a flat surface of forces ``weights`` on the particle layers
     at depths (k + 1/2) dx (signed weights: a layer pulled the other way counts against): where a mode's
-    flow, (r / R)^(n - 1) of the surface's, does the restoring work (README, "The second error: the
+    flow, (r / R)^(n - 1) of the surface's, does the restoring work (docs/journal, "The second error: the
     force's depth")."""
     w = np.asarray(weights, dtype=float)
     return float(np.sum(w * (np.arange(len(w)) + 0.5) * dx) / np.sum(w))

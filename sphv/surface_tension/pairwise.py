@@ -1,5 +1,5 @@
 """A pairwise cohesive force calibrated to sigma (Tartakovsky & Meakin 2005, Phys. Rev. E 72, 026301;
-Nair & Poeschel 2018, Chem. Eng. Sci. 176, 192; REFERENCES.md 10d).
+Nair & Poeschel 2018, Chem. Eng. Sci. 176, 192; docs/references.md §10d).
 
 Every pair (a, b) within R = the kernel's support (the neighbour lists' reach) with a melt particle
 in it feels a central force derived from a pair potential,

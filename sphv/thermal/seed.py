@@ -2,7 +2,7 @@
 divergence,
 
     q_a     = k_a sum_b V_b T_b grad_a W_ab                      ('plain', as written)
-    q_a     = k_a sum_b V_b (T_b - T_a) grad_a W_ab              ('differenced', REFERENCES.md 3d)
+    q_a     = k_a sum_b V_b (T_b - T_a) grad_a W_ab              ('differenced', docs/references.md §3d)
     de_a/dt = (1/rho_a) sum_b V_b (q_a + q_b) . grad_a W_ab
 
 The divergence is antisymmetric in a, b, so energy is exchanged pair by pair.  Known weaknesses

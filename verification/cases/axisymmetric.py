@@ -1,7 +1,7 @@
 """Axisymmetric (r, z) cases (sphv.geometry.Axisymmetric).
 
 A1, conduction: an infinite cylinder (periodic in z) and a sphere (a half-disc in the (r, z) plane)
-with the surface held at Ts, against their series solutions (REFERENCES.md 10c, Carslaw & Jaeger).
+with the surface held at Ts, against their series solutions (docs/references.md §10c, Carslaw & Jaeger).
 Two starts:
 
 * ``mode``: the slowest eigenmode, T - Ts = (T0 - Ts) J0(j_1 r / R) (cylinder) or
@@ -261,7 +261,7 @@ def case_a1(quick=False):
 def lamb_breathing(steel):
     """(omega, k, c_L, c_T) of the fundamental radial mode of a free sphere of radius R_BODY:
     u = A j1(k s), sigma_ss(R) = 0 gives x cot x = 1 - x^2 c_L^2 / (4 c_T^2), x = k R = omega R / c_L
-    (Lamb 1882; REFERENCES.md 10c), its first root by brentq."""
+    (Lamb 1882; docs/references.md §10c), its first root by brentq."""
     from scipy.optimize import brentq
     G = steel.shear_modulus
     K = steel.youngs_modulus * G / (3 * (3 * G - steel.youngs_modulus))
@@ -528,7 +528,7 @@ def case_a6(quick=False):
                           "the issue's bound: the same axisymmetric flow at the same resolution, until the 3D flow "
                           "breaks the symmetry (its azimuthal asymmetry past 3 %, the bound itself); the equivalent "
                           "disc at every measure, since it scatters 0.9 % (s.d.) under a few per cent change of "
-                          "the time step where the largest distance scatters 2.6 % (README, 'The spread measured "
+                          "the time step where the largest distance scatters 2.6 % (docs/journal, 'The spread measured "
                           "two ways')"),
                     Check("max |crystallized_rz - crystallized_3d|", max(lv.errors["crystallized"] for lv in r.levels),
                           "<=", 0.03, "the issue's bound")]

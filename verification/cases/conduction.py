@@ -1,6 +1,6 @@
 """Conduction cases C1-C4 (C5, against scikit-fem, is in fem_contact.py).
 
-References: REFERENCES.md 1b (two half-spaces), 1c (slab Fourier series), 3d (odd-even mode,
+References: docs/references.md §1b (two half-spaces), 1c (slab Fourier series), 3d (odd-even mode,
 uniform field near free surfaces).  Errors are relative to the problem's temperature scale.
 """
 from __future__ import annotations
@@ -13,7 +13,7 @@ from sphv.registry import register
 from ..harness import Check, Result
 from .common import Domain, box_walls, lattice, level, norms, operator_factor, run_level, seed_material, variants
 
-L_SLAB = 10e-6        # m, REFERENCES.md 1c
+L_SLAB = 10e-6        # m, docs/references.md §1c
 T_WALL = 1000.0       # K
 AMP = 100.0           # K, sine-mode amplitude
 
@@ -28,7 +28,7 @@ XF_SEED_WALL_MODE = ("C3's mechanism: the seed's two-pass Laplacian does not dam
 #: at the jump, leaves a wall/interface layer whose share of the L2 error falls only as dx^0.7 (measured:
 #: orders 0.69 and 0.71 from 20-160 and 25-400 particles, against the operator's limit; 0.14 of the step
 #: beside the wall at 160), so both the accuracy and the order checks fail; it is left out of those two
-#: cases, reported in the README, and C3 holds the mechanism as its declared expected failure.
+#: cases, reported in the docs/journal, and C3 holds the mechanism as its declared expected failure.
 SEED_DISCONTINUOUS_EXCLUDED = ("seed/wendland2", "seed-diff/wendland2")
 XF_PLAIN_BIAS = ("plain Brookshaw operator: its lattice second moment differs from 1 at these h/dx and the "
                  "eta^2 term biases it, so the error stops falling with refinement (an O(1) floor)")
@@ -69,7 +69,7 @@ def _sine_case(dim, quick):
     for label, scheme, opts, kern, integ in variants(quick):
         factor = operator_factor(label, kern, dim)
         r = Result(f"C1.sine{dim}d", label, f"{dim}D slab, fixed walls, single sine mode, t = tau",
-                   "Fourier: T - Tw = A prod sin(pi x_a/L) exp(-d pi^2 alpha t/L^2) (REFERENCES.md 1c)")
+                   "Fourier: T - Tw = A prod sin(pi x_a/L) exp(-d pi^2 alpha t/L^2) (docs/references.md §1c)")
         for N in Ns:
             dx = L_SLAB / N
             x = lattice([0.0] * dim, [L_SLAB] * dim, dx)
@@ -113,7 +113,7 @@ def _step_case(quick):
             continue
         factor = operator_factor(label, kern, 1)
         r = Result("C1.step1d", label, "1D slab at 1380 K, walls at 1000 K (step data), t = 1 us",
-                   "Fourier series, odd modes 4/(n pi) (REFERENCES.md 1c)")
+                   "Fourier series, odd modes 4/(n pi) (docs/references.md §1c)")
         for N in Ns:
             dx = L_SLAB / N
             x = lattice([0.0], [L_SLAB], dx)
@@ -129,7 +129,7 @@ def _step_case(quick):
         r.checks = bias_checks(r, factor, norms(Top, Tref, 1.0, T0 - T_WALL)["L2"] if factor != 1.0 else 0.0,
                                1e-2, "the step has smoothed over sqrt(alpha t) = 2.5 us ~ 20 dx at the coarsest "
                                "level; 1 % of the step", 0.8,
-                               "discontinuous initial data: first order expected (Song et al. 2018, REFERENCES.md "
+                               "discontinuous initial data: first order expected (Song et al. 2018, docs/references.md "
                                "3d); 0.8 for the pre-asymptotic range",
                                XF_PLAIN_BIAS if label.startswith("pairwise-plain") else XF_SEED_MOMENT,
                                declare=XF_SEED_WALL_MODE if label.startswith("seed") else None)
@@ -151,7 +151,7 @@ def case_c2(quick=False):
     T1, T2 = 1380.0, 300.0
     e1 = np.sqrt(steel.conductivity * steel.density * steel.heat_capacity)
     e2 = np.sqrt(iron.conductivity * iron.density * iron.heat_capacity)
-    Tc = (e1 * T1 + e2 * T2) / (e1 + e2)          # 729.93 K, REFERENCES.md 1b
+    Tc = (e1 * T1 + e2 * T2) / (e1 + e2)          # 729.93 K, docs/references.md §1b
     half = 10e-6
     t_end = 1e-7
     Ns = (25, 50, 100) if quick else (25, 50, 100, 200, 400)
@@ -167,7 +167,7 @@ def case_c2(quick=False):
             continue
         factor = operator_factor(label, kern, 1)
         r = Result("C2", label, "36NHTU at 1380 K against iron at 300 K, t = 0.1 us",
-                   f"erf solution, constant contact temperature T_c = {Tc:.2f} K (REFERENCES.md 1b)")
+                   f"erf solution, constant contact temperature T_c = {Tc:.2f} K (docs/references.md §1b)")
         for N in Ns:
             dx = half / N
             x = lattice([-half], [half], dx)
@@ -235,7 +235,7 @@ def case_c3(quick=False):
                               "0.1 separates the two")]
             if label.startswith("seed"):
                 r.expect_fail("min decay rate / continuum", "two-pass Laplacian: the SPH gradient of the 2 dx mode vanishes on a lattice "
-                              "(REFERENCES.md 3d), so the mode does not decay")
+                              "(docs/references.md §3d), so the mode does not decay")
             out.append(r)
     return out
 

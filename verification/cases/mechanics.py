@@ -300,7 +300,7 @@ def case_m6(quick=False):
     for kern, grad in combos:
         r = Result("M6", f"heun/{kern}" + ("/corrected-gradient" if grad == "corrected" else ""),
                    "2D plane-strain block, prescribed homogeneous uniaxial strain / pure shear",
-                   f"HEL = Y (1 - nu)/(1 - 2 nu) = {hel / 1e9:.3f} GPa (REFERENCES.md 5e), finite-strain "
+                   f"HEL = Y (1 - nu)/(1 - 2 nu) = {hel / 1e9:.3f} GPa (docs/references.md §5e), finite-strain "
                    f"{hel_finite / 1e9:.4f} GPa; pure shear Y/sqrt(3)")
         for N in (8, 12, 16):
             hu, s, w, _ = _block_load(kern, N, "uniaxial", grad)

@@ -1,4 +1,4 @@
-"""M4: the oscillating elastic cantilever plate of Gray, Monaghan & Swift (2001), REFERENCES.md 5b, 10e.
+"""M4: the oscillating elastic cantilever plate of Gray, Monaghan & Swift (2001), docs/references.md §5b, 10e.
 
 A plate L = 0.2 m by H = 0.02 m (rho = 1000 kg/m^3, E = 2 MPa, nu = 0.3975, plane strain) continues
 L/4 into a clamp (the plate there plus three layers of particles above and below it, all held

@@ -1,6 +1,6 @@
 """Stefan cases S1, S2 (S3 and S4, against scikit-fem enthalpy solutions, are in fem_stefan.py).
 
-S1: one-phase Neumann problems (REFERENCES.md 2a): solidification at the seed's Ste = 6.53
+S1: one-phase Neumann problems (docs/references.md §2a): solidification at the seed's Ste = 6.53
     (wall 300 K) and at Ste = 0.1 (latent heat dominates), and one-phase melting.
 S2: two-phase Neumann problems (2b, 2c, 2e): melt at 1380 K against walls at 1180 K and 1000 K,
     with the exact profile checkpoints of 2e, and two-phase melting; the energy of an insulated
@@ -47,7 +47,7 @@ def stefan_variants(quick, study=False):
     # mode excited by the wall's jump (C1 step) caps the L2(T) order at 1 (0.98-1.00 measured against
     # the operator's limit, where the pairwise scheme reaches 1.1-1.3); with the apparent model a third.
     # So the Stefan cases run the pairwise operator only (both phase models, the seed's enthalpy one
-    # among them); the measured figures are in the README.
+    # among them); the measured figures are in the docs/journal.
     return v
 
 
@@ -110,7 +110,7 @@ FRONT_TOL_UNEQUAL = (5e-3, 0.5)
 
 def neumann_result(case, label, title, prob, Ns, t_end, scheme, sopts, phase, popts, checkpoints=None,
                    material=None, front_tol=FRONT_TOL):
-    r = Result(case, label, title, f"Neumann solution, lambda = {prob.lam:.8f} (brentq; REFERENCES.md 2)")
+    r = Result(case, label, title, f"Neumann solution, lambda = {prob.lam:.8f} (brentq; docs/references.md §2)")
     dT = abs(prob.T_0 - prob.T_w) if prob.T_0 != prob.T_m else abs(prob.T_m - prob.T_w)
     stair = []
     for N in Ns:
@@ -163,7 +163,7 @@ def neumann_result(case, label, title, prob, Ns, t_end, scheme, sopts, phase, po
         r.checks.append(Check("profile checkpoints max |T - T_exact| (K, finest)",
                               r.levels[-1].errors["checkpoint_max_K"], "<=", 3.8,
                               "1 % of the 380 K span between wall and melt, at the exact checkpoints of "
-                              "REFERENCES.md 2e"))
+                              "docs/references.md §2e"))
     if "apparent" in label:
         r.expect_fail("order L2(T) (space-time, second half of the run)", "apparent heat capacity smears L over "
                       "dT = 4 K: it solves a mushy-range problem whose dT -> 0 limit is the Neumann solution; its "
@@ -202,7 +202,7 @@ def case_s1(quick=False):
 APPARENT_MAX_FRACTION = 0.03
 
 
-# REFERENCES.md 2e, t = 1 us (the wall point x = 0 and the front point, which is T_m by definition,
+# docs/references.md §2e, t = 1 us (the wall point x = 0 and the front point, which is T_m by definition,
 # are left out: they are the boundary and front conditions)
 CHECKPOINTS_1000 = (np.array([0.74370, 1.48740, 2.00000, 4.46220, 5.00000]) * 1e-6,
                     np.array([1077.6390, 1151.9828, 1199.7749, 1327.8584, 1340.2173]))

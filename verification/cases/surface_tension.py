@@ -1,4 +1,4 @@
-"""Surface-tension cases (sphv.surface_tension; REFERENCES.md 10d), for both models (csf, pairwise).
+"""Surface-tension cases (sphv.surface_tension; docs/references.md §10d), for both models (csf, pairwise).
 
 The drop: the seed's 36NHTU melt (rho 7870 kg/m^3, sigma 1.8 N/m, mu 5.4 mPa s), R = 4 um, as
 concentric shells of spacing dx = D / N (rings in 2D, Fibonacci-spread shells in 3D, each particle
@@ -92,7 +92,7 @@ def rayleigh_omega(n, dim, sigma, rho, R=R_DROP):
 
 def lamb_damping(n, dim, nu, R=R_DROP):
     """The amplitude decay rate of mode n of a drop of small kinematic viscosity nu: Lamb's (1932, sec.
-    355) (n - 1)(2n + 1) nu / R^2 for a sphere (REFERENCES.md 10d); for a 2D column 2n(n - 1) nu / R^2,
+    355) (n - 1)(2n + 1) nu / R^2 for a sphere (docs/references.md §10d); for a 2D column 2n(n - 1) nu / R^2,
     from the same dissipation argument (the potential flow phi = A r^n cos n theta dissipates
     mu * closed integral of d|u|^2/dr = 4 pi mu n^2 (n - 1) A^2 R^(2n-2) per unit length against its kinetic
     energy rho pi n A^2 R^(2n) / 2, and the amplitude decays at half the energy's rate)."""
@@ -257,7 +257,7 @@ def force_depth_period_factor(s, axi, dim, n=2, R=R_DROP):
     (r / R)^(n - 1) of the surface's, so the restoring work, and omega^2, are the force-weighted mean of
     that factor times Rayleigh's: period / Rayleigh's = <(r / R)^(n - 1)>_F^(-1/2) (r from the mass
     centre; the radial force of the start as the weight).  A first-order error in dx / R that no curvature
-    reading removes (README, "Where the curvature is read")."""
+    reading removes (docs/journal, "Where the curvature is read")."""
     m, a = s.p.real("m"), s.p.real("a_st")
     k = 3 if (dim == 3 and not axi) else 2
     d = mass_centred(s.p.real("x"), m, axi)[:, :k]
@@ -269,7 +269,7 @@ def force_depth_period_factor(s, axi, dim, n=2, R=R_DROP):
 def oscillation(model, ppd, dim, periods=3.0, dissipation="riemann", options=None, geometry="cartesian",
                 integrator="heun", mode=2):
     """T2/T3 at one level: (errors, solver, mechanics, record (t, quadrupole, KE, E, |net force|, dissipated heat J), wall s).
-    ``mode``: 2 (T2), or 3 (the mode that tells the force's depth from a mode-independent error: README)."""
+    ``mode``: 2 (T2), or 3 (the mode that tells the force's depth from a mode-independent error: docs/journal)."""
     s, mech, melt = capillary_drop(model, ppd, dim, laplace_start=True, mode_amplitude=0.05, dissipation=dissipation,
                                    options=options, geometry=geometry, integrator=integrator, mode=mode)
     axi = geometry == "axisymmetric"
@@ -388,7 +388,7 @@ def case_t2(quick=False):
 #: the low-dissipation Riemann solver lets the capillary noise run away in 2D too (balanced_csf at 20 per
 #: diameter: 13 KE0 with the particle reading, 8.2 KE0 and a kinetic energy of 7 750 KE0 with the half-depth
 #: reading, 2026-12-17), as it does within 3 periods in (r, z) and 3D: that is the solver's instability with
-#: the capillary force, not the force's energy bookkeeping (README, "T3 with the half-depth reading")
+#: the capillary force, not the force's energy bookkeeping (docs/journal, "T3 with the half-depth reading")
 T3_DISSIPATION = {"model": "monaghan", "alpha": 0.03, "beta": 0.06}
 T3_PERIODS = 10.0
 
@@ -428,7 +428,7 @@ def case_t3(quick=False):
 
 def rayleigh_plateau_rate(x, sigma, rho, R=R_DROP):
     """Rayleigh's (1878) inviscid growth rate of an axisymmetric varicose disturbance of wavenumber k
-    on a column of radius R, x = kR < 1 (REFERENCES.md 10d, 9.02 R; Eggers & Villermaux 2008, Rep. Prog. Phys. 71, 036601):
+    on a column of radius R, x = kR < 1 (docs/references.md §10d, 9.02 R; Eggers & Villermaux 2008, Rep. Prog. Phys. 71, 036601):
     gamma^2 = sigma / (rho R^3) x I1(x) / I0(x) (1 - x^2)."""
     from scipy.special import iv
     x = np.asarray(x, float)

@@ -1,7 +1,7 @@
 """A5: the Taylor cylinder in (r, z) against the same cylinder in full 3D (issue 12).
 
 Two identical 36NHTU cylinders (the seed's perfectly plastic J2 solid, Y0 = 1.2 GPa, Mie-Gruneisen;
-D0 = 7.6 mm, L0 = 25.4 mm: PySPH's Taylor-bar dimensions, REFERENCES.md 5c) meet head-on at +-V along
+D0 = 7.6 mm, L0 = 25.4 mm: PySPH's Taylor-bar dimensions, docs/references.md §5c) meet head-on at +-V along
 their axis: the plane of contact is a rigid frictionless wall for each (a Taylor impact), as in M7.
 The same particle spacing dx = L0 / N in both geometries: (r, z) rings at r = dx/2, 3 dx/2, ... < R0
 (sphv.geometry.Axisymmetric, the axis a mirror), and in 3D the lattice points of the box with

@@ -1,4 +1,4 @@
-"""R2: the 2D Taylor-Green vortex, Re = 100 (REFERENCES.md 10f), for combinations of the pair
+"""R2: the 2D Taylor-Green vortex, Re = 100 (docs/references.md §10f), for combinations of the pair
 dissipation (sphv.dissipation) and the particle regularisation (sphv.regularisation).
 
 Periodic unit square, U = 1, rho0 = 1, mu = 0.01 (Re = 100), linear EOS with K = 100 (c0 = 10 U),
