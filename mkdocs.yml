@@ -16,7 +16,7 @@ hooks:
   - docs/hooks/generate.py
 exclude_docs: |
   hooks/
-  data/**/*.json
+  data/
   figures/*.py
   figures/*.json
 validation:
@@ -85,6 +85,7 @@ nav:
   - References: references.md
   - Journal:
       - journal/index.md
+      - "Benchmark history": benchmark_history.md
       - "Status, as the README opened": journal/00-status.md
       - "Setup on a fresh machine (Python ≥ 3.11)": journal/01-setup-on-a-fresh-machine-python-3-11.md
       - "Commands": journal/02-commands.md

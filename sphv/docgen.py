@@ -327,6 +327,11 @@ def _num(v, fmt=".3g") -> str:
         return "-"
 
 
+def _base_case(name: str) -> str:
+    """The registered case a result belongs to: 'C1' for the result 'C1.sine1d'."""
+    return name.split(".")[0]
+
+
 def verification_page(folder: Path = DATA / "verification") -> tuple[str, list[Path]]:
     """The page and the figure files it shows (to be copied beside it)."""
     reg = _registry()
@@ -358,9 +363,10 @@ def verification_page(folder: Path = DATA / "verification") -> tuple[str, list[P
         order = (r.get("orders") or {}).get("L2")
         levels = ", ".join(str(x["n"]) for x in lv)
         wall = sum(x.get("wall_s", 0.0) for x in lv)
-        out.append(f"| [{r['case']}](#case-{r['case'].lower()}) | {_cell(r['variant'])} | **{r['status']}** | "
-                   f"{levels} | {_num(l2)} | {_num(order, '.2f')} | {wall:.1f} |")
-        ran.append(r["case"])
+        base = _base_case(r["case"])
+        out.append(f"| [{r['case']}](#case-{base.lower()}) | {_cell(r['variant'])} | **{r['status']}** | "
+                   f"{levels} | {_num(l2)} | {_num(order, '.2f')} | {wall:.2f} |")
+        ran.append(base)
     not_run = [c for c in reg.names("case") if c not in ran]
     if not_run:
         out += ["", "Registered cases not in this record (the full set runs them: `sphv verify`): "
@@ -368,12 +374,12 @@ def verification_page(folder: Path = DATA / "verification") -> tuple[str, list[P
     figs = []
     by_case: dict[str, list] = {}
     for r in results:
-        by_case.setdefault(r["case"], []).append(r)
+        by_case.setdefault(_base_case(r["case"]), []).append(r)
     for case, rs in by_case.items():
         doc = reg.plugin("case", case).doc if case in reg.names("case") else ""
         out += ["", f"## {case} {{ #case-{case.lower()} }}", "", _cell(doc), ""]
         for r in rs:
-            out += [f"### {case} {_cell(r['variant'])}: {r['status']}", "", f"*{_cell(r['title'])}.* "
+            out += [f"### {r['case']} {_cell(r['variant'])}: {r['status']}", "", f"*{_cell(r['title'])}.* "
                     f"Reference: {_cell(r['reference'])}.", ""]
             if r.get("expected_failure"):
                 out += [f"!!! warning \"Expected failure\"", f"    {_cell(r['expected_failure'])}", ""]

@@ -80,7 +80,7 @@ def test_the_verification_page_is_the_committed_report(site):
     text = _page(site, "verification")
     assert rec["date"] in text
     for r in rec["results"]:
-        assert f'id="case-{r["case"].lower()}"' in text
+        assert f'id="case-{r["case"].split(".")[0].lower()}"' in text
         for c in r["checks"]:
             assert html.unescape(" ".join(c["reason"].split())) in text, (r["case"], c["name"])
 
