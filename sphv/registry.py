@@ -217,6 +217,46 @@ class Plugin:
         return out
 
 
+def check_protocol(kind: str, name: str, obj) -> None:
+    """A plug-in class that overrides a method of the base class it derives from must accept every parameter
+    the base method declares (by name, or through ``*args`` / ``**kwargs``): the solver calls the method as
+    the base declares it, so a narrower override would fail only at the first step of a run.  Checked when
+    the plug-in registers, so the mismatch is named at import (kind, name, method, parameter)."""
+    import inspect
+    if not inspect.isclass(obj):
+        return
+    for attr, impl in vars(obj).items():
+        if attr.startswith("_") or not callable(impl):
+            continue
+        for base in obj.__mro__[1:]:
+            ref = vars(base).get(attr)
+            if ref is None or not callable(ref) or base is object:
+                continue
+            try:
+                want, got = inspect.signature(ref), inspect.signature(impl)
+            except (TypeError, ValueError):
+                break
+            pos = (inspect.Parameter.POSITIONAL_ONLY, inspect.Parameter.POSITIONAL_OR_KEYWORD)
+            want_pos = [q for q in want.parameters.values() if q.kind in pos]
+            got_pos = [q for q in got.parameters.values() if q.kind in pos]
+            kinds = {q.kind for q in got.parameters.values()}
+            problem = None
+            if len(got_pos) < len(want_pos) and inspect.Parameter.VAR_POSITIONAL not in kinds:
+                problem = f"does not accept '{want_pos[len(got_pos)].name}' (positional {len(got_pos)})"
+            elif any(q.default is q.empty for q in got_pos[len(want_pos):]):
+                problem = f"requires '{got_pos[len(want_pos)].name}', which the solver does not pass"
+            else:
+                for q in want.parameters.values():
+                    if q.kind == q.KEYWORD_ONLY and q.name not in got.parameters and \
+                            inspect.Parameter.VAR_KEYWORD not in kinds:
+                        problem = f"does not accept the keyword '{q.name}'"
+                        break
+            if problem:
+                raise TypeError(f"{kind} '{name}': {obj.__name__}.{attr}{got} {problem}, where "
+                                f"{base.__name__}.{attr}{want} is what the solver calls")
+            break
+
+
 @dataclass
 class Registry:
     plugins: dict[str, dict[str, Plugin]] = field(default_factory=dict)
@@ -224,6 +264,7 @@ class Registry:
 
     def register(self, kind: str, name: str, *, params=(), doc: str | None = None) -> Callable:
         def deco(obj):
+            check_protocol(kind, name, obj)
             table = self.plugins.setdefault(kind, {})
             if name in table and table[name].obj is not obj:
                 raise ValueError(f"{kind} '{name}' is registered twice ({table[name].module} and {obj.__module__})")

@@ -96,7 +96,7 @@ class LinearAV(Dissipation):
     def __init__(self, alpha=1.0):
         self.alpha = float(alpha)
 
-    def term(self, p, h):
+    def term(self, p, h, ring=None):
         return LinearAVModel(self.alpha, float(h), p["cs"])
 
 

@@ -185,3 +185,38 @@ def test_every_plugin_by_bare_name_loads_explains_and_builds(tmp_path):
                 assert p.n_real > 0
                 tried += 1
     assert tried >= 2 * len(PRESET_OPTIONS)
+
+
+def test_a_plugin_method_narrower_than_its_protocol_is_refused_at_registration():
+    """A plug-in that overrides a base method must accept what the solver passes: the demo dissipation's
+    ``term(self, p, h)`` (the solver calls ``term(p, h, ring)``) failed only at a run's first step; the
+    registry names it at import.  Wider overrides (a defaulted extra, *args) are admitted."""
+    from sphv.dissipation import Dissipation
+    from sphv.registry import Registry
+    reg = Registry()
+
+    class Narrow(Dissipation):
+        def term(self, p, h):
+            return None
+
+    with pytest.raises(TypeError, match=r"dissipation 'narrow': Narrow.term\(self, p, h\) does not accept 'ring'"):
+        reg.register("dissipation", "narrow")(Narrow)
+
+    class Demanding(Dissipation):
+        def term(self, p, h, ring, extra):
+            return None
+
+    with pytest.raises(TypeError, match="requires 'extra'"):
+        reg.register("dissipation", "demanding")(Demanding)
+
+    class Wide(Dissipation):
+        def term(self, p, h, ring=None, scale=1.0):
+            return None
+
+    class Star(Dissipation):
+        def term(self, *args):
+            return None
+
+    reg.register("dissipation", "wide")(Wide)
+    reg.register("dissipation", "star")(Star)
+    assert set(reg.plugins["dissipation"]) == {"wide", "star"}
