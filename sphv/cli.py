@@ -367,8 +367,9 @@ def build_parser() -> argparse.ArgumentParser:
     stv = sub.add_parser("stress", help="map numerical stability: time-step factors, impact speed, disorder, long runs")
     stv.add_argument("--quick", action="store_true", help="the quick subset (a few minutes)")
     stv.add_argument("--out", default="reports/stress", help="report folder (stress.json, stress.md, PNG)")
-    stv.add_argument("--sweep", action="append", help="run only this sweep (repeatable): time_step, impact_speed, "
-                                                      "disorder, long_run")
+    from verification.stress import SWEEPS
+    stv.add_argument("--sweep", action="append", choices=sorted(SWEEPS),
+                     help="run only this sweep (repeatable; default: all)")
     stv.set_defaults(fn=cmd_stress)
     b = sub.add_parser("bench", help="run a benchmark")
     b.add_argument("name", help="conduction, stefan, mechanics, impact, bar, tgv, axisymmetric; report: collect "

@@ -138,9 +138,10 @@ def pairwise_orders(dx, err) -> list[float]:
         return [float(np.log(err[i] / err[i + 1]) / np.log(dx[i] / dx[i + 1])) for i in range(len(dx) - 1)]
 
 
-#: The quick set (`sphv verify --quick`, the test suite): every case except the 2D FEM Stefan
-#: reference of S4, whose scikit-fem solve alone takes about two minutes.  (M1, M2 and the M6
-#: material-point checks are property tests in tests/.)
+#: The quick set (`sphv verify --quick`, the test suite): the cases that run in seconds to a minute each.  The
+#: full set adds the long ones: S4 (a 2D scikit-fem Stefan reference), M4 (the plate), M7, M8, R2 (the
+#: Taylor-Green vortex), A4-A6 and the surface-tension cases T1-T4.  (M1, M2 and the M6 material-point checks
+#: are also property tests in tests/.)
 QUICK_CASES = ("C1", "C2", "C3", "C4", "C5", "S1", "S2", "S3", "S5", "M1", "M2", "M3", "M5", "M6", "R1", "R3", "A1", "A2", "A3",
                "B1", "B2", "B3")
 
