@@ -20,9 +20,10 @@ loaded from numba's cache could differ by an ulp from the process that compiled 
 the share of the attainable speed sphv reaches under its reproducibility rule, a ratio to ``sweep`` includes
 the rule's price.
 
-    python -m benchmarks.ceiling [nside=50] [repeats=5]
+    sphv bench ceiling [--quick] [--out DIR]      (or python -m benchmarks.ceiling [nside=50] [repeats=5])
 
-prints one JSON line: particles, neighbours per particle, threads, particle-loops per second (median).
+prints one JSON line: particles, neighbours per particle, threads, particle-loops per second (median), for the
+loop as compiled here and without fastmath; ``sphv bench ceiling`` also writes ``OUT/ceiling.json``.
 """
 from __future__ import annotations
 
@@ -171,11 +172,21 @@ def measure(nside: int = 50, repeats: int = 5, fn=None) -> dict:
             "threads": numba.get_num_threads(), "particle_loops_per_s": n / float(np.median(times))}
 
 
-def main(nside: int = 50, repeats: int = 5) -> dict:
+def main(quick: bool = False, out=None, nside: int | None = None, repeats: int = 5) -> dict:
+    from benchmarks.conduction import strict_sweep
+    nside = nside or (30 if quick else 50)
     rec = measure(nside, repeats)
+    rec["strict_particle_loops_per_s"] = measure(nside, repeats, strict_sweep(sys.modules[__name__]))[
+        "particle_loops_per_s"]
+    rec["date"] = time.strftime("%Y-%m-%dT%H:%M:%S")
     print(json.dumps(rec))
+    if out is not None:
+        from pathlib import Path
+        Path(out).mkdir(parents=True, exist_ok=True)
+        (Path(out) / "ceiling.json").write_text(json.dumps(rec, indent=1))
     return rec
 
 
 if __name__ == "__main__":
-    main(*(int(a) for a in sys.argv[1:3]))
+    args = [int(a) for a in sys.argv[1:3]]
+    main(nside=args[0] if args else None, repeats=args[1] if len(args) > 1 else 5)

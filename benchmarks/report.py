@@ -18,7 +18,7 @@ import sys
 import time
 from pathlib import Path
 
-NAMES = ("bar", "mechanics", "impact", "axisymmetric", "conduction", "stefan", "tgv")
+NAMES = ("ceiling", "bar", "mechanics", "impact", "axisymmetric", "conduction", "stefan", "tgv")
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "data" / "bench"
 
 
@@ -158,7 +158,15 @@ def _tgv(rec):
             f"dissipation and regularisation.", "", *rows]
 
 
-FORMAT = {"bar": _bar, "mechanics": _mechanics, "impact": _impact, "axisymmetric": _axisymmetric,
+def _ceiling(rec):
+    return [f"**The pair-loop ceiling** (`sphv bench ceiling`, `benchmarks/ceiling.py`): {rec['particles']} particles, "
+            f"{rec['neighbours_per_particle']:.1f} neighbours each, {rec['threads']} thread(s): "
+            f"{rec['particle_loops_per_s']:.3g} particle-loops/s as compiled (fastmath), "
+            f"{rec['strict_particle_loops_per_s']:.3g} without fastmath, as sphv's loops are compiled. Each benchmark "
+            f"below times it again in its own run; its ratios are to those."]
+
+
+FORMAT = {"ceiling": _ceiling, "bar": _bar, "mechanics": _mechanics, "impact": _impact, "axisymmetric": _axisymmetric,
           "conduction": _conduction, "stefan": _stefan, "tgv": _tgv}
 
 
@@ -185,7 +193,7 @@ def markdown(rep: dict) -> str:
              f"{m['numba']}), from each benchmark's last run (the date beside it). This machine is shared and noisy: "
              f"compare ratios measured in one run, not times across runs.", ""]
     for name in NAMES:
-        ent = rep["benchmarks"][name]
+        ent = rep["benchmarks"].get(name)
         if ent is None:
             lines += [f"- `sphv bench {name}`: not run.", ""]
             continue

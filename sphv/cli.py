@@ -9,7 +9,7 @@
     sphv sweep SWEEP.yaml [--scheduler ADDR] [--workers N] [--threads N] [--retry-failed] [--dry-run]
                                                                 a resumable parameter sweep on Dask (sphv.sweep)
     sphv stress [--quick] [--out DIR] [--sweep NAME ...]        the numerical-stability map (verification.stress)
-    sphv bench conduction|stefan|mechanics|impact|bar|tgv|axisymmetric [--quick] [--out DIR]   benchmarks
+    sphv bench ceiling|conduction|stefan|mechanics|impact|bar|tgv|axisymmetric [--quick] [--out DIR]   benchmarks
     sphv bench report [--out DIR] [--docs]   collect them into one Markdown / JSON report (--docs: for the site)
 
 Bad input gives one message (file, key, expected value and unit) and exit code 2, no traceback.
@@ -154,7 +154,7 @@ def cmd_bench(args) -> int:
     try:
         mod = importlib.import_module(f"benchmarks.{args.name}")
     except ModuleNotFoundError:
-        raise InputError(f"unknown benchmark '{args.name}'; available: conduction, stefan, mechanics, impact, bar, tgv, axisymmetric, report", key="bench") from None
+        raise InputError(f"unknown benchmark '{args.name}'; available: ceiling, conduction, stefan, mechanics, impact, bar, tgv, axisymmetric, report", key="bench") from None
     if args.name == "report":
         mod.main(out=Path(args.out), docs=mod.DOCS if args.docs else None)
     else:
@@ -188,7 +188,7 @@ def cmd_run(args) -> int:
     from .scene import load_scene, explain
     con = _console()
     echo = (lambda text: None) if args.quiet else (lambda text: con.print(text, highlight=False))
-    if args.restart:
+    if args.restart:              # into the checkpoint's own folder unless --out names another
         summ = resume(args.restart, out=args.out, quiet=args.quiet, echo=echo)
         _summary_table(con, [summ], args.quiet)
         return 0
@@ -217,7 +217,7 @@ def cmd_run(args) -> int:
         for sc in scenes:
             _print_scene(con, sc)
         return 0
-    out = Path(args.out)
+    out = Path(args.out or "runs/drop")
     if len(scenes) == 1:
         sc = scenes[0]
         ex = explain(sc)
@@ -349,7 +349,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--velocity", help="impact velocity, m/s; a comma list runs a study, e.g. 100,150,200")
     r.add_argument("--resolution", help="particles per drop diameter (even, >= 8); a comma list runs a study")
     r.add_argument("--geometry", choices=("quarter", "full", "2d", "axisymmetric"), help="override the scene's geometry")
-    r.add_argument("--out", default="runs/drop", help="output folder (frames, checkpoint, summary, figures)")
+    r.add_argument("--out", help="output folder (frames, checkpoint, summary, figures); default runs/drop, and "
+                                 "with --restart the checkpoint's own folder, where the run's frames are")
     r.add_argument("--restart", help="resume from a checkpoint.npz")
     r.add_argument("--explain", action="store_true", help="print the resolved scene(s) and estimates; run nothing")
     r.add_argument("--stop-after", type=int, metavar="STEPS",
@@ -372,8 +373,9 @@ def build_parser() -> argparse.ArgumentParser:
                      help="run only this sweep (repeatable; default: all)")
     stv.set_defaults(fn=cmd_stress)
     b = sub.add_parser("bench", help="run a benchmark")
-    b.add_argument("name", help="conduction, stefan, mechanics, impact, bar, tgv, axisymmetric; report: collect "
-                                "their last results into OUT/report.md and .json")
+    b.add_argument("name", help="ceiling (the pair-loop bound the others are quoted against), conduction, stefan, "
+                                "mechanics, impact, bar, tgv, axisymmetric; report: collect their last results into "
+                                "OUT/report.md and .json")
     b.add_argument("--quick", action="store_true")
     b.add_argument("--out", default="reports/bench", help="results folder (report: where it reads them)")
     b.add_argument("--docs", action="store_true", help="report: also copy it and the figures to docs/data/bench/, "

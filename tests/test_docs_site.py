@@ -95,7 +95,7 @@ def test_the_generator_follows_the_code():
         type("Probe", (), {"__doc__": "A probe kernel."}))
     try:
         page = docgen.plugins_page()
-        assert "`kernel: zz-doc-probe`" in page and "`probe_width`" in page and "a number >= 0" in page
+        assert "`kernel: zz-doc-probe`" in page and "`probe_width`" in page and "a finite number >= 0" in page
     finally:
         del reg.plugins["kernel"]["zz-doc-probe"]
     assert isinstance(Registry(), Registry)
