@@ -346,7 +346,9 @@ def verification_page(folder: Path = DATA / "verification") -> tuple[str, list[P
         counts[r["status"]] = counts.get(r["status"], 0) + 1
     out += [f"Generated from `{path.relative_to(ROOT) if path.is_relative_to(ROOT) else path}`, which "
             f"`sphv verify {'--quick ' if rec.get('quick') else ''}--out {folder.relative_to(ROOT) if folder.is_relative_to(ROOT) else folder}` "
-            f"wrote on **{rec.get('date', '?')}** ({rec.get('threads', '?')} numba threads; "
+            f"wrote on **{rec.get('date', '?')}**"
+            + (f", started {rec['started']}" if rec.get("started") else "")
+            + f" ({rec.get('threads', '?')} numba threads; "
             f"{_machine_line(rec.get('machine'))}). "
             f"It is the {'quick' if rec.get('quick') else 'full'} set: "
             + ", ".join(f"{v} {k}" for k, v in sorted(counts.items())) + " results.", "",

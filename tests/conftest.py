@@ -27,6 +27,19 @@ settings.register_profile("dev", deadline=None)
 settings.load_profile("ci" if os.environ.get("CI") else "dev")
 
 
+#: the longest test files, measured from a fresh clone (2026-12-25: tutorials 297 s, run 218 s, quick verification
+#: 160 s, surface tension 89 s, compile flavours 79 s of 1361 s in all): collected first, so that the two xdist
+#: workers (--dist loadfile hands out files in collection order) start them before the short ones and finish
+#: together (longest-first scheduling) instead of one long file starting last
+LONGEST_FIRST = ("test_tutorials.py", "test_run.py", "test_verify_quick.py", "test_surface_tension.py",
+                 "test_jit_flavours.py", "test_sweep.py", "test_threads.py", "test_plugins.py")
+
+
+def pytest_collection_modifyitems(config, items):
+    rank = {name: k for k, name in enumerate(LONGEST_FIRST)}
+    items.sort(key=lambda it: rank.get(it.path.name, len(rank)))       # stable: within a file, the file's order
+
+
 @pytest.fixture(autouse=True)
 def _one_numba_thread_per_xdist_worker():
     """One numba thread in each xdist worker, set in the test's own thread (numba's count is per thread)."""

@@ -37,8 +37,10 @@ def _workdir(tmp_path):
 
 def run_block(lang, code, cwd, timeout=900):
     cmd = ["bash", "-euo", "pipefail", "-c", code] if lang == "bash" else [sys.executable, "-c", code]
+    # one numba thread a process, as every test runs (tests/conftest.py): beside the other xdist worker, numba's
+    # default two threads a process oversubscribe the two cores and its parallel regions wait on each other
     proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                            start_new_session=True, env=dict(os.environ, COLUMNS="150"))
+                            start_new_session=True, env=dict(os.environ, COLUMNS="150", NUMBA_NUM_THREADS="1"))
     try:
         out, _ = proc.communicate(timeout=timeout)
     finally:

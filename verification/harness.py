@@ -164,7 +164,12 @@ def run_cases(names, quick: bool, out: Path | None, echo=print) -> list[Result]:
     from sphv.registry import REGISTRY
     load_cases()
 
+    from sphv.provenance import machine
+
     from .cases.common import warm_up
+    # the machine and the source revision as the run starts (a checkout edited during a long run would
+    # otherwise be recorded as the one that ran)
+    meta = {"started": time.strftime("%Y-%m-%dT%H:%M:%S"), "machine": machine()}
     t0 = time.perf_counter()
     warm_up()
     echo(f"  compile / warm-up: {time.perf_counter() - t0:.1f} s")
@@ -178,7 +183,7 @@ def run_cases(names, quick: bool, out: Path | None, echo=print) -> list[Result]:
         echo(f"        {len(rs)} variants in {time.perf_counter() - t0:.1f} s" + (f", {nfail} FAIL" if nfail else ""))
         results.extend(rs)
         if out is not None:
-            write_report(results, out, quick, plot=rs)   # after every case: a later crash loses no finished case
+            write_report(results, out, quick, plot=rs, meta=meta)   # after every case: a crash loses no finished case
     return results
 
 
@@ -199,14 +204,15 @@ def summary_rows(results):
     return rows
 
 
-def write_report(results, out: Path, quick: bool, plot=None) -> None:
-    """The JSON report of ``results`` and the figures of ``plot`` (default: all of them)."""
+def write_report(results, out: Path, quick: bool, plot=None, meta=None) -> None:
+    """The JSON report of ``results`` and the figures of ``plot`` (default: all of them); ``meta``: the run's
+    start time and machine (:func:`run_cases`), else the machine now.  ``date`` is when the report was written."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     import numba
     from sphv.provenance import machine
     record = {"quick": quick, "threads": numba.get_num_threads(),
-              "date": time.strftime("%Y-%m-%dT%H:%M:%S"), "machine": machine(),
+              "date": time.strftime("%Y-%m-%dT%H:%M:%S"), **(meta or {"machine": machine()}),
               "results": [r.to_json() for r in results]}
     (out / "verification.json").write_text(json.dumps(record, indent=1, default=float))
     from .figures import plot_results
