@@ -27,12 +27,12 @@ settings.register_profile("dev", deadline=None)
 settings.load_profile("ci" if os.environ.get("CI") else "dev")
 
 
-#: the longest test files, measured from a fresh clone (2026-12-25: tutorials 297 s, run 218 s, quick verification
-#: 160 s, surface tension 89 s, compile flavours 79 s of 1361 s in all): collected first, so that the two xdist
-#: workers (--dist loadfile hands out files in collection order) start them before the short ones and finish
-#: together (longest-first scheduling) instead of one long file starting last
-LONGEST_FIRST = ("test_tutorials.py", "test_run.py", "test_verify_quick.py", "test_surface_tension.py",
-                 "test_jit_flavours.py", "test_sweep.py", "test_threads.py", "test_plugins.py")
+#: the longest test files, from a fresh clone's `pytest --durations=0` (2026-12-25, summed per file: run 198 s,
+#: quick verification 157 s, surface tension 99 s, tutorials 95 s, compile flavours 64 s of 1046 s in all):
+#: collected first, so that the two xdist workers (--dist loadfile hands out files in collection order) start
+#: them before the short ones and finish together (longest first) instead of one long file starting last
+LONGEST_FIRST = ("test_run.py", "test_verify_quick.py", "test_surface_tension.py", "test_tutorials.py",
+                 "test_jit_flavours.py", "test_sweep.py", "test_plugins.py", "test_registry_params.py")
 
 
 def pytest_collection_modifyitems(config, items):
