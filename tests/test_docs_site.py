@@ -135,3 +135,15 @@ def test_the_project_cites_nothing_outside_itself():
             continue
         bad += [f"{f}:{i + 1}" for i, ln in enumerate(text.splitlines()) if outside in ln]
     assert not bad, bad
+
+
+def test_a_broken_link_fails_the_build(tmp_path):
+    """The build is strict in earnest: the site's own sources with one broken link added do not build."""
+    import shutil
+    shutil.copy(ROOT / "mkdocs.yml", tmp_path / "mkdocs.yml")
+    shutil.copytree(ROOT / "docs", tmp_path / "docs")
+    with open(tmp_path / "docs" / "getting-started.md", "a") as f:
+        f.write("\n[a page that is not there](nowhere.md)\n")
+    r = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(tmp_path / "site")],
+                       cwd=tmp_path, capture_output=True, text=True)
+    assert r.returncode != 0 and "nowhere.md" in r.stdout + r.stderr
