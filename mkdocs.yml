@@ -80,7 +80,9 @@ nav:
       - Mechanics: explanation/mechanics.md
       - Surface tension: explanation/surface-tension.md
       - Axisymmetric (r, z): explanation/axisymmetric.md
-  - Verification: verification/index.md
+  - Verification:
+      - verification/index.md
+      - Convergence of the drop study: verification/convergence.md
   - Benchmarks: benchmarks/index.md
   - References: references.md
   - Journal:

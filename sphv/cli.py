@@ -200,13 +200,23 @@ def cmd_run(args) -> int:
     over = {}
     if args.geometry:
         over["geometry"] = args.geometry
+    plans = {}
+    if args.tolerance is not None:
+        if args.resolution or args.geometry:
+            raise InputError("--tolerance chooses the geometry and the resolution itself", key="--tolerance",
+                             expected="no --resolution or --geometry beside it")
+        over["geometry"] = "axisymmetric"
     base = load_scene(scene_file, material=material, overrides=over)
     vels = _list(args.velocity, "m/s", "--velocity") if args.velocity else [base.drop.velocity]
     ppds = [int(v) for v in _list(args.resolution, None, "--resolution")] if args.resolution else \
         [base.drop.particles_per_diameter]
+    if args.tolerance is not None:
+        tol = _fraction(args.tolerance, "--tolerance")
+        for V in vels:
+            plans[V] = _tolerance_plan(con, tol, V, scene_file, material, over)
     scenes = []
     for V in vels:
-        for n in ppds:
+        for n in ([plans[V]["n"]] if plans else ppds):
             o = dict(over, **{"drop.velocity": f"{V!r} m/s", "drop.particles_per_diameter": n})
             sc = load_scene(scene_file, material=material, overrides=o)
             scenes.append(sc.model_copy(update={"name": f"{base.name}-v{V:g}-n{n}"}))
@@ -234,6 +244,8 @@ def cmd_run(args) -> int:
                 return 0
         else:
             summ = run_scene(sc, out, quiet=args.quiet, echo=echo)
+        if plans:
+            summ = _with_error_bars(con, summ, plans[sc.drop.velocity], out)
         _summary_table(con, [summ], args.quiet)
         return 0
     # a study: the sweep machinery (sphv.sweep) on a local Dask cluster, one folder per point
@@ -299,6 +311,83 @@ def cmd_sweep(args) -> int:
     return 1 if any(p.status == "failed" for p in points) else 0
 
 
+def _fraction(text, key):
+    """'5%', '5 %' or '0.05' as 0.05."""
+    t = str(text).strip()
+    try:
+        val = float(t[:-1]) / 100 if t.endswith("%") else float(t)
+    except ValueError:
+        raise InputError(f"got {text!r}", key=key, expected="a relative error, e.g. 5% or 0.05") from None
+    if not 0 < val < 1:
+        raise InputError(f"got {text!r}", key=key, expected="a relative error between 0 and 100 %")
+    return val
+
+
+def _tolerance_plan(con, tol, V, scene_file, material, over):
+    """The resolution the error model (sphv.accuracy) chooses for ``tol`` at speed V, printed with each
+    measure's modelled error; refused (exit 2) when a converged measure needs more than 128/D."""
+    from rich.table import Table
+
+    from . import accuracy
+    from .scene import load_scene
+    from .sweep import point_hash
+    model = accuracy.load()
+    ch = accuracy.choose(model, tol, V)
+    n_max = 128
+    far = {m: w for m, w in ch["cannot"].items() if "beyond" in w}
+    if accuracy.PRIMARY in ch["cannot"] and accuracy.PRIMARY not in far:     # not converged: nothing to promise
+        raise InputError(f"the error model cannot promise {accuracy.name(accuracy.PRIMARY)} to {tol:.2%}: it is "
+                         f"{ch['cannot'][accuracy.PRIMARY]} at {ch['speed']:g} m/s (docs: Convergence of the drop "
+                         f"study); a finer level in {accuracy.SWEEP_FILE} and a refit are needed", key="--tolerance",
+                         expected="an error model whose ladder converges the spread (python -m sphv.accuracy fit)")
+    if far or ch["n"] is None:
+        m, why = next(iter(far.items())) if far else ("every measure", "no converged measure")
+        need = int(why.split("/D")[0].split()[-1]) if far else None
+        wall = accuracy.wall_estimate(model, V, need) if need else None
+        raise InputError(f"a tolerance of {tol:.2%} for {accuracy.name(m)} {why}"
+                         + (f" (about {wall / 3600:.1f} h on this machine, by the ladder's timing)" if wall else "")
+                         + f"; the error model's finest affordable resolution is {n_max}/D", key="--tolerance",
+                         expected="a looser tolerance (sphv/data/error_model.json lists what each measure reaches)")
+    n = ch["n"]
+    sc = load_scene(scene_file, material=material, overrides=dict(over, **{"drop.velocity": f"{V!r} m/s",
+                                                                           "drop.particles_per_diameter": n}))
+    default = point_hash(sc) == point_hash(accuracy._default_scene(V, n))
+    wall = accuracy.wall_estimate(model, V, n)
+    tab = Table(title=f"--tolerance {tol:.2%} at {V:g} m/s: (r, z), {n} per diameter, "
+                      f"about {wall:.0f} s by the ladder's timing (model fitted at {ch['speed']:g} m/s)")
+    for c in ("measure", "modelled error at this resolution", "resolution it needs"):
+        tab.add_column(c)
+    for m, e in ch["errors"].items():
+        tab.add_row(accuracy.name(m), f"{e:.2%}", f"{ch['need'][m]}/D")
+    for m, why in ch["cannot"].items():
+        tab.add_row(accuracy.name(m), "[yellow]cannot be promised[/]", why)
+    con.print(tab)
+    if not default:
+        con.print("[yellow]warning[/yellow]: this scene differs from the default one the error model was fitted "
+                  "to (beyond its speed and resolution): the errors are a guide, not a measurement")
+    return {"n": n, "tolerance": tol, "model": model, "default_scene": default}
+
+
+def _with_error_bars(con, summ, plan, out):
+    """The run's summary with each measure's modelled error (``error_estimates``), rewritten to summary.json,
+    and printed as value +- error bar."""
+    import json
+
+    from . import accuracy
+    est = accuracy.estimates(plan["model"], summ["velocity_m_s"], summ["particles_per_diameter"])
+    summ = dict(summ, error_estimates={"tolerance": plan["tolerance"], "default_scene": plan["default_scene"],
+                                       "measures": est})
+    (Path(out) / "summary.json").write_text(json.dumps(summ, indent=1, default=float))
+    for m, e in est.items():
+        val = accuracy.value_of(summ, m)
+        if val is None:
+            continue
+        bar = f" +- {abs(val) * e['relative']:.3g} ({e['relative']:.1%})" if e["relative"] is not None else \
+            "  (no error bar: not converged by the ladder)"
+        con.print(f"  {accuracy.name(m):45s} {val:.4g}{bar}", highlight=False)
+    return summ
+
+
 def _summary_table(con, rows, quiet):
     from rich.table import Table
     con = _console(150)
@@ -353,6 +442,9 @@ def build_parser() -> argparse.ArgumentParser:
                                  "with --restart the checkpoint's own folder, where the run's frames are")
     r.add_argument("--restart", help="resume from a checkpoint.npz")
     r.add_argument("--explain", action="store_true", help="print the resolved scene(s) and estimates; run nothing")
+    r.add_argument("--tolerance", metavar="ERROR",
+                   help="the relative error asked of the answers, e.g. 5%%: the error model (sphv.accuracy) chooses "
+                        "the geometry ((r, z)) and the resolution, and each measure is printed with its error bar")
     r.add_argument("--stop-after", type=int, metavar="STEPS",
                    help="pause after this many impact steps: write the checkpoint and exit 0 (resume with --restart)")
     r.add_argument("--quiet", action="store_true", help="no progress bar or messages (the table still prints)")

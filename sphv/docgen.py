@@ -430,6 +430,42 @@ def benchmarks_page(folder: Path = DATA / "bench") -> tuple[str, list[Path]]:
     return "\n".join(out), figs
 
 
+def convergence_page() -> str:
+    """The error model's ladder (sphv/data/error_model.json): each measure's levels, extrapolated value, GCI and
+    order at each speed, and what ``sphv run --tolerance`` can promise for it."""
+    from . import accuracy
+    out = ["# Convergence of the drop study", ""]
+    if not accuracy.MODEL_PATH.is_file():
+        return "\n".join(out + ["No error model: run `" + accuracy.SWEEP_FILE + "`'s sweep and "
+                                "`python -m sphv.accuracy fit runs/convergence-defaults`.", ""])
+    model = accuracy.load()
+    stamp_ok = model["stamp"] == accuracy.defaults_stamp()
+    out += [f"Generated from `sphv/data/error_model.json`, fitted on **{model['generated']}** to the runs of "
+            f"`{accuracy.SWEEP_FILE}` (today's default scene in (r, z) at each speed and resolution; a point whose "
+            f"scene is not today's default is left out), by `{model['command']}`. "
+            + ("Its stamp matches today's defaults." if stamp_ok else
+               "**Its stamp does not match today's defaults: regenerate it.**"), "",
+            "Each measure is Richardson-extrapolated over the three finest levels with the observed order, the GCI "
+            "(Roache; safety factor 1.25 with an observed order in [0.5, 4], else first order assumed and 3) as its "
+            f"error bar. A measure whose GCI exceeds {model['converged_below']:.0%} of its value is **not "
+            "converged**: `sphv run --tolerance` gives no error bar for it and says so. The modelled error at a "
+            "resolution n is the finest level's scaled as n^-p.", ""]
+    for v, sp in model["speeds"].items():
+        walls = ", ".join(f"{n}/D {w:.0f} s" for n, w in zip(sp["resolutions"], sp["wall_s"]))
+        out += [f"## {v} m/s", "", f"Wall time of each level (one thread): {walls}.", "",
+                "| measure | levels | values | extrapolated | GCI | order | finest level's error | converged |",
+                "|---|---|---|---|---|---|---|---|"]
+        for m, e in sp["measures"].items():
+            vals = ", ".join(f"{x:.4g}" for x in e["values"])
+            order = "-" if e["order"] is None else f"{e['order']:.2f}" + ("" if e["order_observed"] else " (assumed)")
+            out.append(f"| {_cell(accuracy.name(m))} | {', '.join(map(str, e['levels']))} | {vals} | "
+                       f"{_num(e['value'], '.4g')} | {_num(e['gci'], '.2g')} | {order} | "
+                       f"{_num(e.get('finest_error'), '.2%') if e.get('finest_error') is not None else '-'} | "
+                       f"{'yes' if e.get('converged') else '**no**'} |")
+        out.append("")
+    return "\n".join(out)
+
+
 #: page path -> function returning its Markdown (or (Markdown, figure files))
 PAGES = {
     "reference/plugins.md": plugins_page,
@@ -438,6 +474,7 @@ PAGES = {
     "reference/cli.md": cli_page,
     "reference/outputs.md": outputs_page,
     "verification/index.md": verification_page,
+    "verification/convergence.md": convergence_page,
     "benchmarks/index.md": benchmarks_page,
 }
 

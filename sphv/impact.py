@@ -490,6 +490,9 @@ SUMMARY_FIELDS = {
     "symmetry_reflections": ("1", "particles reflected back across a symmetry plane (0 in a healthy run)"),
     "surface_energy_floor_share": ("1", "with surface tension: the least surface energy a drop can reach "
                                         "(-sigma x its whole free area at the start) / impact energy"),
+    "error_estimates": ("1", "with sphv run --tolerance: the tolerance asked, whether the scene is the default one "
+                             "the error model was fitted to, and each measure's modelled relative error and how it "
+                             "was obtained (sphv.accuracy; null where the ladder did not converge)"),
     "surface_energy_above_floor": ("", "with surface tension: whether the booked surface energy lies above that "
                                        "floor (false: the force did work no surface could)"),
 }

@@ -32,7 +32,8 @@ settings.load_profile("ci" if os.environ.get("CI") else "dev")
 #: collected first, so that the two xdist workers (--dist loadfile hands out files in collection order) start
 #: them before the short ones and finish together (longest first) instead of one long file starting last
 LONGEST_FIRST = ("test_run.py", "test_verify_quick.py", "test_surface_tension.py", "test_tutorials.py",
-                 "test_jit_flavours.py", "test_sweep.py", "test_plugins.py", "test_registry_params.py")
+                 "test_jit_flavours.py", "test_sweep.py", "test_plugins.py", "test_accuracy.py",
+                 "test_registry_params.py")
 
 
 def pytest_collection_modifyitems(config, items):

@@ -1,0 +1,240 @@
+"""The error model of the drop study's answers: how far each reported measure is from its converged value at a
+given resolution, fitted to the project's own convergence runs of today's default scene and shipped with the
+package (``sphv/data/error_model.json``).
+
+For each impact speed of the ladder and each measure f, the runs at n = n_1 < ... < n_k particles per
+diameter give the Richardson-extrapolated value f_ext with its grid-convergence index (GCI) and the observed
+order p (:func:`sphv.sweep.extrapolate`: the three finest levels, Fs = 1.25 where the order is observed in
+[0.5, 4] and monotone, else first order assumed and Fs = 3).  The relative error at a resolution n is modelled
+as the finest level's, scaled with the order,
+
+    e(n) = |f(n_k) - f_ext| / |f_ext| * (n_k / n)^p,
+
+and a measure is *converged* when its GCI, relative to |f_ext|, is below :data:`CONVERGED` (else no tolerance
+can be promised for it: its error bar is as large as the answer's change).  :func:`choose` takes a tolerance
+and returns the coarsest resolution at which every converged measure's modelled error meets it, and says
+which measures it cannot be met for.
+
+The model belongs to one state of the defaults: :func:`defaults_stamp` digests the default (r, z) scene's
+resolved values, both materials and every registered plug-in's parameter defaults; ``tests/test_accuracy.py``
+fails when the shipped model's stamp is not today's, i.e. when a default changed and the model was not
+regenerated.  Regenerate it (the runs are resumable and on Dask, ``sphv sweep``):
+
+    sphv sweep docs/sweeps/convergence_defaults.yaml --workers 2
+    python -m sphv.accuracy fit runs/convergence-defaults
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+MODEL_PATH = Path(__file__).resolve().parent / "data" / "error_model.json"
+SWEEP_FILE = "docs/sweeps/convergence_defaults.yaml"
+GEOMETRY = "axisymmetric"
+
+#: the measures the model covers (summary.json keys) and their names in tables
+MEASURES = {
+    "spread_factor_rms_max": "equivalent-disc spread D_rms/D0, largest",
+    "spread_factor_max": "spread factor D_max/D0, largest",
+    "crystallized_fraction_at_tau": "crystallized at contact + D0/V",
+    "crystallized_fraction_at_2tau": "crystallized at contact + 2 D0/V",
+    "crystallized_fraction": "crystallized at the end",
+    "detached_fraction": "detached",
+}
+#: the energy shares (``energy_budget_share``) the model covers, as ``share.KEY``
+#: (not internal_J: it holds the hot drop's whole thermal energy, hundreds of impact energies, not a channel)
+SHARES = ("kinetic_J", "plastic_J", "viscous_J", "artificial_viscosity_J", "surface_J")
+#: the answer a tolerance must be met for: a run is refused where the model cannot promise it
+PRIMARY = "spread_factor_rms_max"
+
+def name(measure: str) -> str:
+    """A measure's name in tables: 'energy share, plastic' for share.plastic_J."""
+    if measure.startswith("share."):
+        return "energy share, " + measure[6:].removesuffix("_J").replace("_", " ")
+    return MEASURES.get(measure, measure)
+
+
+#: a measure whose GCI exceeds this share of its extrapolated value is reported as not converged
+CONVERGED = 0.10
+
+
+def _default_scene(velocity: float = 150.0, n: int = 16):
+    from .scene import MATERIALS_DIR, load_scene
+    return load_scene(None, material=str(MATERIALS_DIR / "36NHTU.yaml"),
+                      overrides={"geometry": GEOMETRY, "drop.velocity": f"{velocity!r} m/s",
+                                 "drop.particles_per_diameter": n})
+
+
+def defaults_stamp() -> str:
+    """A digest of what the model depends on besides the code's numerics: the default (r, z) scene (every value,
+    SI, and both materials' values; :func:`sphv.sweep.point_hash`) and every registered plug-in's parameter
+    defaults (a default changed in a Param changes every run that uses the plug-in)."""
+    from .registry import REGISTRY
+    from .sweep import point_hash
+    params = {f"{kind}:{name}": {p.name: repr(p.default) for p in REGISTRY.plugin(kind, name).params}
+              for kind in REGISTRY.kinds() if kind != "case" for name in REGISTRY.names(kind)}
+    text = point_hash(_default_scene()) + json.dumps(params, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def is_default_point(folder_hash: str, summary: dict) -> bool:
+    """Whether a sweep point (its folder is named by :func:`sphv.sweep.point_hash` of the scene it ran) is today's
+    default (r, z) scene at its speed and resolution."""
+    from .sweep import point_hash
+    return folder_hash == point_hash(_default_scene(float(summary["velocity_m_s"]),
+                                                    int(summary["particles_per_diameter"])))
+
+
+def _value(summary: dict, key: str):
+    if key.startswith("share."):
+        return (summary.get("energy_budget_share") or {}).get(key[6:])
+    return summary.get(key)
+
+
+def fit_measure(ns, fs) -> dict:
+    """One measure's entry: the extrapolated value, its GCI, the order, whether the order was observed, the
+    finest level and its relative error, and whether the measure counts as converged."""
+    from .sweep import extrapolate
+    ex = extrapolate(ns, fs)
+    pts = sorted((n, f) for n, f in zip(ns, fs) if f is not None and math.isfinite(f))
+    out = {"levels": [n for n, _ in pts], "values": [f for _, f in pts], "value": ex["value"], "gci": ex["error"],
+           "order": ex["order"], "order_observed": ex["order_observed"]}
+    if ex["error"] is None or not ex["value"]:
+        out.update(finest_error=None, converged=False)
+        return out
+    scale = abs(ex["value"])
+    out["finest_error"] = abs(pts[-1][1] - ex["value"]) / scale
+    out["gci_relative"] = ex["error"] / scale
+    out["converged"] = bool(out["gci_relative"] <= CONVERGED)
+    return out
+
+
+def predicted_error(entry: dict, n: int) -> float | None:
+    """The modelled relative error of a measure at n particles per diameter (None: no model)."""
+    if entry.get("finest_error") is None:
+        return None
+    return entry["finest_error"] * (entry["levels"][-1] / n) ** entry["order"]
+
+
+def fit(rows: list[dict]) -> dict:
+    """The model from the ladder's summaries (``summary.json`` dicts of the default (r, z) scene)."""
+    by_v: dict[float, list[dict]] = {}
+    for r in rows:
+        by_v.setdefault(round(float(r["velocity_m_s"]), 6), []).append(r)
+    speeds = {}
+    for v, rr in sorted(by_v.items()):
+        rr = sorted(rr, key=lambda r: r["particles_per_diameter"])
+        ns = [r["particles_per_diameter"] for r in rr]
+        speeds[f"{v:g}"] = {
+            "resolutions": ns,
+            "wall_s": [sum((r.get("wall_s") or {}).values()) for r in rr],
+            "measures": {k: fit_measure(ns, [_value(r, k) for r in rr])
+                         for k in (*MEASURES, *(f"share.{s}" for s in SHARES))},
+        }
+    return {"stamp": defaults_stamp(), "generated": time.strftime("%Y-%m-%dT%H:%M:%S"), "geometry": GEOMETRY,
+            "command": f"sphv sweep {SWEEP_FILE} --workers 2 && python -m sphv.accuracy fit runs/convergence-defaults",
+            "converged_below": CONVERGED, "speeds": speeds}
+
+
+def load(path: Path | None = None) -> dict:
+    return json.loads(Path(path or MODEL_PATH).read_text())
+
+
+def _speed_entry(model: dict, velocity: float) -> tuple[str, dict]:
+    """The ladder at the nearest fitted speed (the model is not interpolated between speeds)."""
+    key = min(model["speeds"], key=lambda k: abs(float(k) - velocity))
+    return key, model["speeds"][key]
+
+
+def choose(model: dict, tolerance: float, velocity: float, n_max: int = 128) -> dict:
+    """The coarsest even resolution (>= 8) at which every converged measure's modelled error is within
+    ``tolerance`` (a fraction); measures that are not converged, or that need more than ``n_max``, are listed
+    apart.  Returns {"n", "speed", "errors": {measure: error at n}, "cannot": {measure: why}}."""
+    key, sp = _speed_entry(model, velocity)
+    cannot, need = {}, {}
+    for m, e in sp["measures"].items():
+        if not e.get("converged"):
+            gci = e.get("gci_relative")
+            cannot[m] = ("not converged by the ladder's finest level "
+                         f"({e['levels'][-1] if e['levels'] else '-'}/D): GCI "
+                         + (f"{gci:.1%}" if gci is not None else "unknown") + " of its value")
+            continue
+        if e["finest_error"] <= 0:
+            need[m] = 8
+            continue
+        n = e["levels"][-1] * (e["finest_error"] / tolerance) ** (1.0 / e["order"])
+        n = max(8, 2 * math.ceil(n / 2))
+        if n > n_max:
+            cannot[m] = f"needs {n}/D, beyond {n_max}/D"
+        else:
+            need[m] = n
+    n = max(need.values()) if need else None
+    errors = {m: predicted_error(sp["measures"][m], n) for m in need} if n else {}
+    return {"n": n, "speed": float(key), "errors": errors, "cannot": cannot, "need": need}
+
+
+def wall_estimate(model: dict, velocity: float, n: int) -> float | None:
+    """Wall time (s) of a run at n per diameter, from the ladder's measured times at the nearest speed: the
+    nearest level's, scaled as n^3 ((r, z): particles ~ n^2, steps ~ n)."""
+    _, sp = _speed_entry(model, velocity)
+    if not sp["resolutions"]:
+        return None
+    k = min(range(len(sp["resolutions"])), key=lambda i: abs(math.log(sp["resolutions"][i] / n)))
+    return sp["wall_s"][k] * (n / sp["resolutions"][k]) ** 3
+
+
+def estimates(model: dict, velocity: float, n: int) -> dict:
+    """The modelled relative error of every measure at (velocity, n), for ``summary.json``: {measure:
+    {"relative": e or None, "converged": bool, "order", "order_observed", "how"}}."""
+    key, sp = _speed_entry(model, velocity)
+    out = {}
+    for m, e in sp["measures"].items():
+        out[m] = {"relative": predicted_error(e, n) if e.get("converged") else None,
+                  "converged": bool(e.get("converged")), "order": e.get("order"),
+                  "order_observed": e.get("order_observed"),
+                  "how": (f"error model at {key} m/s, ladder {e['levels']}/D, Richardson with "
+                          + ("the observed" if e.get("order_observed") else "an assumed first")
+                          + f" order (sphv/data/error_model.json, fitted {model['generated']})")
+                  if e.get("converged") else "not converged by the ladder: no error bar can be given"}
+    return out
+
+
+def value_of(summary: dict, key: str):
+    return _value(summary, key)
+
+
+def main(argv=None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if len(argv) != 2 or argv[0] != "fit":
+        print("usage: python -m sphv.accuracy fit SWEEP_OUT_FOLDER", file=sys.stderr)
+        return 2
+    folder = Path(argv[1])
+    files = sorted(folder.glob("points/*/summary.json"))
+    if not files:
+        print(f"sphv.accuracy: no points/*/summary.json under {folder}: run sphv sweep {SWEEP_FILE} first",
+              file=sys.stderr)
+        return 2
+    rows, stale = [], []
+    for f in files:
+        r = json.loads(f.read_text())
+        if r.get("geometry") != GEOMETRY:
+            continue
+        if is_default_point(f.parent.name, r):
+            rows.append(r)
+        else:
+            stale.append(f.parent.name)
+    if stale:       # a point of an older default scene (its folder is the hash of the scene it ran)
+        print(f"left out {len(stale)} point(s) that are not today's default scene: {', '.join(stale)}")
+    model = fit(rows)
+    MODEL_PATH.parent.mkdir(parents=True, exist_ok=True)
+    MODEL_PATH.write_text(json.dumps(model, indent=1, default=float))
+    print(f"wrote {MODEL_PATH} from {len(rows)} runs (stamp {model['stamp']})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
