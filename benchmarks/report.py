@@ -12,19 +12,14 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import platform
 import sys
 import time
 from pathlib import Path
 
+from sphv.provenance import machine
+
 NAMES = ("ceiling", "bar", "mechanics", "impact", "axisymmetric", "conduction", "stefan", "tgv")
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "data" / "bench"
-
-
-def machine() -> dict:
-    from sphv.provenance import machine as _machine
-    return _machine()
 
 
 def _f(v, fmt=".3g"):

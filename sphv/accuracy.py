@@ -89,7 +89,8 @@ def is_default_point(folder_hash: str, summary: dict) -> bool:
                                                     int(summary["particles_per_diameter"])))
 
 
-def _value(summary: dict, key: str):
+def value_of(summary: dict, key: str):
+    """A measure's value in a summary (``share.KEY``: an energy share)."""
     if key.startswith("share."):
         return (summary.get("energy_budget_share") or {}).get(key[6:])
     return summary.get(key)
@@ -132,7 +133,7 @@ def fit(rows: list[dict]) -> dict:
         speeds[f"{v:g}"] = {
             "resolutions": ns,
             "wall_s": [sum((r.get("wall_s") or {}).values()) for r in rr],
-            "measures": {k: fit_measure(ns, [_value(r, k) for r in rr])
+            "measures": {k: fit_measure(ns, [value_of(r, k) for r in rr])
                          for k in (*MEASURES, *(f"share.{s}" for s in SHARES))},
         }
     return {"stamp": defaults_stamp(), "generated": time.strftime("%Y-%m-%dT%H:%M:%S"), "geometry": GEOMETRY,
@@ -153,9 +154,10 @@ def _speed_entry(model: dict, velocity: float) -> tuple[str, dict]:
 def choose(model: dict, tolerance: float, velocity: float, n_max: int = 128) -> dict:
     """The coarsest even resolution (>= 8) at which every converged measure's modelled error is within
     ``tolerance`` (a fraction); measures that are not converged, or that need more than ``n_max``, are listed
-    apart.  Returns {"n", "speed", "errors": {measure: error at n}, "cannot": {measure: why}}."""
+    apart.  Returns {"n", "speed", "errors": {measure: error at n}, "need": {measure: its own resolution},
+    "cannot": {measure: why}, "too_fine": {measure: the resolution beyond n_max it would need}}."""
     key, sp = _speed_entry(model, velocity)
-    cannot, need = {}, {}
+    cannot, need, too_fine = {}, {}, {}
     for m, e in sp["measures"].items():
         if not e.get("converged"):
             gci = e.get("gci_relative")
@@ -170,11 +172,12 @@ def choose(model: dict, tolerance: float, velocity: float, n_max: int = 128) -> 
         n = max(8, 2 * math.ceil(n / 2))
         if n > n_max:
             cannot[m] = f"needs {n}/D, beyond {n_max}/D"
+            too_fine[m] = n
         else:
             need[m] = n
     n = max(need.values()) if need else None
     errors = {m: predicted_error(sp["measures"][m], n) for m in need} if n else {}
-    return {"n": n, "speed": float(key), "errors": errors, "cannot": cannot, "need": need}
+    return {"n": n, "speed": float(key), "errors": errors, "cannot": cannot, "need": need, "too_fine": too_fine}
 
 
 def wall_estimate(model: dict, velocity: float, n: int) -> float | None:
@@ -201,10 +204,6 @@ def estimates(model: dict, velocity: float, n: int) -> dict:
                           + f" order (sphv/data/error_model.json, fitted {model['generated']})")
                   if e.get("converged") else "not converged by the ladder: no error bar can be given"}
     return out
-
-
-def value_of(summary: dict, key: str):
-    return _value(summary, key)
 
 
 def main(argv=None) -> int:

@@ -334,15 +334,15 @@ def _tolerance_plan(con, tol, V, scene_file, material, over):
     model = accuracy.load()
     ch = accuracy.choose(model, tol, V)
     n_max = 128
-    far = {m: w for m, w in ch["cannot"].items() if "beyond" in w}
+    far = ch["too_fine"]
     if accuracy.PRIMARY in ch["cannot"] and accuracy.PRIMARY not in far:     # not converged: nothing to promise
         raise InputError(f"the error model cannot promise {accuracy.name(accuracy.PRIMARY)} to {tol:.2%}: it is "
                          f"{ch['cannot'][accuracy.PRIMARY]} at {ch['speed']:g} m/s (docs: Convergence of the drop "
                          f"study); a finer level in {accuracy.SWEEP_FILE} and a refit are needed", key="--tolerance",
                          expected="an error model whose ladder converges the spread (python -m sphv.accuracy fit)")
     if far or ch["n"] is None:
-        m, why = next(iter(far.items())) if far else ("every measure", "no converged measure")
-        need = int(why.split("/D")[0].split()[-1]) if far else None
+        m, need = next(iter(far.items())) if far else ("every measure", None)
+        why = ch["cannot"][m] if far else "no converged measure"
         wall = accuracy.wall_estimate(model, V, need) if need else None
         raise InputError(f"a tolerance of {tol:.2%} for {accuracy.name(m)} {why}"
                          + (f" (about {wall / 3600:.1f} h on this machine, by the ladder's timing)" if wall else "")
@@ -460,9 +460,10 @@ def build_parser() -> argparse.ArgumentParser:
     stv = sub.add_parser("stress", help="map numerical stability: time-step factors, impact speed, disorder, long runs")
     stv.add_argument("--quick", action="store_true", help="the quick subset (a few minutes)")
     stv.add_argument("--out", default="reports/stress", help="report folder (stress.json, stress.md, PNG)")
-    from verification.stress import SWEEPS
-    stv.add_argument("--sweep", action="append", choices=sorted(SWEEPS),
-                     help="run only this sweep (repeatable; default: all)")
+    # the names are checked in cmd_stress, not as choices here: importing verification.stress to list them
+    # would cost every sphv command about a second at start-up (it imports the verification cases)
+    stv.add_argument("--sweep", action="append", help="run only this sweep (repeatable; default: all): time_step, "
+                                                      "impact_speed, disorder, long_run, contrast, resolution")
     stv.set_defaults(fn=cmd_stress)
     b = sub.add_parser("bench", help="run a benchmark")
     b.add_argument("name", help="ceiling (the pair-loop bound the others are quoted against), conduction, stefan, "

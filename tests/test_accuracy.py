@@ -79,40 +79,61 @@ def test_the_shipped_model_is_todays_defaults():
     assert math.isclose(model["converged_below"], accuracy.CONVERGED)
 
 
-def _sphv(*args):
-    import subprocess
-    import sys
-    from pathlib import Path
-    root = Path(__file__).resolve().parents[1]
-    return subprocess.run([sys.executable, "-m", "sphv.cli", *args], capture_output=True, text=True, cwd=root)
-
-
-def test_a_tolerance_the_model_cannot_promise_is_refused_in_one_line(tmp_path, monkeypatch, capsys):
-    """Exit 2, one line, no traceback, nothing run: where the spread is not converged by the ladder (today's
-    model: 64/D is its finest level), and where it needs more than 128/D (a model whose spread converges as
-    2 - 3 n^-1.5, asked for 0.01 %), naming the resolution and the time it would need."""
-    r = _sphv("run", "materials/36NHTU.yaml", "--tolerance", "5%", "--out", str(tmp_path / "never"))
-    model = accuracy.load()
-    if not model["speeds"]["150"]["measures"][accuracy.PRIMARY]["converged"]:
-        assert r.returncode == 2 and "cannot promise" in r.stderr and "not converged" in r.stderr, r.stderr
-        assert len([ln for ln in r.stderr.splitlines() if ln.strip()]) == 1 and not (tmp_path / "never").exists()
+def _model_file(tmp_path, monkeypatch, rows):
     import json
     monkeypatch.setattr(accuracy, "defaults_stamp", lambda: "x")
     path = tmp_path / "model.json"
-    path.write_text(json.dumps(accuracy.fit(_rows())))
-    from sphv import cli
+    path.write_text(json.dumps(accuracy.fit(rows)))
     monkeypatch.setattr(accuracy, "MODEL_PATH", path)
+
+
+def _refusal(tmp_path, capsys, tolerance):
+    """sphv run --tolerance in this process: (exit code, its one stderr line), and that nothing ran."""
+    from sphv import cli
     capsys.readouterr()
-    rc = cli.main(["run", "materials/36NHTU.yaml", "--tolerance", "0.01%", "--out", str(tmp_path / "never")])
-    err = capsys.readouterr().err
-    assert rc == 2 and re.search(r"needs \d+/D, beyond 128/D \(about [\d.]+ h", err), err
-    assert not (tmp_path / "never").exists()
+    rc = cli.main(["run", "materials/36NHTU.yaml", f"--tolerance={tolerance}", "--out", str(tmp_path / "never")])
+    lines = [ln for ln in capsys.readouterr().err.splitlines() if ln.strip()]
+    assert len(lines) == 1 and "Traceback" not in lines[0] and not (tmp_path / "never").exists(), lines
+    return rc, lines[0]
+
+
+def test_a_spread_the_ladder_has_not_converged_is_refused_in_one_line(tmp_path, monkeypatch, capsys):
+    """Exit 2, one line, nothing run, where the spread's GCI exceeds CONVERGED of its value (levels alternating
+    +-10 %: no order, first order assumed, GCI 3 x the last increment): no tolerance can be promised."""
+    rows = _rows()
+    for k, r in enumerate(rows):
+        r["spread_factor_rms_max"] = 2.0 * (1 + 0.1 * (-1) ** k)
+    _model_file(tmp_path, monkeypatch, rows)
+    rc, line = _refusal(tmp_path, capsys, "5%")
+    assert rc == 2 and "cannot promise" in line and "not converged" in line and "--tolerance" in line, line
+
+
+def test_a_tolerance_beyond_128_per_diameter_is_refused_with_what_it_needs(tmp_path, monkeypatch, capsys):
+    """A spread converging as 2 - 3 n^-1.5 asked for 0.01 %: it needs 1.5 n^-1.5 <= 1e-4, n = 610/D, refused with
+    that resolution and the ladder's time for it (its 64/D run at 0.01 n^3 s, scaled as n^3)."""
+    _model_file(tmp_path, monkeypatch, _rows())
+    rc, line = _refusal(tmp_path, capsys, "0.01%")
+    n = 2 * math.ceil(64 * (1.5 * 64 ** -1.5 / 1e-4) ** (1 / 1.5) / 2)
+    assert rc == 2 and f"needs {n}/D, beyond 128/D" in line, line
+    assert f"about {0.01 * n ** 3 / 3600:.1f} h" in line, line
+
+
+def test_the_shipped_model_refuses_what_it_cannot_promise(tmp_path, capsys):
+    """The shipped model, as a user meets it: where its spread at 150 m/s is not converged, --tolerance refuses;
+    where it is, the modelled error of the resolution it chooses meets the tolerance."""
+    model = accuracy.load()
+    ch = accuracy.choose(model, 0.05, 150.0)
+    if accuracy.PRIMARY in ch["cannot"]:
+        rc, line = _refusal(tmp_path, capsys, "5%")
+        assert rc == 2 and ("cannot promise" in line or "beyond" in line), line
+    else:
+        assert ch["errors"][accuracy.PRIMARY] <= 0.05
 
 
 @pytest.mark.parametrize("text", ["five", "0", "150%", "-1%"])
-def test_a_tolerance_that_is_not_a_relative_error_is_refused(text):
-    r = _sphv("run", "materials/36NHTU.yaml", "--tolerance", text)
-    assert r.returncode == 2 and "--tolerance" in r.stderr and "Traceback" not in r.stderr, r.stderr
+def test_a_tolerance_that_is_not_a_relative_error_is_refused(text, tmp_path, capsys):
+    rc, line = _refusal(tmp_path, capsys, text)
+    assert rc == 2 and "--tolerance" in line and "relative error" in line, line
 
 
 def test_a_tolerance_the_model_meets_runs_and_prints_error_bars(tmp_path, monkeypatch, capsys):
@@ -120,10 +141,7 @@ def test_a_tolerance_the_model_meets_runs_and_prints_error_bars(tmp_path, monkey
     error 1.5 * 8^-1.5 = 6.6 %), the table before the run, each measure with its error bar after it, and
     summary.json's error_estimates saying how they were obtained."""
     import json
-    monkeypatch.setattr(accuracy, "defaults_stamp", lambda: "x")
-    path = tmp_path / "model.json"
-    path.write_text(json.dumps(accuracy.fit(_rows())))
-    monkeypatch.setattr(accuracy, "MODEL_PATH", path)
+    _model_file(tmp_path, monkeypatch, _rows())
     from sphv import cli
     out = tmp_path / "run"
     rc = cli.main(["run", "materials/36NHTU.yaml", "--tolerance", "30%", "--quiet", "--out", str(out)])

@@ -89,7 +89,7 @@ def test_the_generator_follows_the_code():
     """A plug-in registered, a scene key or a command added appears in the pages without touching the docs;
     a scene key without a description stops the build."""
     from sphv import docgen
-    from sphv.registry import Param, Registry
+    from sphv.registry import Param
     reg = docgen._registry()
     reg.register("kernel", "zz-doc-probe", params=[Param("probe_width", 1.5, "h", "a probe", low=0.0)])(
         type("Probe", (), {"__doc__": "A probe kernel."}))
@@ -98,7 +98,6 @@ def test_the_generator_follows_the_code():
         assert "`kernel: zz-doc-probe`" in page and "`probe_width`" in page and "a finite number >= 0" in page
     finally:
         del reg.plugins["kernel"]["zz-doc-probe"]
-    assert isinstance(Registry(), Registry)
     docs = docgen.scene_key_docs()
     assert docs["drop.velocity"] and docs["substrate.sides"].startswith("absorbing")
     orig = docgen._scene_yaml_block
