@@ -58,6 +58,9 @@ def name(measure: str) -> str:
     return MEASURES.get(measure, measure)
 
 
+#: the finest resolution a tolerance may ask for: (r, z) at 128/D is about 73 min on one thread
+N_MAX = 128
+
 #: a measure whose GCI exceeds this share of its extrapolated value is reported as not converged
 CONVERGED = 0.10
 
@@ -151,7 +154,7 @@ def _speed_entry(model: dict, velocity: float) -> tuple[str, dict]:
     return key, model["speeds"][key]
 
 
-def choose(model: dict, tolerance: float, velocity: float, n_max: int = 128) -> dict:
+def choose(model: dict, tolerance: float, velocity: float, n_max: int = N_MAX) -> dict:
     """The coarsest even resolution (>= 8) at which every converged measure's modelled error is within
     ``tolerance`` (a fraction); measures that are not converged, or that need more than ``n_max``, are listed
     apart.  Returns {"n", "speed", "errors": {measure: error at n}, "need": {measure: its own resolution},

@@ -333,7 +333,6 @@ def _tolerance_plan(con, tol, V, scene_file, material, over):
     from .sweep import point_hash
     model = accuracy.load()
     ch = accuracy.choose(model, tol, V)
-    n_max = 128
     far = ch["too_fine"]
     if accuracy.PRIMARY in ch["cannot"] and accuracy.PRIMARY not in far:     # not converged: nothing to promise
         raise InputError(f"the error model cannot promise {accuracy.name(accuracy.PRIMARY)} to {tol:.2%}: it is "
@@ -346,7 +345,7 @@ def _tolerance_plan(con, tol, V, scene_file, material, over):
         wall = accuracy.wall_estimate(model, V, need) if need else None
         raise InputError(f"a tolerance of {tol:.2%} for {accuracy.name(m)} {why}"
                          + (f" (about {wall / 3600:.1f} h on this machine, by the ladder's timing)" if wall else "")
-                         + f"; the error model's finest affordable resolution is {n_max}/D", key="--tolerance",
+                         + f"; the error model's finest affordable resolution is {accuracy.N_MAX}/D", key="--tolerance",
                          expected="a looser tolerance (sphv/data/error_model.json lists what each measure reaches)")
     n = ch["n"]
     sc = load_scene(scene_file, material=material, overrides=dict(over, **{"drop.velocity": f"{V!r} m/s",

@@ -29,6 +29,12 @@ ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "docs" / "data"
 
 
+def _rel(path: Path) -> Path:
+    """A path as the repository names it (relative to its root), else as given."""
+    path = Path(path)
+    return path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
+
+
 def _cell(text) -> str:
     """Text for one Markdown table cell: one line, pipes escaped."""
     return " ".join(str(text).split()).replace("|", "\\|")
@@ -344,8 +350,8 @@ def verification_page(folder: Path = DATA / "verification") -> tuple[str, list[P
     counts = {}
     for r in results:
         counts[r["status"]] = counts.get(r["status"], 0) + 1
-    out += [f"Generated from `{path.relative_to(ROOT) if path.is_relative_to(ROOT) else path}`, which "
-            f"`sphv verify {'--quick ' if rec.get('quick') else ''}--out {folder.relative_to(ROOT) if folder.is_relative_to(ROOT) else folder}` "
+    out += [f"Generated from `{_rel(path)}`, which `sphv verify {'--quick ' if rec.get('quick') else ''}--out "
+            f"{_rel(folder)}` "
             f"wrote on **{rec.get('date', '?')}**"
             + (f", started {rec['started']}" if rec.get("started") else "")
             + f" ({rec.get('threads', '?')} numba threads; "
@@ -358,7 +364,9 @@ def verification_page(folder: Path = DATA / "verification") -> tuple[str, list[P
             "(the *why* column). How to run it: [Run and read the verification](../how-to/verification.md).",
             "", "## Summary", "", "| case | variant | status | levels | L2, finest | observed order (L2) | wall s |",
             "|---|---|---|---|---|---|---|"]
-    ran = []
+    by_case: dict[str, list] = {}
+    for r in results:
+        by_case.setdefault(_base_case(r["case"]), []).append(r)
     for r in results:
         lv = r.get("levels") or []
         l2 = lv[-1]["errors"].get("L2") if lv else None
@@ -368,15 +376,11 @@ def verification_page(folder: Path = DATA / "verification") -> tuple[str, list[P
         base = _base_case(r["case"])
         out.append(f"| [{r['case']}](#case-{base.lower()}) | {_cell(r['variant'])} | **{r['status']}** | "
                    f"{levels} | {_num(l2)} | {_num(order, '.2f')} | {wall:.2f} |")
-        ran.append(base)
-    not_run = [c for c in reg.names("case") if c not in ran]
+    not_run = [c for c in reg.names("case") if c not in by_case]
     if not_run:
         out += ["", "Registered cases not in this record (the full set runs them: `sphv verify`): "
                 + ", ".join(f"{c} ({_cell(reg.plugin('case', c).doc)})" for c in not_run) + "."]
     figs = []
-    by_case: dict[str, list] = {}
-    for r in results:
-        by_case.setdefault(_base_case(r["case"]), []).append(r)
     for case, rs in by_case.items():
         doc = reg.plugin("case", case).doc if case in reg.names("case") else ""
         out += ["", f"## {case} {{ #case-{case.lower()} }}", "", _cell(doc), ""]
@@ -384,7 +388,7 @@ def verification_page(folder: Path = DATA / "verification") -> tuple[str, list[P
             out += [f"### {r['case']} {_cell(r['variant'])}: {r['status']}", "", f"*{_cell(r['title'])}.* "
                     f"Reference: {_cell(r['reference'])}.", ""]
             if r.get("expected_failure"):
-                out += [f"!!! warning \"Expected failure\"", f"    {_cell(r['expected_failure'])}", ""]
+                out += ['!!! warning "Expected failure"', f"    {_cell(r['expected_failure'])}", ""]
             if r.get("levels"):
                 norms = list(r["levels"][0]["errors"])
                 out += ["| n | dx (m) | particles | " + " | ".join(norms) + " | wall s |",
@@ -420,8 +424,7 @@ def benchmarks_page(folder: Path = DATA / "bench") -> tuple[str, list[Path]]:
     if not path.is_file():
         return "\n".join(out + [f"No report: run the benchmarks, then `sphv bench report --docs`.", ""]), []
     rep = json.loads(path.read_text())
-    rel = path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
-    out += [f"Generated from `{rel}`, which `sphv bench report` wrote on **{rep.get('generated', '?')}** "
+    out += [f"Generated from `{_rel(path)}`, which `sphv bench report` wrote on **{rep.get('generated', '?')}** "
             f"({_machine_line(rep.get('machine'))}); each benchmark's own date is beside it.", "",
             markdown(rep), ""]
     figs = sorted(Path(folder).glob("*.png"))

@@ -217,44 +217,49 @@ class Plugin:
         return out
 
 
+def _narrower(want, got) -> str | None:
+    """How the signature ``got`` fails to take a call made as ``want`` declares it, or None: fewer positional
+    parameters (without ``*args``), an extra one without a default, or a keyword-only one missing (without
+    ``**kwargs``)."""
+    import inspect
+    P = inspect.Parameter
+    pos = (P.POSITIONAL_ONLY, P.POSITIONAL_OR_KEYWORD)
+    want_pos = [q for q in want.parameters.values() if q.kind in pos]
+    got_pos = [q for q in got.parameters.values() if q.kind in pos]
+    kinds = {q.kind for q in got.parameters.values()}
+    if len(got_pos) < len(want_pos) and P.VAR_POSITIONAL not in kinds:
+        return f"does not accept '{want_pos[len(got_pos)].name}' (positional {len(got_pos)})"
+    extra = [q for q in got_pos[len(want_pos):] if q.default is q.empty]
+    if extra:
+        return f"requires '{extra[0].name}', which the solver does not pass"
+    missing = [q.name for q in want.parameters.values() if q.kind == P.KEYWORD_ONLY and q.name not in got.parameters]
+    if missing and P.VAR_KEYWORD not in kinds:
+        return f"does not accept the keyword '{missing[0]}'"
+    return None
+
+
 def check_protocol(kind: str, name: str, obj) -> None:
-    """A plug-in class that overrides a method of the base class it derives from must accept every parameter
-    the base method declares (by name, or through ``*args`` / ``**kwargs``): the solver calls the method as
-    the base declares it, so a narrower override would fail only at the first step of a run.  Checked when
-    the plug-in registers, so the mismatch is named at import (kind, name, method, parameter)."""
+    """A plug-in class that overrides a public method of a base class must take every call the solver makes as
+    the nearest base declares it (the same positional arguments, extra ones defaulted, the base's keywords):
+    a narrower override would fail only at the first step of a run.  Checked when the plug-in registers, so
+    the mismatch is named at import (kind, name, method, parameter)."""
     import inspect
     if not inspect.isclass(obj):
         return
     for attr, impl in vars(obj).items():
         if attr.startswith("_") or not callable(impl):
             continue
-        for base in obj.__mro__[1:]:
-            ref = vars(base).get(attr)
-            if ref is None or not callable(ref) or base is object:
-                continue
-            try:
-                want, got = inspect.signature(ref), inspect.signature(impl)
-            except (TypeError, ValueError):
-                break
-            pos = (inspect.Parameter.POSITIONAL_ONLY, inspect.Parameter.POSITIONAL_OR_KEYWORD)
-            want_pos = [q for q in want.parameters.values() if q.kind in pos]
-            got_pos = [q for q in got.parameters.values() if q.kind in pos]
-            kinds = {q.kind for q in got.parameters.values()}
-            problem = None
-            if len(got_pos) < len(want_pos) and inspect.Parameter.VAR_POSITIONAL not in kinds:
-                problem = f"does not accept '{want_pos[len(got_pos)].name}' (positional {len(got_pos)})"
-            elif any(q.default is q.empty for q in got_pos[len(want_pos):]):
-                problem = f"requires '{got_pos[len(want_pos)].name}', which the solver does not pass"
-            else:
-                for q in want.parameters.values():
-                    if q.kind == q.KEYWORD_ONLY and q.name not in got.parameters and \
-                            inspect.Parameter.VAR_KEYWORD not in kinds:
-                        problem = f"does not accept the keyword '{q.name}'"
-                        break
-            if problem:
-                raise TypeError(f"{kind} '{name}': {obj.__name__}.{attr}{got} {problem}, where "
-                                f"{base.__name__}.{attr}{want} is what the solver calls")
-            break
+        base = next((b for b in obj.__mro__[1:-1] if callable(vars(b).get(attr))), None)
+        if base is None:
+            continue
+        try:
+            want, got = inspect.signature(vars(base)[attr]), inspect.signature(impl)
+        except (TypeError, ValueError):         # a builtin without a signature: nothing to compare
+            continue
+        problem = _narrower(want, got)
+        if problem:
+            raise TypeError(f"{kind} '{name}': {obj.__name__}.{attr}{got} {problem}, where "
+                            f"{base.__name__}.{attr}{want} is what the solver calls")
 
 
 @dataclass
