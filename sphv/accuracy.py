@@ -40,6 +40,7 @@ GEOMETRY = "axisymmetric"
 MEASURES = {
     "spread_factor_rms_max": "equivalent-disc spread D_rms/D0, largest",
     "spread_factor_max": "spread factor D_max/D0, largest",
+    "crystallized_fraction_at_half_tau": "crystallized at contact + D0/(2V)",
     "crystallized_fraction_at_tau": "crystallized at contact + D0/V",
     "crystallized_fraction_at_2tau": "crystallized at contact + 2 D0/V",
     "crystallized_fraction": "crystallized at the end",
@@ -60,6 +61,15 @@ def name(measure: str) -> str:
 
 #: the finest resolution a tolerance may ask for: (r, z) at 128/D is about 73 min on one thread
 N_MAX = 128
+
+#: the main job, ``sphv run MATERIAL`` with no scene, geometry or resolution: the seed's case in (r, z) at the
+#: finest resolution of the ladder whose run fits about three minutes on two cores (64/D: about 8 min there), so
+#: its answers come with the model's error bars; the quarter-3D preview is ``--geometry quarter``
+MAIN_JOB = {"geometry": GEOMETRY, "drop.particles_per_diameter": 48}
+
+#: ``sphv run --converge``'s levels when none are given: three, refined by 2, the finest at the main job's cost
+#: and beyond (see the Convergence page for what each costs)
+CONVERGE_LADDER = (16, 32, 64)
 
 #: a measure whose GCI exceeds this share of its extrapolated value is reported as not converged
 CONVERGED = 0.10
@@ -92,6 +102,16 @@ def is_default_point(folder_hash: str, summary: dict) -> bool:
                                                     int(summary["particles_per_diameter"])))
 
 
+def is_default_scene(sc) -> bool:
+    """Whether a scene's physics is today's default (r, z) scene at its speed and resolution: what it writes
+    and the tolerance asked of it aside (they do not change the answers)."""
+    if sc.geometry != GEOMETRY:
+        return False
+    from .sweep import point_hash
+    ref = _default_scene(float(sc.drop.velocity), int(sc.drop.particles_per_diameter))
+    return point_hash(sc.model_copy(update={"output": ref.output, "tolerance": None})) == point_hash(ref)
+
+
 def value_of(summary: dict, key: str):
     """A measure's value in a summary (``share.KEY``: an energy share)."""
     if key.startswith("share."):
@@ -118,14 +138,28 @@ def fit_measure(ns, fs) -> dict:
 
 
 def predicted_error(entry: dict, n: int) -> float | None:
-    """The modelled relative error of a measure at n particles per diameter (None: no model)."""
+    """The modelled relative error of a measure at n particles per diameter, its estimated distance from the
+    extrapolated value (None: no model)."""
     if entry.get("finest_error") is None:
         return None
     return entry["finest_error"] * (entry["levels"][-1] / n) ** entry["order"]
 
 
-def fit(rows: list[dict]) -> dict:
-    """The model from the ladder's summaries (``summary.json`` dicts of the default (r, z) scene)."""
+def safety_factor(entry: dict) -> float:
+    """The GCI's factor of safety (Roache): 1.25 where the order was observed, 3 where it was assumed."""
+    return 1.25 if entry.get("order_observed") else 3.0
+
+
+def error_bar(entry: dict, n: int) -> float | None:
+    """A measure's relative error bar at n per diameter: the modelled error times the GCI's factor of safety
+    (at the ladder's finest level it is the GCI itself); what a tolerance is met by and what is printed."""
+    e = predicted_error(entry, n)
+    return None if e is None else safety_factor(entry) * e
+
+
+def ladder(rows: list[dict]) -> dict:
+    """Each speed's ladder from its runs' summaries: {speed: {"resolutions", "wall_s", "measures": {measure:
+    fit_measure(...) and "level_errors", each level's relative distance from the extrapolated value}}}."""
     by_v: dict[float, list[dict]] = {}
     for r in rows:
         by_v.setdefault(round(float(r["velocity_m_s"]), 6), []).append(r)
@@ -133,15 +167,23 @@ def fit(rows: list[dict]) -> dict:
     for v, rr in sorted(by_v.items()):
         rr = sorted(rr, key=lambda r: r["particles_per_diameter"])
         ns = [r["particles_per_diameter"] for r in rr]
-        speeds[f"{v:g}"] = {
-            "resolutions": ns,
-            "wall_s": [sum((r.get("wall_s") or {}).values()) for r in rr],
-            "measures": {k: fit_measure(ns, [value_of(r, k) for r in rr])
-                         for k in (*MEASURES, *(f"share.{s}" for s in SHARES))},
-        }
+        measures = {}
+        for k in (*MEASURES, *(f"share.{s}" for s in SHARES)):
+            vals = [value_of(r, k) for r in rr]
+            e = fit_measure(ns, vals)
+            e["level_errors"] = [None if f is None or not e["value"] else abs(f - e["value"]) / abs(e["value"])
+                                 for f in vals]
+            measures[k] = e
+        speeds[f"{v:g}"] = {"resolutions": ns, "wall_s": [sum((r.get("wall_s") or {}).values()) for r in rr],
+                            "measures": measures}
+    return speeds
+
+
+def fit(rows: list[dict]) -> dict:
+    """The model from the ladder's summaries (``summary.json`` dicts of the default (r, z) scene)."""
     return {"stamp": defaults_stamp(), "generated": time.strftime("%Y-%m-%dT%H:%M:%S"), "geometry": GEOMETRY,
             "command": f"sphv sweep {SWEEP_FILE} --workers 2 && python -m sphv.accuracy fit runs/convergence-defaults",
-            "converged_below": CONVERGED, "speeds": speeds}
+            "converged_below": CONVERGED, "speeds": ladder(rows)}
 
 
 def load(path: Path | None = None) -> dict:
@@ -171,7 +213,7 @@ def choose(model: dict, tolerance: float, velocity: float, n_max: int = N_MAX) -
         if e["finest_error"] <= 0:
             need[m] = 8
             continue
-        n = e["levels"][-1] * (e["finest_error"] / tolerance) ** (1.0 / e["order"])
+        n = e["levels"][-1] * (safety_factor(e) * e["finest_error"] / tolerance) ** (1.0 / e["order"])
         n = max(8, 2 * math.ceil(n / 2))
         if n > n_max:
             cannot[m] = f"needs {n}/D, beyond {n_max}/D"
@@ -179,7 +221,7 @@ def choose(model: dict, tolerance: float, velocity: float, n_max: int = N_MAX) -
         else:
             need[m] = n
     n = max(need.values()) if need else None
-    errors = {m: predicted_error(sp["measures"][m], n) for m in need} if n else {}
+    errors = {m: error_bar(sp["measures"][m], n) for m in need} if n else {}
     return {"n": n, "speed": float(key), "errors": errors, "cannot": cannot, "need": need, "too_fine": too_fine}
 
 
@@ -194,19 +236,58 @@ def wall_estimate(model: dict, velocity: float, n: int) -> float | None:
 
 
 def estimates(model: dict, velocity: float, n: int) -> dict:
-    """The modelled relative error of every measure at (velocity, n), for ``summary.json``: {measure:
-    {"relative": e or None, "converged": bool, "order", "order_observed", "how"}}."""
+    """Every measure's error bar at (velocity, n), for ``summary.json``: {measure: {"relative": the error bar
+    (a fraction of the extrapolated value; None: no model), "absolute": the same in the measure's units,
+    "modelled": the estimated error before the factor of safety,
+    "converged", "order", "order_observed", "safety_factor", "how"}}.  A measure the ladder does not converge
+    still gets its (large, first-order) bar, flagged: it says how far the answer may be, not that it is known."""
     key, sp = _speed_entry(model, velocity)
     out = {}
     for m, e in sp["measures"].items():
-        out[m] = {"relative": predicted_error(e, n) if e.get("converged") else None,
-                  "converged": bool(e.get("converged")), "order": e.get("order"),
-                  "order_observed": e.get("order_observed"),
-                  "how": (f"error model at {key} m/s, ladder {e['levels']}/D, Richardson with "
-                          + ("the observed" if e.get("order_observed") else "an assumed first")
-                          + f" order (sphv/data/error_model.json, fitted {model['generated']})")
-                  if e.get("converged") else "not converged by the ladder: no error bar can be given"}
+        conv = bool(e.get("converged"))
+        how = (f"error model at {key} m/s, ladder {e['levels']}/D, Richardson with "
+               + (f"the observed order {e['order']:.2f}" if e.get("order_observed") else "an assumed first order")
+               + f" and the GCI's factor {safety_factor(e):g} (sphv/data/error_model.json, fitted {model['generated']})")
+        if not conv:
+            how = "NOT CONVERGED by the ladder (GCI above " + f"{CONVERGED:.0%} of its value): " + how
+        bar = error_bar(e, n)
+        # the bar in the measure's own units: the relative one is of the extrapolated value (a fraction that
+        # is 0 at this resolution still has a bar)
+        out[m] = {"relative": bar, "absolute": None if bar is None or e.get("value") is None else bar * abs(e["value"]),
+                  "modelled": predicted_error(e, n), "converged": conv,
+                  "order": e.get("order"), "order_observed": e.get("order_observed"),
+                  "safety_factor": safety_factor(e), "how": how}
     return out
+
+
+def error_bars(summary: dict, model: dict | None = None, *, default_scene: bool, tolerance=None) -> dict:
+    """What ``summary.json`` records of a run's error bars (``error_estimates``): for an (r, z) run the model's
+    estimate of each measure's relative error at the run's resolution, and how it was obtained; for any other
+    geometry, that there is none (the ladder is of the (r, z) scene)."""
+    if summary.get("geometry") != GEOMETRY:
+        return {"available": False, "why": f"the error model is of the (r, z) scene; a {summary.get('geometry')} run "
+                                           "has no convergence ladder (sphv run --converge gives its own)"}
+    model = model or load()
+    return {"available": True, "tolerance": tolerance, "default_scene": bool(default_scene),
+            "model_stamp": model["stamp"], "model_fitted": model["generated"],
+            "measures": estimates(model, float(summary["velocity_m_s"]), int(summary["particles_per_diameter"]))}
+
+
+def with_history(row: dict, folder: Path) -> dict:
+    """A ladder point's summary with the measures its run's history gives that an older summary lacks
+    (the crystallized fraction at contact + D0/(2V) was added after the ladder's first runs)."""
+    hist = folder / "history.json"
+    if "crystallized_fraction_at_half_tau" in row or not hist.exists():
+        return row
+    from .impact import at_time
+    h = json.loads(hist.read_text())
+    tau = float(row["tau_s"])
+    # the contact time (gap / V) is not in the summary: the one that reproduces its fraction at D0/V
+    t_c = 0.0
+    again = at_time(h, "crystallized_fraction", t_c + tau)
+    if row.get("crystallized_fraction_at_tau") is not None and again != row["crystallized_fraction_at_tau"]:
+        raise ValueError(f"{folder}: its history does not give its summary's fraction at D0/V (a gap before contact?)")
+    return dict(row, crystallized_fraction_at_half_tau=at_time(h, "crystallized_fraction", t_c + 0.5 * tau))
 
 
 def main(argv=None) -> int:
@@ -222,7 +303,7 @@ def main(argv=None) -> int:
         return 2
     rows, stale = [], []
     for f in files:
-        r = json.loads(f.read_text())
+        r = with_history(json.loads(f.read_text()), f.parent)
         if r.get("geometry") != GEOMETRY:
             continue
         if is_default_point(f.parent.name, r):

@@ -59,7 +59,8 @@ def _is_scene(path) -> bool:
         data = read_yaml(path)
     except InputError:          # reported by whichever loader reads it next, naming the file
         return False
-    return isinstance(data, dict) and bool({"drop", "substrate", "geometry", "stop"} & set(data))
+    return isinstance(data, dict) and bool({"drop", "substrate", "geometry", "stop", "physics", "thermal_stage",
+                                            "output", "tolerance"} & set(data))
 
 
 def _print_scene(con, sc):
@@ -200,18 +201,32 @@ def cmd_run(args) -> int:
     over = {}
     if args.geometry:
         over["geometry"] = args.geometry
-    plans = {}
-    if args.tolerance is not None:
-        if args.resolution or args.geometry:
-            raise InputError("--tolerance chooses the geometry and the resolution itself", key="--tolerance",
-                             expected="no --resolution or --geometry beside it")
-        over["geometry"] = "axisymmetric"
+    from . import accuracy
+    first = load_scene(scene_file, material=material)
+    tol_text = args.tolerance if args.tolerance is not None else first.tolerance
+    if tol_text is not None:
+        where = "--tolerance" if args.tolerance is not None else "tolerance"
+        if args.resolution or args.geometry or args.converge:
+            raise InputError("a tolerance chooses the geometry and the resolution itself", key=where,
+                             expected="no --resolution, --geometry or --converge beside it")
+        if args.tolerance is None and ("geometry" in first.model_fields_set and first.geometry != accuracy.GEOMETRY
+                                       or "particles_per_diameter" in first.drop.model_fields_set):
+            raise InputError("a tolerance chooses the geometry and the resolution itself", file=first.source,
+                             key="tolerance", expected="no geometry or drop.particles_per_diameter beside it")
+        over["geometry"] = accuracy.GEOMETRY
+    elif scene_file is None and not (args.geometry or args.resolution):
+        # the main job: (r, z) at the resolution whose answers the error model gives bars for in ~3 min
+        over.update({k: v for k, v in accuracy.MAIN_JOB.items() if k != "geometry" or not args.geometry})
     base = load_scene(scene_file, material=material, overrides=over)
     vels = _list(args.velocity, "m/s", "--velocity") if args.velocity else [base.drop.velocity]
     ppds = [int(v) for v in _list(args.resolution, None, "--resolution")] if args.resolution else \
         [base.drop.particles_per_diameter]
-    if args.tolerance is not None:
-        tol = _fraction(args.tolerance, "--tolerance")
+    if args.converge is not None:
+        ppds = _ladder(args.converge, args.resolution)
+    plans = {}
+    if tol_text is not None:
+        tol = _fraction(tol_text, where)
+        over["tolerance"] = tol
         for V in vels:
             plans[V] = _tolerance_plan(con, tol, V, scene_file, material, over)
     scenes = []
@@ -244,8 +259,7 @@ def cmd_run(args) -> int:
                 return 0
         else:
             summ = run_scene(sc, out, quiet=args.quiet, echo=echo)
-        if plans:
-            summ = _with_error_bars(con, summ, plans[sc.drop.velocity], out)
+        _print_error_bars(con, summ)
         _summary_table(con, [summ], args.quiet)
         return 0
     # a study: the sweep machinery (sphv.sweep) on a local Dask cluster, one folder per point
@@ -268,6 +282,8 @@ def cmd_run(args) -> int:
     if rows:
         study_figure(rows, out, finals)
         _summary_table(con, rows, args.quiet)
+        if args.converge is not None:
+            _converge_report(con, rows, out)
     failed = [pt for pt in points if pt.status == "failed"]
     for pt in failed:
         con.print(f"failed: {pt.label} ({pt.folder}): {pt.error}", highlight=False)
@@ -330,7 +346,6 @@ def _tolerance_plan(con, tol, V, scene_file, material, over):
 
     from . import accuracy
     from .scene import load_scene
-    from .sweep import point_hash
     model = accuracy.load()
     ch = accuracy.choose(model, tol, V)
     far = ch["too_fine"]
@@ -350,11 +365,11 @@ def _tolerance_plan(con, tol, V, scene_file, material, over):
     n = ch["n"]
     sc = load_scene(scene_file, material=material, overrides=dict(over, **{"drop.velocity": f"{V!r} m/s",
                                                                            "drop.particles_per_diameter": n}))
-    default = point_hash(sc) == point_hash(accuracy._default_scene(V, n))
+    default = accuracy.is_default_scene(sc)
     wall = accuracy.wall_estimate(model, V, n)
     tab = Table(title=f"--tolerance {tol:.2%} at {V:g} m/s: (r, z), {n} per diameter, "
                       f"about {wall:.0f} s by the ladder's timing (model fitted at {ch['speed']:g} m/s)")
-    for c in ("measure", "modelled error at this resolution", "resolution it needs"):
+    for c in ("measure", "error bar at this resolution", "resolution it needs"):
         tab.add_column(c)
     for m, e in ch["errors"].items():
         tab.add_row(accuracy.name(m), f"{e:.2%}", f"{ch['need'][m]}/D")
@@ -367,42 +382,107 @@ def _tolerance_plan(con, tol, V, scene_file, material, over):
     return {"n": n, "tolerance": tol, "model": model, "default_scene": default}
 
 
-def _with_error_bars(con, summ, plan, out):
-    """The run's summary with each measure's modelled error (``error_estimates``), rewritten to summary.json,
-    and printed as value +- error bar."""
-    import json
-
+def _print_error_bars(con, summ):
+    """Each measure of a run with its error bar (``summary['error_estimates']``, sphv.accuracy)."""
     from . import accuracy
-    est = accuracy.estimates(plan["model"], summ["velocity_m_s"], summ["particles_per_diameter"])
-    summ = dict(summ, error_estimates={"tolerance": plan["tolerance"], "default_scene": plan["default_scene"],
-                                       "measures": est})
-    (Path(out) / "summary.json").write_text(json.dumps(summ, indent=1, default=float))
-    for m, e in est.items():
+    est = summ.get("error_estimates") or {}
+    if not est.get("available"):
+        con.print(f"no error bars: {est.get('why', 'no error model for this run')}", highlight=False)
+        return
+    con.print(f"answers with their error bars (sphv.accuracy, model fitted {est['model_fitted']}"
+              + ("" if est["default_scene"] else "; [yellow]this scene differs from the default one the model was "
+                                                 "fitted to: the bars are a guide, not a measurement[/]") + "):")
+    for m, e in est["measures"].items():
         val = accuracy.value_of(summ, m)
         if val is None:
             continue
-        bar = f" +- {abs(val) * e['relative']:.3g} ({e['relative']:.1%})" if e["relative"] is not None else \
-            "  (no error bar: not converged by the ladder)"
+        if e["relative"] is None:
+            bar = "  (no error bar: no model)"
+        else:
+            bar = f" +- {e['absolute']:.3g} ({e['relative']:.1%})"
+            if not e["converged"]:
+                bar += "  [yellow]not converged by the ladder: a first-order bar[/]"
         con.print(f"  {accuracy.name(m):45s} {val:.4g}{bar}", highlight=False)
-    return summ
+
+
+def _converge_report(con, rows, out):
+    """--converge: each measure extrapolated over the ladder (Richardson with the observed order, the GCI as its
+    error bar; first order and a factor of safety of 3 where no order is observed, flagged), the finest level's
+    error, ``converge.json`` and the run time against error figure ``converge.png``."""
+    import json
+
+    from rich.table import Table
+
+    from . import accuracy
+    from .plots import converge_figure
+    speeds = accuracy.ladder(rows)
+    (out / "converge.json").write_text(json.dumps({"speeds": speeds, "converged_below": accuracy.CONVERGED},
+                                                  indent=1, default=float))
+    converge_figure(speeds, out / "converge.png")
+    for v, sp in speeds.items():
+        tab = Table(title=f"--converge at {v} m/s: levels {', '.join(map(str, sp['resolutions']))}/D, "
+                          f"{sum(sp['wall_s']):.0f} s of runs")
+        for c in ("measure", "values", "extrapolated +- GCI", "order", "finest level's error"):
+            tab.add_column(c)
+        for m, e in sp["measures"].items():
+            if e["value"] is None or len(e["levels"]) < 2:
+                continue
+            gci = e.get("gci")
+            order = f"{e['order']:.2f} observed" if e["order_observed"] else "[yellow]1 assumed, Fs 3[/]"
+            ext = f"{e['value']:.4g} +- {gci:.2g}" + (f" ({e['gci_relative']:.1%})" if e.get("gci_relative") else "")
+            if not e.get("converged"):
+                ext += " [yellow]not converged[/]"
+            tab.add_row(accuracy.name(m), ", ".join(f"{f:.4g}" for f in e["values"]), ext, order,
+                        "" if e.get("finest_error") is None else f"{e['finest_error']:.1%}")
+        con.print(tab)
+    con.print(f"converge: {out / 'converge.json'}, {out / 'converge.png'}", highlight=False)
+
+
+def _ladder(text, resolution):
+    """--converge's levels: the comma list given (or --resolution's), else accuracy.CONVERGE_LADDER."""
+    from . import accuracy
+    spec = text if text not in ("", "auto") else resolution
+    ns = sorted({int(v) for v in _list(spec, None, "--converge")}) if spec else list(accuracy.CONVERGE_LADDER)
+    if len(ns) < 3:
+        raise InputError(f"got {len(ns)} level(s)", key="--converge",
+                         expected="three or more resolutions (particles per diameter), e.g. 16,32,64")
+    return ns
+
+
+def _pm(r):
+    """A table cell of a summary's measure with its error bar (``error_estimates``), '*' marking a bar of a
+    measure the ladder does not converge."""
+    est = ((r.get("error_estimates") or {}).get("measures") or {}) if (r.get("error_estimates") or {}).get(
+        "available") else {}
+
+    def cell(key, fmt):
+        val = r.get(key)
+        if val is None:
+            return ""
+        e = (est.get(key) or {}).get("absolute")
+        if e is None:
+            return format(val, fmt)
+        return f"{val:{fmt}}\n+-{e:{fmt}}" + ("" if est[key]["converged"] else "*")
+    return cell
 
 
 def _summary_table(con, rows, quiet):
     from rich.table import Table
     con = _console(150)
-    tab = Table(title="sphv run: drop impact")
+    tab = Table(title="sphv run: drop impact", caption="+-: the error model's bar at this resolution (sphv.accuracy); "
+                                                       "*: a measure the ladder does not converge (a first-order bar)")
     cols = ("V m/s", "n/D", "particles", "crystal-\nlized", "crystal-\nlized at\nD0/V", "detached",
             "melt\nleft", "D_max\n/D0", "D_rms\n/D0",
             "splat\nh um", "max\n|dE|", "impact\nns", "thermal\nns", "wall s", "particle-\nsteps/s")
     for c in cols:
         tab.add_column(c, no_wrap=True)
     for r in rows:
+        pm = _pm(r)
         tab.add_row(f"{r['velocity_m_s']:g}", str(r["particles_per_diameter"]), str(r["particles"]),
-                    f"{r['crystallized_fraction']:.3f}",
-                    "" if r.get("crystallized_fraction_at_tau") is None else f"{r['crystallized_fraction_at_tau']:.3f}",
+                    pm("crystallized_fraction", ".3f"), pm("crystallized_fraction_at_tau", ".3f"),
                     f"{r['detached_fraction']:.3f}",
-                    f"{r['melt_on_substrate_fraction']:.3f}", f"{r['spread_factor_max']:.2f}",
-                    f"{r['spread_factor_rms_max']:.2f}" if r.get("spread_factor_rms_max") is not None else "",
+                    f"{r['melt_on_substrate_fraction']:.3f}", pm("spread_factor_max", ".2f"),
+                    pm("spread_factor_rms_max", ".2f"),
                     f"{r['splat_thickness_m'] * 1e6:.2f}", f"{r['energy_error_max']:.1e}",
                     f"{r['impact_time_s'] * 1e9:.1f}", f"{(r['thermal_time_s'] or 0) * 1e9:.0f}",
                     f"{sum(r['wall_s'].values()):.1f}", f"{r['impact_particle_steps_per_s']:.3g}")
@@ -444,6 +524,10 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--tolerance", metavar="ERROR",
                    help="the relative error asked of the answers, e.g. 5%%: the error model (sphv.accuracy) chooses "
                         "the geometry ((r, z)) and the resolution, and each measure is printed with its error bar")
+    r.add_argument("--converge", nargs="?", const="auto", metavar="LEVELS",
+                   help="run a ladder of three or more resolutions (default 16,32,64, or --resolution's list; on the "
+                        "sweep machinery: resumable, on Dask) and extrapolate each measure: the value, its GCI, the "
+                        "observed order, the finest level's error and the run time against error figure")
     r.add_argument("--stop-after", type=int, metavar="STEPS",
                    help="pause after this many impact steps: write the checkpoint and exit 0 (resume with --restart)")
     r.add_argument("--quiet", action="store_true", help="no progress bar or messages (the table still prints)")

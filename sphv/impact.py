@@ -267,6 +267,8 @@ class ImpactRun:
         bar = _Progress(self.quiet, f"impact V={sc.drop.velocity:g} m/s", sc.stop.max_time)
         info = {"vmax": sc.drop.velocity, "dE": 0.0, "stop": None}
         stop_speed = impact_stop_speed(sc)
+        tau, t_c = impact_time_scale(sc)
+        moments = (t_c + 0.5 * tau, t_c + tau)
         t_start = time.perf_counter()
         wall0 = self.wall["impact"]
 
@@ -289,6 +291,10 @@ class ImpactRun:
                 if self.interrupt_at == ("impact", st.steps):
                     sig["hit"] = True
                 stop = False
+                # a frame at the moments the figures show (contact + D0/(2V), + D0/V), at the step that reaches
+                # one; written only (the history and the stop test keep their own steps: the same answers)
+                if any(st.t - st.dt < tm <= st.t for tm in moments):
+                    writer.write(sv.p, st.t, measures(sv.p, dim, dx, D, geometry=sv.geometry)[1])
                 if st.steps % MEASURE_EVERY == 0 or st.t >= sc.stop.max_time * (1 - 1e-12) or sig["hit"]:
                     m, att = measure(sv)
                     info["vmax"], info["dE"] = m["max_speed_attached"], m["energy_error"]
@@ -426,7 +432,9 @@ class ImpactRun:
             "spread_factor_rms_end": fin["spread_factor_rms"],
             # the crystallized fraction at a fixed physical moment, contact + D0/V (at_time; None where
             # the run ends before it): unlike the end of the impact stage, it does not move with resolution
-            "tau_s": tau, "crystallized_fraction_at_tau": at_time(self.history, "crystallized_fraction", t_c + tau),
+            "tau_s": tau,
+            "crystallized_fraction_at_half_tau": at_time(self.history, "crystallized_fraction", t_c + 0.5 * tau),
+            "crystallized_fraction_at_tau": at_time(self.history, "crystallized_fraction", t_c + tau),
             "crystallized_fraction_at_2tau": at_time(self.history, "crystallized_fraction", t_c + 2.0 * tau),
             "energy_error_max": max(abs(h["energy_error"]) for h in imp),
             # 3D scenes: how far the splat is from axisymmetric (sphv.splat.azimuthal_asymmetry) at the end of
@@ -444,9 +452,13 @@ class ImpactRun:
             "symmetry_reflections": e.get("symmetry_reflections", 0),
         }
         summ.update(self._surface_energy_check(e))
+        # every answer with its error bar: the error model's estimate at this resolution (sphv.accuracy)
+        from . import accuracy
+        summ["error_estimates"] = accuracy.error_bars(summ, default_scene=accuracy.is_default_scene(sc),
+                                                      tolerance=sc.tolerance)
         (self.out / "summary.json").write_text(json.dumps(summ, indent=1, default=float))
         (self.out / "history.json").write_text(json.dumps(self.history, default=float))
-        run_figures(final.p, sc, self.history, self.out)
+        run_figures(final.p, sc, self.history, self.out, summ)
         return summ
 
 
@@ -454,6 +466,10 @@ class ImpactRun:
 #: and ``tests/test_run.py`` checks that a run writes no field it does not name.
 SUMMARY_FIELDS = {
     "name": ("", "the scene's name"),
+    "error_estimates": ("", "each measure's estimated relative error at this resolution and how it was obtained "
+                            "(the error model, sphv.accuracy; (r, z) runs only): {available, tolerance, default_scene, "
+                            "model_stamp, model_fitted, measures: {KEY: {relative, converged, order, order_observed, "
+                            "how}}}"),
     "velocity_m_s": ("m/s", "impact speed V"),
     "particles_per_diameter": ("1", "resolution: particles across the drop diameter D0"),
     "geometry": ("", "quarter, full, 2d or axisymmetric"),
@@ -468,6 +484,8 @@ SUMMARY_FIELDS = {
     "spread_factor_rms_max": ("1", "largest equivalent-disc spread factor over the impact (second radial moment)"),
     "spread_factor_rms_end": ("1", "equivalent-disc spread factor at the end"),
     "tau_s": ("s", "the impact time scale D0/V"),
+    "crystallized_fraction_at_half_tau": ("1", "crystallized fraction at contact + D0/(2V) (null if the run ended "
+                                                "before)"),
     "crystallized_fraction_at_tau": ("1", "crystallized fraction at contact + D0/V (null if the run ended before)"),
     "crystallized_fraction_at_2tau": ("1", "crystallized fraction at contact + 2 D0/V (null if the run ended before)"),
     "energy_error_max": ("1", "largest |total energy change| / impact energy over the impact stage"),

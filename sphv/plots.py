@@ -71,19 +71,41 @@ def budget_panel(ax, history):
     ax.set_title("where the impact energy goes (cumulative)", fontsize=9)
 
 
-def run_figures(p, sc, history, out: Path):
+def _band(est, keys_at, t):
+    """The error bar of a time series (in its units), interpolated linearly in time between the moments the error
+    model covers ((time, measure key) pairs); NaN (no band) where a moment's measure has no error bar."""
+    pts = [(tm, (est.get(k) or {}).get("absolute")) for tm, k in keys_at if tm is not None]
+    pts = [(tm, np.nan if e is None else e) for tm, e in sorted(pts)]
+    if not pts:
+        return np.full(len(t), np.nan)
+    ts, es = np.array(pts, dtype=float).T
+    return np.where((t >= ts[0]) & (t <= ts[-1]), np.interp(t, ts, es), np.nan)
+
+
+def run_figures(p, sc, history, out: Path, summary=None):
+    """A run's figures: its cross-section at contact + D0/(2V), + D0/V, the end of the impact and the end of the
+    run (``cross_section.png``); the energy (``energy.png``); the spread and the crystallized fraction against
+    time with the error model's band (``spread.png``); for (r, z) runs the splat revolved into 3D
+    (``splat3d.png``, and ``splat3d.vtu`` for ParaView)."""
+    from .impact import impact_time_scale
     plt = _plt()
     out = Path(out)
+    summary = summary or {}
     imp = [h for h in history if h["stage"] == "impact"]
     spread = max(h["spread_factor"] for h in imp) if imp else None
-    fig, axs = plt.subplots(1, 2, figsize=(10, 3.0))
-    x, mat, f, t = frame_at(out, imp[-1]["t"] if imp else 0.0)
-    cross_section(axs[0], x, mat, f, sc, f"end of impact, t = {t * 1e9:.1f} ns", spread)
+    tau, t_c = impact_time_scale(sc)
+    t_imp = imp[-1]["t"] if imp else 0.0
+    panels = [(t_c + 0.5 * tau, "contact + D0/(2V)"), (t_c + tau, "contact + D0/V"), (t_imp, "end of impact")]
+    fig, axs = plt.subplots(2, 2, figsize=(10, 5.6))
+    axs = axs.ravel()
+    for ax, (tw, what) in zip(axs, panels):
+        x, mat, f, t = frame_at(out, tw)
+        cross_section(ax, x, mat, f, sc, f"{what}: t = {t * 1e9:.1f} ns", spread)
     nr = p.n_real
-    cross_section(axs[1], p.fields["x"][:nr], p.fields["mat"][:nr], p.fields["f"][:nr] if "f" in p else None, sc,
+    cross_section(axs[-1], p.fields["x"][:nr], p.fields["mat"][:nr], p.fields["f"][:nr] if "f" in p else None, sc,
                   f"end of run, t = {history[-1]['t'] * 1e9:.0f} ns" if history else "end of run", spread)
-    fig.suptitle(f"{sc.name}: V = {sc.drop.velocity:g} m/s (red melt, orange mushy, green crystallized drop, "
-                 "grey substrate)", fontsize=9)
+    fig.suptitle(f"{sc.name}: V = {sc.drop.velocity:g} m/s, {sc.drop.particles_per_diameter}/D, {sc.geometry} (red "
+                 "melt, orange mushy, green crystallized drop, grey substrate)", fontsize=9)
     fig.tight_layout()
     fig.savefig(out / "cross_section.png", dpi=130)
     plt.close(fig)
@@ -101,24 +123,112 @@ def run_figures(p, sc, history, out: Path):
     fig.tight_layout()
     fig.savefig(out / "energy.png", dpi=130)
     plt.close(fig)
-    fig, ax = plt.subplots(figsize=(6, 3.5))
-    ta = np.array([h["t"] for h in history]) * 1e9
-    ax.plot(ta, [h["spread_factor"] for h in history], label="spread factor D/D0")
+    spread_figure(history, sc, summary, out / "spread.png")
+    if sc.geometry == "axisymmetric":
+        splat3d(p, sc, out)
+
+
+def spread_figure(history, sc, summary, path):
+    """The spread factors and the crystallized and detached fractions against time; where the run carries the
+    error model's estimates (``summary['error_estimates']``) each with its error band: the spread's bar is its
+    largest value's, the crystallized fraction's interpolated between contact + D0/(2V), + D0/V, + 2 D0/V and
+    the end."""
+    from .impact import impact_time_scale
+    plt = _plt()
+    est = ((summary or {}).get("error_estimates") or {}).get("measures") or {}
+    tau, t_c = impact_time_scale(sc)
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    ta = np.array([h["t"] for h in history])
+    tn = ta * 1e9
     ax2 = ax.twinx()
-    ax2.plot(ta, [h["crystallized_fraction"] for h in history], "g--", label="crystallized fraction")
-    ax2.plot(ta, [h["detached_fraction"] for h in history], "r:", label="detached fraction")
+    series = [(ax, "spread_factor", "spread factor D_max/D0", "C0", "-",
+               [(ta[0] if len(ta) else 0.0, "spread_factor_max"), (ta[-1] if len(ta) else 0.0, "spread_factor_max")]),
+              (ax, "spread_factor_rms", "equivalent-disc spread D_rms/D0", "C1", "-",
+               [(ta[0] if len(ta) else 0.0, "spread_factor_rms_max"), (ta[-1] if len(ta) else 0.0,
+                                                                         "spread_factor_rms_max")]),
+              (ax2, "crystallized_fraction", "crystallized fraction", "g", "--",
+               [(t_c + 0.5 * tau, "crystallized_fraction_at_half_tau"), (t_c + tau, "crystallized_fraction_at_tau"),
+                (t_c + 2 * tau, "crystallized_fraction_at_2tau"),
+                (ta[-1] if len(ta) else None, "crystallized_fraction")]),
+              (ax2, "detached_fraction", "detached fraction", "r", ":", [])]
+    banded = False
+    for axis, key, label, colour, ls, at in series:
+        y = np.array([h.get(key, np.nan) if h.get(key) is not None else np.nan for h in history], dtype=float)
+        if not np.isfinite(y).any():
+            continue
+        axis.plot(tn, y, ls, color=colour, label=label)
+        if est and at:
+            e = _band(est, at, ta)
+            ok = np.isfinite(e)
+            if ok.any():
+                axis.fill_between(tn, y - e, y + e, where=ok, color=colour, alpha=0.2, lw=0)
+                banded = True
     ax2.set_ylim(0, 1)
-    ax.set_xscale("symlog", linthresh=max(ta[-1] / 50, 1e-3) if len(ta) else 1)
-    if len(ta):
-        ax.set_xlim(0, ta.max())
+    top = max((h.get("spread_factor") or 0.0) for h in history) if history else 1.0
+    ax.set_ylim(0, 1.5 * max(top, 1.0))
+    if len(tn):
+        ax.set_xscale("symlog", linthresh=max(tn[-1] / 50, 1e-3))
+        ax.set_xlim(0, tn.max())
+    for frac, name in ((0.5, "D0/(2V)"), (1.0, "D0/V")):
+        ax.axvline((t_c + frac * tau) * 1e9, c="0.7", lw=0.7, ls=":")
     ax.set_xlabel("t (ns)")
     ax.set_ylabel("D / D0")
     ax2.set_ylabel("mass fraction of the drop")
     h1, l1 = ax.get_legend_handles_labels()
     h2, l2 = ax2.get_legend_handles_labels()
-    ax.legend(h1 + h2, l1 + l2, fontsize=8, loc="center right")
+    ax.legend(h1 + h2, l1 + l2, fontsize=7, loc="center right")
+    how = ("bands: the error model's estimate at this resolution (sphv.accuracy); none where it cannot give one"
+           if banded else "no error bands: " + (((summary or {}).get("error_estimates") or {}).get("why")
+                                               or "no converged error model for these measures"))
+    ax.set_title(how, fontsize=7)
     fig.tight_layout()
-    fig.savefig(out / "spread.png", dpi=130)
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+#: azimuthal copies of a ring in the revolved view (ParaView file and picture)
+REVOLVE_COPIES = 96
+
+
+def splat3d(p, sc, out: Path):
+    """An (r, z) run's final splat revolved into 3D: the drop's rings at REVOLVE_COPIES azimuths
+    (``splat3d.vtu``: a ParaView point cloud with the frame's fields) and a picture of it from above at an
+    angle, coloured by phase (``splat3d.png``)."""
+    import meshio
+
+    from .output import frame_data, revolve
+    plt = _plt()
+    out = Path(out)
+    nr = p.n_real
+    drop = p.fields["mat"][:nr] == 0
+    pts = np.ascontiguousarray(p.fields["x"][:nr][drop], dtype=np.float64)
+    data = {k: v[drop] for k, v in frame_data(p).items()}
+    p3, d3 = revolve(pts, data, REVOLVE_COPIES)
+    meshio.write(out / "splat3d.vtu", meshio.Mesh(p3, [("vertex", np.arange(len(p3), dtype=np.int64)[:, None])],
+                                                  point_data=d3), binary=True)
+    f = d3.get("liquid_fraction", np.zeros(len(p3)))
+    col = np.where(f >= 1.0, "tab:red", np.where(f > 0, "tab:orange", "tab:green"))
+    um = 1e6
+    fig = plt.figure(figsize=(6, 4.5))
+    ax = fig.add_subplot(projection="3d")
+    rmax = float(np.abs(pts[:, 0]).max()) * um if len(pts) else 1.0
+    th = np.linspace(0, 2 * np.pi, 73)
+    rr = np.linspace(0, 1.15 * rmax, 8)
+    R, TH = np.meshgrid(rr, th)
+    ax.plot_surface(R * np.cos(TH), R * np.sin(TH), np.zeros_like(R), color="0.75", alpha=0.5, lw=0)
+    order = np.argsort(p3[:, 2])
+    ax.scatter(p3[order, 0] * um, p3[order, 1] * um, p3[order, 2] * um, c=list(col[order]), s=1.5, depthshade=False,
+               linewidths=0)
+    ax.set_box_aspect((1, 1, max(0.3, float(np.ptp(p3[:, 2])) * um / (2 * rmax) if len(p3) else 0.3)))
+    ax.set_zticks([0, round(float(p3[:, 2].max()) * um, 1)] if len(p3) else [0])
+    ax.view_init(elev=30, azim=-60)
+    ax.set_xlabel("x (µm)")
+    ax.set_ylabel("y (µm)")
+    ax.set_zlabel("z (µm)")
+    ax.set_title(f"{sc.name}: the splat at the end, revolved ((r, z) run, {sc.drop.particles_per_diameter}/D)\n"
+                 "red melt, orange mushy, green crystallized; grey: the substrate's surface", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "splat3d.png", dpi=130)
     plt.close(fig)
 
 
@@ -176,3 +286,36 @@ def study_figure(rows, out: Path, finals=()):
         fig.tight_layout()
         fig.savefig(Path(out) / "study_cross_sections.png", dpi=130)
         plt.close(fig)
+
+
+def converge_figure(speeds: dict, path):
+    """Run time against error of a ladder (``sphv run --converge``): each level's wall time and its relative
+    distance from the extrapolated value, per measure, one panel per speed; the finest level's GCI as a bar."""
+    from .accuracy import name
+    plt = _plt()
+    keys = ("spread_factor_rms_max", "spread_factor_max", "crystallized_fraction_at_half_tau",
+            "crystallized_fraction_at_tau", "crystallized_fraction")
+    fig, axs = plt.subplots(1, len(speeds), figsize=(5.2 * len(speeds), 3.8), squeeze=False)
+    for ax, (v, sp) in zip(axs[0], speeds.items()):
+        wall = np.array(sp["wall_s"], dtype=float)
+        for k, m in enumerate(keys):
+            e = sp["measures"].get(m)
+            if not e or e.get("value") in (None, 0):
+                continue
+            err = np.array([np.nan if x is None else x for x in e["level_errors"]], dtype=float)
+            ok = np.isfinite(err) & (err > 0)
+            if not ok.any():
+                continue
+            lab = name(m) + ("" if e.get("converged") else " (not converged)")
+            ax.loglog(wall[ok], err[ok], "o-" if e.get("converged") else "x:", color=f"C{k}", label=lab)
+            if e.get("gci_relative"):
+                ax.errorbar([wall[-1]], [e["gci_relative"]], fmt="_", color=f"C{k}", ms=12)
+        for w, n in zip(wall, sp["resolutions"]):
+            ax.annotate(f"{n}/D", (w, ax.get_ylim()[0]), fontsize=6, ha="center", va="bottom")
+        ax.set_xlabel("wall time of the level (s)")
+        ax.set_ylabel("|f(n) - f_extrapolated| / |f_extrapolated|")
+        ax.set_title(f"{v} m/s (bar: the finest level's GCI)", fontsize=9)
+        ax.legend(fontsize=6)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)

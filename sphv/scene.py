@@ -88,6 +88,10 @@ A scene file (every key optional; the defaults are the seed's case at 150 m/s, p
       thermal_frames: 10               # frames over the thermal stage
       checkpoint_every: 250            # steps
       revolve: 0                       # axisymmetric: also frames revolved into 3D point clouds (copies)
+    tolerance: null                    # e.g. 5%: the relative error asked of the answers; the error model
+                                       # (sphv.accuracy) then chooses (r, z) and the coarsest resolution that
+                                       # meets it (geometry and drop.particles_per_diameter are not given
+                                       # beside it) and refuses what it cannot promise; sphv run --tolerance
 
 Detached fragments fly on for ever (there is no air): the stop criterion and the splat measures use
 only the particles *attached* to the substrate, i.e. connected to it through a chain of particles
@@ -285,8 +289,23 @@ class Scene(_Strict):
     stop: StopSpec = Field(default_factory=StopSpec)
     thermal_stage: ThermalStageSpec = Field(default_factory=ThermalStageSpec)
     output: OutputSpec = Field(default_factory=OutputSpec)
+    tolerance: float | None = None            # relative error asked of the answers (0.05 or "5%"); sphv.accuracy
     source: str = "<built-in default scene>"
     base_dir: str = str(MATERIALS_DIR)
+
+    @field_validator("tolerance", mode="before")
+    @classmethod
+    def _tol(cls, v):
+        if v is None:
+            return None
+        t = str(v).strip()
+        try:
+            val = float(t[:-1]) / 100 if t.endswith("%") else float(t)
+        except ValueError:
+            raise ValueError(f"expected a relative error such as 5% or 0.05, got {v!r}") from None
+        if not 0 < val < 1:
+            raise ValueError(f"expected a relative error between 0 and 100 %, got {v!r}")
+        return val
 
     @property
     def dim(self) -> int:

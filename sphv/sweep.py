@@ -51,7 +51,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from .errors import InputError, SphvError
 
 #: the summary figures a sweep's table carries for every point (summary.json keys)
-MEASURES = ("crystallized_fraction_end_of_impact", "crystallized_fraction_at_tau", "crystallized_fraction_at_2tau",
+MEASURES = ("crystallized_fraction_end_of_impact", "crystallized_fraction_at_half_tau", "crystallized_fraction_at_tau", "crystallized_fraction_at_2tau",
             "crystallized_fraction", "detached_fraction",
             "melt_on_substrate_fraction", "spread_factor_max", "spread_factor_end", "spread_factor_rms_max",
             "splat_thickness_m",

@@ -4,6 +4,7 @@ resolution that meets it and names the measures it cannot be met for, and the sh
 today's defaults."""
 import math
 import re
+from pathlib import Path
 
 import pytest
 
@@ -50,9 +51,10 @@ def test_the_tolerance_chooses_the_coarsest_resolution_that_meets_it(monkeypatch
     monkeypatch.setattr(accuracy, "defaults_stamp", lambda: "x")
     model = accuracy.fit(_rows(noisy="crystallized_fraction_at_tau"))
     ch = accuracy.choose(model, 0.01, 150.0)
-    # 3 n^-1.5 / 2 <= 1 %: n >= 150^(2/3) = 28.2, the next even resolution is 30
-    assert ch["n"] == 30 and ch["errors"]["spread_factor_rms_max"] <= 0.01
-    assert accuracy.predicted_error(model["speeds"]["150"]["measures"]["spread_factor_rms_max"], 28) > 0.01
+    # the bar, 1.25 (the observed order's factor of safety) x 3 n^-1.5 / 2 <= 1 %: n >= 187.5^(2/3) = 32.8,
+    # the next even resolution is 34
+    assert ch["n"] == 34 and ch["errors"]["spread_factor_rms_max"] <= 0.01
+    assert accuracy.error_bar(model["speeds"]["150"]["measures"]["spread_factor_rms_max"], 32) > 0.01
     assert "not converged" in ch["cannot"]["crystallized_fraction_at_tau"]
     assert "spread_factor_max" in ch["cannot"]            # not in these summaries: no model, said so
     tight = accuracy.choose(model, 1e-4, 150.0)
@@ -109,11 +111,11 @@ def test_a_spread_the_ladder_has_not_converged_is_refused_in_one_line(tmp_path, 
 
 
 def test_a_tolerance_beyond_128_per_diameter_is_refused_with_what_it_needs(tmp_path, monkeypatch, capsys):
-    """A spread converging as 2 - 3 n^-1.5 asked for 0.01 %: it needs 1.5 n^-1.5 <= 1e-4, n = 610/D, refused with
-    that resolution and the ladder's time for it (its 64/D run at 0.01 n^3 s, scaled as n^3)."""
+    """A spread converging as 2 - 3 n^-1.5 asked for 0.01 %: its bar needs 1.25 x 1.5 n^-1.5 <= 1e-4, n = 708/D,
+    refused with that resolution and the ladder's time for it (its 64/D run at 0.01 n^3 s, scaled as n^3)."""
     _model_file(tmp_path, monkeypatch, _rows())
     rc, line = _refusal(tmp_path, capsys, "0.01%")
-    n = 2 * math.ceil(64 * (1.5 * 64 ** -1.5 / 1e-4) ** (1 / 1.5) / 2)
+    n = 2 * math.ceil(64 * (1.25 * 1.5 * 64 ** -1.5 / 1e-4) ** (1 / 1.5) / 2)
     assert rc == 2 and f"needs {n}/D, beyond 128/D" in line, line
     assert f"about {0.01 * n ** 3 / 3600:.1f} h" in line, line
 
@@ -137,9 +139,9 @@ def test_a_tolerance_that_is_not_a_relative_error_is_refused(text, tmp_path, cap
 
 
 def test_a_tolerance_the_model_meets_runs_and_prints_error_bars(tmp_path, monkeypatch, capsys):
-    """A model whose spread converges as 2 - 3 n^-1.5 at 150 m/s, asked for 30 %: (r, z) at 8/D (the modelled
-    error 1.5 * 8^-1.5 = 6.6 %), the table before the run, each measure with its error bar after it, and
-    summary.json's error_estimates saying how they were obtained."""
+    """A model whose spread converges as 2 - 3 n^-1.5 at 150 m/s, asked for 30 %: (r, z) at 8/D (the bar
+    1.25 x 1.5 x 8^-1.5 = 8.3 % of the limit 2), the table before the run, each measure with its error bar after
+    it, and summary.json's error_estimates saying how they were obtained."""
     import json
     _model_file(tmp_path, monkeypatch, _rows())
     from sphv import cli
@@ -150,6 +152,55 @@ def test_a_tolerance_the_model_meets_runs_and_prints_error_bars(tmp_path, monkey
     s = json.loads((out / "summary.json").read_text())
     assert s["geometry"] == "axisymmetric" and s["particles_per_diameter"] == 8
     est = s["error_estimates"]["measures"]["spread_factor_rms_max"]
-    assert est["relative"] == pytest.approx(1.5 * 8 ** -1.5, rel=1e-9) and est["order_observed"]
+    assert est["relative"] == pytest.approx(1.25 * 1.5 * 8 ** -1.5, rel=1e-9) and est["order_observed"]
+    assert est["absolute"] == pytest.approx(2.0 * est["relative"], rel=1e-9)
     assert s["error_estimates"]["tolerance"] == 0.3 and s["error_estimates"]["default_scene"]
-    assert "8 per diameter" in text and f"+- {s['spread_factor_rms_max'] * est['relative']:.3g}" in text
+    assert "8 per diameter" in text and f"+- {est['absolute']:.3g} ({est['relative']:.1%})" in text
+
+
+def test_a_scene_files_tolerance_key_chooses_as_the_flag_does(tmp_path, monkeypatch, capsys):
+    """``tolerance: 30%`` in a scene file: the same choice as --tolerance (--explain: nothing run), and refused
+    in one line beside a geometry or a resolution of its own, naming the file and the key."""
+    from sphv import cli
+    _model_file(tmp_path, monkeypatch, _rows())
+    f = tmp_path / "tol.yaml"
+    mats = Path(accuracy.__file__).resolve().parents[1] / "materials"
+    head = f"name: tol\ntolerance: 30%\nsubstrate: {{material: {mats / 'iron.yaml'}}}\n"
+    f.write_text(head + f"drop: {{material: {mats / '36NHTU.yaml'}}}\n")
+    capsys.readouterr()
+    assert cli.main(["run", str(f), "--explain"]) == 0
+    text = capsys.readouterr().out
+    assert "8 per diameter" in text and "axisymmetric" in text
+    for extra in ("geometry: quarter", "drop: {particles_per_diameter: 24, material: " + str(mats / "36NHTU.yaml") + "}"):
+        f.write_text(head + (f"drop: {{material: {mats / '36NHTU.yaml'}}}\n" if "drop" not in extra else "")
+                     + extra + "\n")
+        rc = cli.main(["run", str(f), "--explain"])
+        err = [ln for ln in capsys.readouterr().err.splitlines() if ln.strip()]
+        assert rc == 2 and len(err) == 1 and str(f) in err[0] and "'tolerance'" in err[0], err
+
+
+def test_the_ladder_recovers_a_known_limit_and_each_levels_error():
+    """accuracy.ladder (what --converge reports) on summaries whose spread is 2 - 3 n^-1.5: the limit, the order,
+    and each level's distance from it, 1.5 n^-1.5, to round-off."""
+    sp = accuracy.ladder(_rows())["150"]
+    e = sp["measures"]["spread_factor_rms_max"]
+    assert e["value"] == pytest.approx(2.0, rel=1e-10) and e["order"] == pytest.approx(1.5, rel=1e-8)
+    for n, err in zip(NS, e["level_errors"]):
+        assert err == pytest.approx(1.5 * n ** -1.5, rel=1e-6)
+    assert sp["resolutions"] == NS and sp["wall_s"] == [0.01 * n ** 3 for n in NS]
+
+
+def test_the_main_job_is_the_rz_scene_the_model_gives_bars_for(capsys):
+    """``sphv run MATERIAL`` with no scene, geometry or resolution: (r, z) at MAIN_JOB's resolution, a level of
+    the shipped ladder (so its bars are the model's at a fitted level, not an extrapolation); the quarter-3D
+    preview stays one flag away."""
+    from sphv import cli
+    n = accuracy.MAIN_JOB["drop.particles_per_diameter"]
+    assert n in accuracy.load()["speeds"]["150"]["resolutions"]
+    capsys.readouterr()
+    assert cli.main(["run", "materials/36NHTU.yaml", "--explain"]) == 0
+    text = capsys.readouterr().out
+    assert "axisymmetric" in text and f"-v150-n{n} " in text
+    assert cli.main(["run", "materials/36NHTU.yaml", "--geometry", "quarter", "--explain"]) == 0
+    text = capsys.readouterr().out
+    assert "quarter" in text and "axisymmetric" not in text.split("\n")[1] and "-v150-n12 " in text
