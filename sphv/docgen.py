@@ -293,7 +293,16 @@ RUN_FILES = {
     "frames/*.vtu": "one particle frame each (VTK XML unstructured grid of vertices), the fields below",
     "frames3d/*.vtu, particles3d.pvd": "(r, z) scenes with `output.revolve`: the frames revolved into 3D",
     "checkpoint.npz": "the last checkpoint (NumPy arrays and the run's metadata); `sphv run --restart` resumes it",
-    "cross_section.png, energy.png, spread.png": "figures: the final cross-section, the energy budget, the spread",
+    "cross_section.png": "the cross-section at contact + D0/(2V), + D0/V, the end of the impact and of the run, "
+                         "coloured by phase",
+    "spread.png": "the spread factors and the crystallized and detached fractions against time, with the error "
+                  "model's bands where it gives them",
+    "energy.png": "the energy error and where the impact energy goes",
+    "splat3d.png, splat3d.vtu": "(r, z) runs: the final splat revolved into 3D, a picture and a ParaView point cloud",
+    "study.json, study.png, sweep.csv": "a study (a comma list of speeds or resolutions): every point's summary, its "
+                                        "figure and table; `points/HASH/` holds each point's run folder",
+    "converge.json, converge.png": "`--converge`: each measure extrapolated over the ladder (value, GCI, order, "
+                                   "each level's error) and the run time against error figure",
 }
 
 

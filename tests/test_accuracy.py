@@ -204,3 +204,40 @@ def test_the_main_job_is_the_rz_scene_the_model_gives_bars_for(capsys):
     assert cli.main(["run", "materials/36NHTU.yaml", "--geometry", "quarter", "--explain"]) == 0
     text = capsys.readouterr().out
     assert "quarter" in text and "axisymmetric" not in text.split("\n")[1] and "-v150-n12 " in text
+
+
+def test_converge_runs_a_ladder_and_extrapolates_each_measure(tmp_path, capsys):
+    """sphv run --converge 8,10,12 in (r, z) (the impact's first 20 ns): three points on the sweep machinery, each measure extrapolated
+    from the runs' own summaries (the spread's value is sweep.extrapolate of the three levels, computed here
+    from the points' files), converge.json and converge.png written, the table printed with the order flagged."""
+    import json
+
+    from sphv import cli
+    from sphv.sweep import extrapolate
+    out = tmp_path / "ladder"
+    mats = Path(accuracy.__file__).resolve().parents[1] / "materials"
+    scene = tmp_path / "short.yaml"          # the first 20 ns of the impact, no thermal stage: a short ladder
+    scene.write_text(f"name: short\ngeometry: axisymmetric\ndrop: {{material: {mats / '36NHTU.yaml'}}}\n"
+                     f"substrate: {{material: {mats / 'iron.yaml'}}}\nstop: {{max_time: 20 ns}}\n"
+                     "thermal_stage: {enabled: false}\n")
+    capsys.readouterr()
+    rc = cli.main(["run", str(scene), "--converge", "8,10,12", "--workers", "1", "--quiet", "--out", str(out)])
+    text = capsys.readouterr().out
+    assert rc == 0
+    rows = sorted((json.loads(f.read_text()) for f in out.glob("points/*/summary.json")),
+                  key=lambda r: r["particles_per_diameter"])
+    assert [r["particles_per_diameter"] for r in rows] == [8, 10, 12]
+    rep = json.loads((out / "converge.json").read_text())["speeds"]["150"]
+    want = extrapolate([8, 10, 12], [r["spread_factor_rms_max"] for r in rows])
+    got = rep["measures"]["spread_factor_rms_max"]
+    assert got["value"] == pytest.approx(want["value"], rel=1e-12) and got["gci"] == pytest.approx(want["error"])
+    assert got["order_observed"] == want["order_observed"]
+    assert (out / "converge.png").stat().st_size > 0 and "--converge at 150 m/s" in text
+    assert ("observed" in text) or ("1 assumed, Fs 3" in text)
+
+
+def test_fewer_than_three_levels_are_refused(capsys):
+    from sphv import cli
+    assert cli.main(["run", "materials/36NHTU.yaml", "--converge", "16,32", "--explain"]) == 2
+    err = capsys.readouterr().err
+    assert "--converge" in err and "three or more" in err
