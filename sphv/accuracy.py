@@ -175,7 +175,7 @@ def ladder(rows: list[dict]) -> dict:
                                  for f in vals]
             measures[k] = e
         speeds[f"{v:g}"] = {"resolutions": ns, "wall_s": [sum((r.get("wall_s") or {}).values()) for r in rr],
-                            "measures": measures}
+                            "threads": [int(r.get("threads", 1)) for r in rr], "measures": measures}
     return speeds
 
 
@@ -227,12 +227,24 @@ def choose(model: dict, tolerance: float, velocity: float, n_max: int = N_MAX) -
 
 def wall_estimate(model: dict, velocity: float, n: int) -> float | None:
     """Wall time (s) of a run at n per diameter, from the ladder's measured times at the nearest speed: the
-    nearest level's, scaled as n^3 ((r, z): particles ~ n^2, steps ~ n)."""
+    nearest level's, scaled as n^3 ((r, z): particles ~ n^2, steps ~ n), on that level's threads
+    (:func:`wall_threads`)."""
     _, sp = _speed_entry(model, velocity)
     if not sp["resolutions"]:
         return None
-    k = min(range(len(sp["resolutions"])), key=lambda i: abs(math.log(sp["resolutions"][i] / n)))
+    k = _nearest(sp, n)
     return sp["wall_s"][k] * (n / sp["resolutions"][k]) ** 3
+
+
+def _nearest(sp: dict, n: int) -> int:
+    return min(range(len(sp["resolutions"])), key=lambda i: abs(math.log(sp["resolutions"][i] / n)))
+
+
+def wall_threads(model: dict, velocity: float, n: int) -> int:
+    """The numba threads of the ladder's level that :func:`wall_estimate` scales from (a summary that does not
+    record them ran on one)."""
+    _, sp = _speed_entry(model, velocity)
+    return int((sp.get("threads") or [1] * len(sp["resolutions"]))[_nearest(sp, n)]) if sp["resolutions"] else 1
 
 
 def estimates(model: dict, velocity: float, n: int) -> dict:

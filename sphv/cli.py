@@ -367,8 +367,9 @@ def _tolerance_plan(con, tol, V, scene_file, material, over):
                                                                            "drop.particles_per_diameter": n}))
     default = accuracy.is_default_scene(sc)
     wall = accuracy.wall_estimate(model, V, n)
-    tab = Table(title=f"--tolerance {tol:.2%} at {V:g} m/s: (r, z), {n} per diameter, "
-                      f"about {wall:.0f} s by the ladder's timing (model fitted at {ch['speed']:g} m/s)")
+    th = accuracy.wall_threads(model, V, n)
+    tab = Table(title=f"--tolerance {tol:.2%} at {V:g} m/s: (r, z), {n} per diameter, about {wall:.0f} s on "
+                      f"{th} thread{'s' if th > 1 else ''} by the ladder's timing (model fitted at {ch['speed']:g} m/s)")
     for c in ("measure", "error bar at this resolution", "resolution it needs"):
         tab.add_column(c)
     for m, e in ch["errors"].items():

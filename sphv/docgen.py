@@ -459,12 +459,17 @@ def convergence_page() -> str:
                "**Its stamp does not match today's defaults: regenerate it.**"), "",
             "Each measure is Richardson-extrapolated over the three finest levels with the observed order, the GCI "
             "(Roache; safety factor 1.25 with an observed order in [0.5, 4], else first order assumed and 3) as its "
-            f"error bar. A measure whose GCI exceeds {model['converged_below']:.0%} of its value is **not "
-            "converged**: `sphv run --tolerance` gives no error bar for it and says so. The modelled error at a "
-            "resolution n is the finest level's scaled as n^-p.", ""]
+            "error bar. The bar at a resolution n, the one every (r, z) run prints beside the measure, is the finest "
+            "level's distance from the extrapolated value scaled as (n_finest / n)^p, times the same factor of "
+            f"safety. A measure whose GCI exceeds {model['converged_below']:.0%} of its value is **not converged**: "
+            "its bar is flagged (a first-order bar says how far the answer may be, not that it is known), and "
+            "`sphv run --tolerance` promises nothing for it.", ""]
+    out += _tolerance_table(model)
     for v, sp in model["speeds"].items():
-        walls = ", ".join(f"{n}/D {w:.0f} s" for n, w in zip(sp["resolutions"], sp["wall_s"]))
-        out += [f"## {v} m/s", "", f"Wall time of each level (one thread): {walls}.", "",
+        ths = sp.get("threads") or [1] * len(sp["resolutions"])
+        walls = ", ".join(f"{n}/D {w:.0f} s" + ("" if t == 1 else f" ({t} threads)")
+                          for n, w, t in zip(sp["resolutions"], sp["wall_s"], ths))
+        out += [f"## {v} m/s", "", f"Wall time of each level (one thread unless said): {walls}.", "",
                 "| measure | levels | values | extrapolated | GCI | order | finest level's error | converged |",
                 "|---|---|---|---|---|---|---|---|"]
         for m, e in sp["measures"].items():
@@ -476,6 +481,44 @@ def convergence_page() -> str:
                        f"{'yes' if e.get('converged') else '**no**'} |")
         out.append("")
     return "\n".join(out)
+
+
+def _tolerance_table(model) -> list[str]:
+    """What ``--tolerance`` chooses at each speed for a few tolerances, and the main job's bars."""
+    from . import accuracy
+    n_main = accuracy.MAIN_JOB["drop.particles_per_diameter"]
+    out = ["## What a tolerance buys", "",
+           "The resolution `sphv run --tolerance` chooses for the equivalent-disc spread and every other converged "
+           "measure, and its wall time by the ladder's timing (the nearest level's, scaled as n^3, on that level's threads); "
+           f"*refused* where the spread is not converged or needs more than {accuracy.N_MAX}/D.", "",
+           "| tolerance | " + " | ".join(f"{v} m/s" for v in model["speeds"]) + " |",
+           "|---|" + "---|" * len(model["speeds"])]
+    for tol in (0.20, 0.10, 0.05, 0.02):
+        cells = []
+        for v in model["speeds"]:
+            ch = accuracy.choose(model, tol, float(v))
+            if accuracy.PRIMARY in ch["cannot"] or ch["n"] is None:
+                cells.append("refused: " + _cell(ch["cannot"].get(accuracy.PRIMARY, "no converged measure")))
+            else:
+                w = accuracy.wall_estimate(model, float(v), ch["n"])
+                th = accuracy.wall_threads(model, float(v), ch["n"])
+                cells.append(f"{ch['n']}/D, about {w / 60:.0f} min on {th} thread{'s' if th > 1 else ''}" + (
+                    "; not for " + ", ".join(_cell(accuracy.name(m)) for m in ch["cannot"]) if ch["cannot"] else ""))
+        out.append(f"| {tol:.0%} | " + " | ".join(cells) + " |")
+    out += ["", f"## The main job's error bars ({n_main}/D)", "",
+            "`sphv run materials/36NHTU.yaml` runs the seed's case in (r, z) at `sphv.accuracy.MAIN_JOB`'s "
+            f"resolution, {n_main}/D; its bars are the model's at that level:", "",
+            "| measure | " + " | ".join(f"{v} m/s" for v in model["speeds"]) + " |",
+            "|---|" + "---|" * len(model["speeds"])]
+    ests = {v: accuracy.estimates(model, float(v), n_main) for v in model["speeds"]}
+    for m in next(iter(ests.values())):
+        cells = []
+        for v, est in ests.items():
+            e = est[m]
+            cells.append("-" if e["relative"] is None else f"{e['relative']:.1%}" + ("" if e["converged"] else
+                                                                                     " (not converged)"))
+        out.append(f"| {_cell(accuracy.name(m))} | " + " | ".join(cells) + " |")
+    return out + [""]
 
 
 #: page path -> function returning its Markdown (or (Markdown, figure files))

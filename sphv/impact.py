@@ -114,6 +114,12 @@ def symmetry_break_time(history, limit=None):
     return None
 
 
+def _threads() -> int:
+    """The numba threads the run's sweeps ran on (its wall times are of this many)."""
+    import numba
+    return int(numba.get_num_threads())
+
+
 def impact_time_scale(sc) -> tuple[float, float]:
     """tau = D0 / V, s, the impact's own time scale, and the time of first contact, gap / V, s.
     A measure taken at contact + tau compares the same physical moment at every resolution, where the
@@ -446,6 +452,7 @@ class ImpactRun:
             "thermal_stop": e.get("thermal_stop"), "simulated_time_s": (e.get("impact_time_s") or 0)
             + (e.get("thermal_time_s") or 0), "wall_s": dict(self.wall),
             "impact_particle_steps_per_s": e.get("impact_particle_steps_per_s"),
+            "threads": _threads(),
             "energy_budget_J": e.get("impact_energy_budget"), "impact_energy_J": e.get("impact_energy_J"),
             "energy_budget_share": _shares(e.get("impact_energy_budget"), e.get("impact_energy_J")),
             "frames": len(writer.frames),
@@ -466,6 +473,7 @@ class ImpactRun:
 #: and ``tests/test_run.py`` checks that a run writes no field it does not name.
 SUMMARY_FIELDS = {
     "name": ("", "the scene's name"),
+    "threads": ("1", "numba threads the run ran on (the wall times are of this many)"),
     "error_estimates": ("", "each measure's estimated relative error at this resolution and how it was obtained "
                             "(the error model, sphv.accuracy; (r, z) runs only): {available, tolerance, default_scene, "
                             "model_stamp, model_fitted, measures: {KEY: {relative, converged, order, order_observed, "

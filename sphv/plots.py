@@ -232,10 +232,16 @@ def splat3d(p, sc, out: Path):
     plt.close(fig)
 
 
+def _yerr(rows, key):
+    """The error model's bars of a measure over a study's rows (``error_estimates``; None where a row has none)."""
+    bars = [(((r.get("error_estimates") or {}).get("measures") or {}).get(key) or {}).get("absolute") for r in rows]
+    return None if all(b is None for b in bars) else [np.nan if b is None else b for b in bars]
+
+
 def study_figure(rows, out: Path, finals=()):
     """Crystallized (at the end of the impact stage and at the end of the run) and detached
     fractions, and the maximum spread factor (the largest distance and, dashed, the equivalent disc),
-    against impact velocity (one line per resolution),
+    against impact velocity (one line per resolution, with the error model's bars where the runs carry them),
     beside the splat correlations of docs/references.md §4; and the end-of-impact cross-sections
     (rows: velocity, columns: resolution)."""
     plt = _plt()
@@ -247,12 +253,14 @@ def study_figure(rows, out: Path, finals=()):
         c = f"C{k}"
         axs[0].plot(V, [r["crystallized_fraction_end_of_impact"] for r in rr], "o-", c=c,
                     label=f"crystallized at end of impact, {ppd}/D")
-        axs[0].plot(V, [r["crystallized_fraction"] for r in rr], "^:", c=c, label=f"crystallized at end of run, {ppd}/D")
+        axs[0].errorbar(V, [r["crystallized_fraction"] for r in rr], yerr=_yerr(rr, "crystallized_fraction"),
+                        fmt="^:", c=c, capsize=2, label=f"crystallized at end of run, {ppd}/D")
         axs[0].plot(V, [r["detached_fraction"] for r in rr], "x--", c=c, label=f"detached, {ppd}/D")
-        axs[1].plot(V, [r["spread_factor_max"] for r in rr], "o-", c=c, label=f"SPH, {ppd}/D")
+        axs[1].errorbar(V, [r["spread_factor_max"] for r in rr], yerr=_yerr(rr, "spread_factor_max"), fmt="o-", c=c,
+                        capsize=2, label=f"SPH, {ppd}/D")
         if all(r.get("spread_factor_rms_max") is not None for r in rr):
-            axs[1].plot(V, [r["spread_factor_rms_max"] for r in rr], "s--", c=c, mfc="none", ms=4,
-                        label=f"SPH, equivalent disc, {ppd}/D")
+            axs[1].errorbar(V, [r["spread_factor_rms_max"] for r in rr], yerr=_yerr(rr, "spread_factor_rms_max"),
+                            fmt="s--", c=c, mfc="none", ms=4, capsize=2, label=f"SPH, equivalent disc, {ppd}/D")
     Vs = np.linspace(min(r["velocity_m_s"] for r in rows), max(r["velocity_m_s"] for r in rows), 50)
     if rows and rows[0].get("reynolds_per_velocity"):
         Re = rows[0]["reynolds_per_velocity"] * Vs

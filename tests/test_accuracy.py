@@ -241,3 +241,33 @@ def test_fewer_than_three_levels_are_refused(capsys):
     assert cli.main(["run", "materials/36NHTU.yaml", "--converge", "16,32", "--explain"]) == 2
     err = capsys.readouterr().err
     assert "--converge" in err and "three or more" in err
+
+
+def test_the_model_predicts_a_level_it_was_not_fitted_to():
+    """Cross-validation on the shipped ladder at 150 m/s: refitted without its second-finest level, the model's
+    bar at that level covers the level's actual distance from the whole ladder's extrapolated spread (the level's
+    run is one the refitted model never saw)."""
+    e = accuracy.load()["speeds"]["150"]["measures"][accuracy.PRIMARY]
+    ns, fs = e["levels"], e["values"]
+    k = len(ns) - 2
+    part = accuracy.fit_measure(ns[:k] + ns[k + 1:], fs[:k] + fs[k + 1:])
+    actual = abs(fs[k] - e["value"]) / abs(e["value"])
+    bar = accuracy.error_bar(part, ns[k])
+    assert part["converged"], f"without {ns[k]}/D the spread is not converged: GCI {part['gci_relative']:.1%}"
+    assert actual <= bar, f"{ns[k]}/D: actual {actual:.2%} beyond the refitted model's bar {bar:.2%}"
+
+
+@pytest.mark.slow
+def test_the_model_predicts_a_fresh_run_between_its_levels(tmp_path):
+    """A run at 40/D, 150 m/s, today's default (r, z) scene (a resolution the ladder does not hold): its spread's
+    distance from the ladder's extrapolated value is within the bar the model gives it beforehand (about 3 min on
+    one thread)."""
+    from sphv.impact import run_scene
+    model = accuracy.load()
+    e = model["speeds"]["150"]["measures"][accuracy.PRIMARY]
+    assert e["converged"]
+    bar = accuracy.error_bar(e, 40)
+    summ = run_scene(accuracy._default_scene(150.0, 40), tmp_path / "r40", quiet=True, echo=lambda t: None)
+    actual = abs(summ[accuracy.PRIMARY] - e["value"]) / abs(e["value"])
+    assert actual <= bar, f"40/D: actual {actual:.2%} beyond the model's bar {bar:.2%}"
+    assert summ["error_estimates"]["measures"][accuracy.PRIMARY]["relative"] == pytest.approx(bar, rel=1e-12)
