@@ -216,7 +216,10 @@ def cmd_run(args) -> int:
         over["geometry"] = accuracy.GEOMETRY
     elif scene_file is None and not (args.geometry or args.resolution):
         # the main job: (r, z) at the resolution whose answers the error model gives bars for in ~3 min
-        over.update({k: v for k, v in accuracy.MAIN_JOB.items() if k != "geometry" or not args.geometry})
+        over.update(accuracy.MAIN_JOB)
+        echo(f"the main job: (r, z) at {accuracy.MAIN_JOB['drop.particles_per_diameter']}/D, the finest level of the "
+             "error model's ladder in about three minutes on two cores, every answer with its error bar "
+             "(--geometry quarter: the quarter-3D preview; --tolerance 5%: a resolution for an accuracy)")
     base = load_scene(scene_file, material=material, overrides=over)
     vels = _list(args.velocity, "m/s", "--velocity") if args.velocity else [base.drop.velocity]
     ppds = [int(v) for v in _list(args.resolution, None, "--resolution")] if args.resolution else \
@@ -512,7 +515,8 @@ def build_parser() -> argparse.ArgumentParser:
     ex = sub.add_parser("explain", help="validate a material file and print its values in SI")
     ex.add_argument("file")
     ex.set_defaults(fn=cmd_explain)
-    r = sub.add_parser("run", help="the drop-impact and crystallization study (default: the seed's case at 150 m/s)")
+    r = sub.add_parser("run", help="the drop-impact and crystallization study (default, with only a material file: "
+                                   "the seed's case at 150 m/s in (r, z) at 48/D, every answer with its error bar)")
     r.add_argument("target", nargs="?", help="the drop's material file (materials/36NHTU.yaml) or a scene file")
     r.add_argument("--scene", help="scene YAML (see sphv/scene.py); default: the built-in seed scene")
     r.add_argument("--velocity", help="impact velocity, m/s; a comma list runs a study, e.g. 100,150,200")
