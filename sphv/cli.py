@@ -198,28 +198,7 @@ def cmd_run(args) -> int:
     scene_file, material = args.scene, args.target
     if material is not None and _is_scene(material):
         scene_file, material = material, None
-    over = {}
-    if args.geometry:
-        over["geometry"] = args.geometry
-    from . import accuracy
-    first = load_scene(scene_file, material=material)
-    tol_text = args.tolerance if args.tolerance is not None else first.tolerance
-    if tol_text is not None:
-        where = "--tolerance" if args.tolerance is not None else "tolerance"
-        if args.resolution or args.geometry or args.converge:
-            raise InputError("a tolerance chooses the geometry and the resolution itself", key=where,
-                             expected="no --resolution, --geometry or --converge beside it")
-        if args.tolerance is None and ("geometry" in first.model_fields_set and first.geometry != accuracy.GEOMETRY
-                                       or "particles_per_diameter" in first.drop.model_fields_set):
-            raise InputError("a tolerance chooses the geometry and the resolution itself", file=first.source,
-                             key="tolerance", expected="no geometry or drop.particles_per_diameter beside it")
-        over["geometry"] = accuracy.GEOMETRY
-    elif scene_file is None and not (args.geometry or args.resolution):
-        # the main job: (r, z) at the resolution whose answers the error model gives bars for in ~3 min
-        over.update(accuracy.MAIN_JOB)
-        echo(f"the main job: (r, z) at {accuracy.MAIN_JOB['drop.particles_per_diameter']}/D, the finest level of the "
-             "error model's ladder in about three minutes on two cores, every answer with its error bar "
-             "(--geometry quarter: the quarter-3D preview; --tolerance 5%: a resolution for an accuracy)")
+    over, tol_text, where = _numerics(args, load_scene(scene_file, material=material), scene_file is None, echo)
     base = load_scene(scene_file, material=material, overrides=over)
     vels = _list(args.velocity, "m/s", "--velocity") if args.velocity else [base.drop.velocity]
     ppds = [int(v) for v in _list(args.resolution, None, "--resolution")] if args.resolution else \
@@ -384,6 +363,32 @@ def _tolerance_plan(con, tol, V, scene_file, material, over):
         con.print("[yellow]warning[/yellow]: this scene differs from the default one the error model was fitted "
                   "to (beyond its speed and resolution): the errors are a guide, not a measurement")
     return {"n": n, "tolerance": tol, "model": model, "default_scene": default}
+
+
+def _numerics(args, first, no_scene_file, echo):
+    """Who chooses the geometry and the resolution: a tolerance (the flag, or the scene's ``tolerance:`` key:
+    the error model, in (r, z)), the main job (only a material file: ``sphv.accuracy.MAIN_JOB``), or the flags
+    and the scene.  Returns (overrides, the tolerance as given or None, the key it came from)."""
+    from . import accuracy
+    over = {"geometry": args.geometry} if args.geometry else {}
+    tol_text = args.tolerance if args.tolerance is not None else first.tolerance
+    where = "--tolerance" if args.tolerance is not None else "tolerance"
+    if tol_text is not None:
+        if args.resolution or args.geometry or args.converge:
+            raise InputError("a tolerance chooses the geometry and the resolution itself", key=where,
+                             expected="no --resolution, --geometry or --converge beside it")
+        if args.tolerance is None and ("geometry" in first.model_fields_set and first.geometry != accuracy.GEOMETRY
+                                       or "particles_per_diameter" in first.drop.model_fields_set):
+            raise InputError("a tolerance chooses the geometry and the resolution itself", file=first.source,
+                             key="tolerance", expected="no geometry or drop.particles_per_diameter beside it")
+        over["geometry"] = accuracy.GEOMETRY
+    elif no_scene_file and not (args.geometry or args.resolution):
+        # the main job: (r, z) at the resolution whose answers the error model gives bars for in ~3 min
+        over.update(accuracy.MAIN_JOB)
+        echo(f"the main job: (r, z) at {accuracy.MAIN_JOB['drop.particles_per_diameter']}/D, the finest level of the "
+             "error model's ladder in about three minutes on two cores, every answer with its error bar "
+             "(--geometry quarter: the quarter-3D preview; --tolerance 5%: a resolution for an accuracy)")
+    return over, tol_text, where
 
 
 def _print_error_bars(con, summ):
