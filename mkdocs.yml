@@ -110,3 +110,4 @@ nav:
       - "Stability (`sphv stress`; issue 16)": journal/19-stability-sphv-stress-issue-16.md
       - "Benchmarks": journal/20-benchmarks.md
       - "Conventions": journal/21-conventions.md
+      - "Error bars on every answer (issue 48)": journal/22-error-bars-on-every-answer-issue-48.md

@@ -39,6 +39,7 @@ GEOMETRY = "axisymmetric"
 #: the measures the model covers (summary.json keys) and their names in tables
 MEASURES = {
     "spread_factor_rms_max": "equivalent-disc spread D_rms/D0, largest",
+    "spread_factor_rms_at_tau": "equivalent-disc spread D_rms/D0 at contact + D0/V",
     "spread_factor_max": "spread factor D_max/D0, largest",
     "crystallized_fraction_at_half_tau": "crystallized at contact + D0/(2V)",
     "crystallized_fraction_at_tau": "crystallized at contact + D0/V",
@@ -49,8 +50,11 @@ MEASURES = {
 #: the energy shares (``energy_budget_share``) the model covers, as ``share.KEY``
 #: (not internal_J: it holds the hot drop's whole thermal energy, hundreds of impact energies, not a channel)
 SHARES = ("kinetic_J", "plastic_J", "viscous_J", "artificial_viscosity_J", "surface_J")
-#: the answer a tolerance must be met for: a run is refused where the model cannot promise it
-PRIMARY = "spread_factor_rms_max"
+#: the answer a tolerance must be met for: a run is refused where the model cannot promise it.  The spread at
+#: contact + D0/V, not the largest spread: the largest is reached when the impact stage stops, on a speed
+#: criterion whose time moves with resolution (53-90 ns at 16-64/D), and it does not converge by 64/D; at a
+#: fixed moment the spread does (docs/journal, "Error bars on every answer")
+PRIMARY = "spread_factor_rms_at_tau"
 
 def name(measure: str) -> str:
     """A measure's name in tables: 'energy share, plastic' for share.plastic_J."""
@@ -174,8 +178,10 @@ def ladder(rows: list[dict]) -> dict:
             e["level_errors"] = [None if f is None or not e["value"] else abs(f - e["value"]) / abs(e["value"])
                                  for f in vals]
             measures[k] = e
-        speeds[f"{v:g}"] = {"resolutions": ns, "wall_s": [sum((r.get("wall_s") or {}).values()) for r in rr],
-                            "threads": [int(r.get("threads", 1)) for r in rr], "measures": measures}
+        speeds[f"{v:g}"] = {"resolutions": ns,
+                            "wall_s": [None if r.get("partial") else sum((r.get("wall_s") or {}).values()) for r in rr],
+                            "threads": [int(r.get("threads", 1)) for r in rr],
+                            "partial": [bool(r.get("partial")) for r in rr], "measures": measures}
     return speeds
 
 
@@ -230,14 +236,16 @@ def wall_estimate(model: dict, velocity: float, n: int) -> float | None:
     nearest level's, scaled as n^3 ((r, z): particles ~ n^2, steps ~ n), on that level's threads
     (:func:`wall_threads`)."""
     _, sp = _speed_entry(model, velocity)
-    if not sp["resolutions"]:
+    if not sp["resolutions"] or all(w is None for w in sp["wall_s"]):
         return None
     k = _nearest(sp, n)
     return sp["wall_s"][k] * (n / sp["resolutions"][k]) ** 3
 
 
 def _nearest(sp: dict, n: int) -> int:
-    return min(range(len(sp["resolutions"])), key=lambda i: abs(math.log(sp["resolutions"][i] / n)))
+    """The level nearest n (in log) whose run finished (a partial one has no wall time)."""
+    done = [i for i, w in enumerate(sp["wall_s"]) if w is not None] or list(range(len(sp["resolutions"])))
+    return min(done, key=lambda i: abs(math.log(sp["resolutions"][i] / n)))
 
 
 def wall_threads(model: dict, velocity: float, n: int) -> int:
@@ -285,11 +293,45 @@ def error_bars(summary: dict, model: dict | None = None, *, default_scene: bool,
             "measures": estimates(model, float(summary["velocity_m_s"]), int(summary["particles_per_diameter"]))}
 
 
+#: the measures taken at a fixed moment after contact (summary key -> (history key, moment in units of tau)):
+#: once a run's history has passed the moment they are final, so a ladder point still running contributes them
+FIXED_MOMENT = {"crystallized_fraction_at_half_tau": ("crystallized_fraction", 0.5),
+                "crystallized_fraction_at_tau": ("crystallized_fraction", 1.0),
+                "crystallized_fraction_at_2tau": ("crystallized_fraction", 2.0),
+                "spread_factor_rms_at_tau": ("spread_factor_rms", 1.0)}
+
+
+def partial_row(checkpoint: Path) -> dict | None:
+    """A ladder point that has not finished (its checkpoint, no summary): the fixed-moment measures its history
+    has already passed (:data:`FIXED_MOMENT`), marked ``partial``; None where it has passed none."""
+    from .impact import at_time, impact_time_scale
+    from .output import load_checkpoint
+    from .scene import scene_from_dict
+    _, meta = load_checkpoint(checkpoint)
+    sd = meta["scene"]
+    sc = scene_from_dict(sd, sd.get("source", str(checkpoint)), sd.get("base_dir"))
+    tau, t_c = impact_time_scale(sc)
+    h = meta["history"]
+    vals = {k: at_time(h, hk, t_c + f * tau) for k, (hk, f) in FIXED_MOMENT.items()}
+    if all(v is None for v in vals.values()):
+        return None
+    return {"velocity_m_s": float(sc.drop.velocity), "particles_per_diameter": int(sc.drop.particles_per_diameter),
+            "geometry": sc.geometry, "tau_s": tau, "partial": True, "reached_s": h[-1]["t"] if h else 0.0,
+            "wall_s": None, **vals}
+
+
+#: measures at a fixed moment that a ladder point's history gives where its summary, older than them, does not:
+#: summary key -> (history key, the moment in units of tau = D0/V after contact)
+FROM_HISTORY = {"crystallized_fraction_at_half_tau": ("crystallized_fraction", 0.5),
+                "spread_factor_rms_at_tau": ("spread_factor_rms", 1.0)}
+
+
 def with_history(row: dict, folder: Path) -> dict:
-    """A ladder point's summary with the measures its run's history gives that an older summary lacks
-    (the crystallized fraction at contact + D0/(2V) was added after the ladder's first runs)."""
+    """A ladder point's summary with the fixed-moment measures (:data:`FROM_HISTORY`) its run's history gives
+    that an older summary lacks, read as the run itself reads them (:func:`sphv.impact.at_time`)."""
     hist = folder / "history.json"
-    if "crystallized_fraction_at_half_tau" in row or not hist.exists():
+    missing = [k for k in FROM_HISTORY if k not in row]
+    if not missing or not hist.exists():
         return row
     from .impact import at_time
     h = json.loads(hist.read_text())
@@ -299,7 +341,7 @@ def with_history(row: dict, folder: Path) -> dict:
     again = at_time(h, "crystallized_fraction", t_c + tau)
     if row.get("crystallized_fraction_at_tau") is not None and again != row["crystallized_fraction_at_tau"]:
         raise ValueError(f"{folder}: its history does not give its summary's fraction at D0/V (a gap before contact?)")
-    return dict(row, crystallized_fraction_at_half_tau=at_time(h, "crystallized_fraction", t_c + 0.5 * tau))
+    return dict(row, **{k: at_time(h, FROM_HISTORY[k][0], t_c + FROM_HISTORY[k][1] * tau) for k in missing})
 
 
 def main(argv=None) -> int:
@@ -309,6 +351,7 @@ def main(argv=None) -> int:
         return 2
     folder = Path(argv[1])
     files = sorted(folder.glob("points/*/summary.json"))
+    running = sorted(c for c in folder.glob("points/*/checkpoint.npz") if not (c.parent / "summary.json").exists())
     if not files:
         print(f"sphv.accuracy: no points/*/summary.json under {folder}: run sphv sweep {SWEEP_FILE} first",
               file=sys.stderr)
@@ -322,6 +365,16 @@ def main(argv=None) -> int:
             rows.append(r)
         else:
             stale.append(f.parent.name)
+    for ck in running:    # a point still running (or stopped): the fixed-moment measures it has passed
+        r = partial_row(ck)
+        if r is None or r["geometry"] != GEOMETRY:
+            continue
+        if is_default_point(ck.parent.name, r):
+            rows.append(r)
+            print(f"{ck.parent.name} ({r['particles_per_diameter']}/D, {r['velocity_m_s']:g} m/s) has not finished "
+                  f"(t = {r['reached_s'] * 1e9:.1f} ns): its fixed-moment measures only")
+        else:
+            stale.append(ck.parent.name)
     if stale:       # a point of an older default scene (its folder is the hash of the scene it ran)
         print(f"left out {len(stale)} point(s) that are not today's default scene: {', '.join(stale)}")
     model = fit(rows)

@@ -467,7 +467,8 @@ def convergence_page() -> str:
     out += _tolerance_table(model)
     for v, sp in model["speeds"].items():
         ths = sp.get("threads") or [1] * len(sp["resolutions"])
-        walls = ", ".join(f"{n}/D {w:.0f} s" + ("" if t == 1 else f" ({t} threads)")
+        walls = ", ".join(f"{n}/D " + ("not finished: its fixed-moment measures only" if w is None else
+                                       f"{w:.0f} s" + ("" if t == 1 else f" ({t} threads)"))
                           for n, w, t in zip(sp["resolutions"], sp["wall_s"], ths))
         out += [f"## {v} m/s", "", f"Wall time of each level (one thread unless said): {walls}.", "",
                 "| measure | levels | values | extrapolated | GCI | order | finest level's error | converged |",
@@ -502,8 +503,9 @@ def _tolerance_table(model) -> list[str]:
             else:
                 w = accuracy.wall_estimate(model, float(v), ch["n"])
                 th = accuracy.wall_threads(model, float(v), ch["n"])
-                cells.append(f"{ch['n']}/D, about {w / 60:.0f} min on {th} thread{'s' if th > 1 else ''}" + (
-                    "; not for " + ", ".join(_cell(accuracy.name(m)) for m in ch["cannot"]) if ch["cannot"] else ""))
+                cells.append(f"{ch['n']}/D, about {w / 60:.0f} min on {th} thread{'s' if th > 1 else ''}; promised for "
+                             + ", ".join(_cell(accuracy.name(m)) for m in ch["need"])
+                             + f" ({len(ch['cannot'])} other measures cannot be promised)")
         out.append(f"| {tol:.0%} | " + " | ".join(cells) + " |")
     out += ["", f"## The main job's error bars ({n_main}/D)", "",
             "`sphv run materials/36NHTU.yaml` runs the seed's case in (r, z) at `sphv.accuracy.MAIN_JOB`'s "

@@ -441,6 +441,9 @@ class ImpactRun:
             "tau_s": tau,
             "crystallized_fraction_at_half_tau": at_time(self.history, "crystallized_fraction", t_c + 0.5 * tau),
             "crystallized_fraction_at_tau": at_time(self.history, "crystallized_fraction", t_c + tau),
+            # the spread at the same fixed moment: the largest spread is reached when the impact stage stops, a
+            # speed criterion whose time moves with resolution; this one does not
+            "spread_factor_rms_at_tau": at_time(self.history, "spread_factor_rms", t_c + tau),
             "crystallized_fraction_at_2tau": at_time(self.history, "crystallized_fraction", t_c + 2.0 * tau),
             "energy_error_max": max(abs(h["energy_error"]) for h in imp),
             # 3D scenes: how far the splat is from axisymmetric (sphv.splat.azimuthal_asymmetry) at the end of
@@ -495,6 +498,7 @@ SUMMARY_FIELDS = {
     "crystallized_fraction_at_half_tau": ("1", "crystallized fraction at contact + D0/(2V) (null if the run ended "
                                                 "before)"),
     "crystallized_fraction_at_tau": ("1", "crystallized fraction at contact + D0/V (null if the run ended before)"),
+    "spread_factor_rms_at_tau": ("1", "equivalent-disc spread factor at contact + D0/V (null if the run ended before)"),
     "crystallized_fraction_at_2tau": ("1", "crystallized fraction at contact + 2 D0/V (null if the run ended before)"),
     "energy_error_max": ("1", "largest |total energy change| / impact energy over the impact stage"),
     "azimuthal_asymmetry_end_of_impact": ("1", "3D: largest azimuthal harmonic amplitude of the splat at the end "

@@ -54,6 +54,7 @@ from .errors import InputError, SphvError
 MEASURES = ("crystallized_fraction_end_of_impact", "crystallized_fraction_at_half_tau", "crystallized_fraction_at_tau", "crystallized_fraction_at_2tau",
             "crystallized_fraction", "detached_fraction",
             "melt_on_substrate_fraction", "spread_factor_max", "spread_factor_end", "spread_factor_rms_max",
+            "spread_factor_rms_at_tau",
             "splat_thickness_m",
             "energy_error_max", "impact_time_s", "thermal_time_s")
 #: the measures the study figures extrapolate in resolution

@@ -63,13 +63,13 @@ def test_the_tolerance_chooses_the_coarsest_resolution_that_meets_it(monkeypatch
 
 def test_the_shipped_model_is_fitted_to_its_own_ladder():
     """Every entry of the shipped model is the extrapolation of its own levels (the file is what the fit
-    writes, not edited), and the spread at 150 m/s is in it with five levels."""
+    writes, not edited), and the spread at 150 m/s is in it with six levels."""
     model = accuracy.load()
     for v, sp in model["speeds"].items():
         for m, e in sp["measures"].items():
             again = accuracy.fit_measure(e["levels"], e["values"])
             assert again["value"] == e["value"] and again["converged"] == e["converged"], (v, m)
-    assert model["speeds"]["150"]["measures"]["spread_factor_rms_max"]["levels"] == [16, 24, 32, 48, 64]
+    assert model["speeds"]["150"]["measures"][accuracy.PRIMARY]["levels"] == [16, 24, 32, 48, 64, 128]
 
 
 def test_the_shipped_model_is_todays_defaults():
@@ -244,17 +244,19 @@ def test_fewer_than_three_levels_are_refused(capsys):
 
 
 def test_the_model_predicts_a_level_it_was_not_fitted_to():
-    """Cross-validation on the shipped ladder at 150 m/s: refitted without its second-finest level, the model's
-    bar at that level covers the level's actual distance from the whole ladder's extrapolated spread (the level's
-    run is one the refitted model never saw)."""
+    """Cross-validation on the shipped ladder at 150 m/s: with any one level left out (the finest kept: it is the
+    model's anchor), the refitted model's bar at that level covers the level's actual distance from the whole
+    ladder's extrapolated spread.  Leaving out 48/D or 64/D changes the three levels the extrapolation uses, so
+    the bar there is a prediction from runs that exclude the one it is checked on."""
     e = accuracy.load()["speeds"]["150"]["measures"][accuracy.PRIMARY]
     ns, fs = e["levels"], e["values"]
-    k = len(ns) - 2
-    part = accuracy.fit_measure(ns[:k] + ns[k + 1:], fs[:k] + fs[k + 1:])
-    actual = abs(fs[k] - e["value"]) / abs(e["value"])
-    bar = accuracy.error_bar(part, ns[k])
-    assert part["converged"], f"without {ns[k]}/D the spread is not converged: GCI {part['gci_relative']:.1%}"
-    assert actual <= bar, f"{ns[k]}/D: actual {actual:.2%} beyond the refitted model's bar {bar:.2%}"
+    assert len(ns) >= 5
+    for k in range(len(ns) - 1):
+        part = accuracy.fit_measure(ns[:k] + ns[k + 1:], fs[:k] + fs[k + 1:])
+        actual = abs(fs[k] - e["value"]) / abs(e["value"])
+        bar = accuracy.error_bar(part, ns[k])
+        assert part["converged"], f"without {ns[k]}/D the spread is not converged: GCI {part['gci_relative']:.1%}"
+        assert actual <= bar, f"{ns[k]}/D: actual {actual:.2%} beyond the refitted model's bar {bar:.2%}"
 
 
 @pytest.mark.slow
@@ -271,3 +273,26 @@ def test_the_model_predicts_a_fresh_run_between_its_levels(tmp_path):
     actual = abs(summ[accuracy.PRIMARY] - e["value"]) / abs(e["value"])
     assert actual <= bar, f"40/D: actual {actual:.2%} beyond the model's bar {bar:.2%}"
     assert summ["error_estimates"]["measures"][accuracy.PRIMARY]["relative"] == pytest.approx(bar, rel=1e-12)
+
+
+def test_a_ladder_point_still_running_gives_the_moments_it_has_passed(tmp_path):
+    """A run stopped after contact + D0/V (its checkpoint, no summary) contributes its fixed-moment measures to
+    the ladder (accuracy.partial_row): the values its finished run reports, to the bit, and none it has not
+    reached (the impact stage runs on after the stop)."""
+    from sphv.impact import Interrupted, run_scene
+    from sphv.scene import load_scene
+    sc = load_scene(None, material="materials/36NHTU.yaml", overrides={
+        "geometry": "axisymmetric", "drop.particles_per_diameter": 8, "thermal_stage.enabled": False})
+    whole = run_scene(sc, tmp_path / "whole", quiet=True, echo=lambda t: None)
+    import json
+    hist = json.loads((tmp_path / "whole" / "history.json").read_text())
+    tau = whole["tau_s"]
+    k = next(h["step"] for h in hist if h["t"] > 1.1 * tau)         # a step past D0/V, before the stage ends
+    assert k < whole["impact_steps"]
+    with pytest.raises(Interrupted):
+        run_scene(sc, tmp_path / "part", quiet=True, echo=lambda t: None, interrupt_at=("impact", k))
+    row = accuracy.partial_row(tmp_path / "part" / "checkpoint.npz")
+    assert row["partial"] and row["particles_per_diameter"] == 8 and row["wall_s"] is None
+    for key in ("crystallized_fraction_at_half_tau", "crystallized_fraction_at_tau", "spread_factor_rms_at_tau"):
+        assert row[key] == whole[key], key
+    assert row["crystallized_fraction_at_2tau"] is None
