@@ -250,6 +250,7 @@ def cmd_run(args) -> int:
     points_over = [dict(over, **{"drop.velocity": f"{V!r} m/s", "drop.particles_per_diameter": n})
                    for V in vels for n in ppds]
     points, counts, _ = run_points(points_over, scene=scene_file, material=material, out=out, name=base.name,
+                                   store=args.store,
                                    scheduler=args.scheduler, workers=args.workers, threads=args.threads or 1,
                                    retry_failed=args.retry_failed, echo=echo, quiet=args.quiet)
     rows, finals = [], []
@@ -424,7 +425,8 @@ def _converge_report(con, rows, out):
 
     from . import accuracy
     from .plots import converge_figure
-    speeds = accuracy.ladder(rows)
+    # a point summarised before a fixed-moment measure existed: read from its history, as the run would
+    speeds = accuracy.ladder([accuracy.with_history(r, Path(r["folder"])) for r in rows])
     (out / "converge.json").write_text(json.dumps({"speeds": speeds, "converged_below": accuracy.CONVERGED},
                                                   indent=1, default=float))
     converge_figure(speeds, out / "converge.png")
@@ -481,8 +483,8 @@ def _summary_table(con, rows, quiet):
     tab = Table(title="sphv run: drop impact", caption="+-: the error model's bar at this resolution (sphv.accuracy); "
                                                        "*: a measure the ladder does not converge (a first-order bar)")
     cols = ("V m/s", "n/D", "particles", "crystal-\nlized", "crystal-\nlized at\nD0/V", "detached",
-            "melt\nleft", "D_max\n/D0", "D_rms\n/D0",
-            "splat\nh um", "max\n|dE|", "impact\nns", "thermal\nns", "wall s", "particle-\nsteps/s")
+            "melt\nleft", "D_max\n/D0", "D_rms\n/D0", "D_rms/D0\nat D0/V",
+            "splat\nh um", "max\n|dE|", "impact\nns", "wall s")
     for c in cols:
         tab.add_column(c, no_wrap=True)
     for r in rows:
@@ -491,10 +493,9 @@ def _summary_table(con, rows, quiet):
                     pm("crystallized_fraction", ".3f"), pm("crystallized_fraction_at_tau", ".3f"),
                     f"{r['detached_fraction']:.3f}",
                     f"{r['melt_on_substrate_fraction']:.3f}", pm("spread_factor_max", ".2f"),
-                    pm("spread_factor_rms_max", ".2f"),
+                    pm("spread_factor_rms_max", ".2f"), pm("spread_factor_rms_at_tau", ".3f"),
                     f"{r['splat_thickness_m'] * 1e6:.2f}", f"{r['energy_error_max']:.1e}",
-                    f"{r['impact_time_s'] * 1e9:.1f}", f"{(r['thermal_time_s'] or 0) * 1e9:.0f}",
-                    f"{sum(r['wall_s'].values()):.1f}", f"{r['impact_particle_steps_per_s']:.3g}")
+                    f"{r['impact_time_s'] * 1e9:.1f}", f"{sum(r['wall_s'].values()):.1f}")
     con.print(tab)
 
 
@@ -538,6 +539,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="run a ladder of three or more resolutions (default 16,32,64, or --resolution's list; on the "
                         "sweep machinery: resumable, on Dask) and extrapolate each measure: the value, its GCI, the "
                         "observed order, the finest level's error and the run time against error figure")
+    r.add_argument("--store", metavar="DIR",
+                   help="a study's or --converge's point folders (default OUT/points); a sweep's store shares the "
+                        "points it holds (the same resolved scene has the same hash: nothing is rerun)")
     r.add_argument("--stop-after", type=int, metavar="STEPS",
                    help="pause after this many impact steps: write the checkpoint and exit 0 (resume with --restart)")
     r.add_argument("--quiet", action="store_true", help="no progress bar or messages (the table still prints)")

@@ -650,9 +650,11 @@ def _finish(points, out: Path, *, dry_run, scheduler, workers, threads, retry_fa
     return points, counts, out
 
 
-def run_points(overrides: list[dict], *, scene=None, material=None, out, name="study", **kw):
-    """`sphv run ... --velocity 100,150,200`: the same machinery on a list of override sets."""
+def run_points(overrides: list[dict], *, scene=None, material=None, out, name="study", store=None, **kw):
+    """`sphv run ... --velocity 100,150,200`: the same machinery on a list of override sets (``store``: the
+    points' folders, shared with a sweep's, default OUT/points)."""
     spec = SweepSpec(name=name, points=overrides, scene=None if scene is None else str(Path(scene).resolve()),
-                     material=None if material is None else str(Path(material).resolve()))
+                     material=None if material is None else str(Path(material).resolve()),
+                     store=None if store is None else str(Path(store).resolve()))
     points = plan(spec, Path.cwd(), Path(out), source=str(scene or "<command line>"))
     return _finish(points, Path(out), dry_run=False, name=name, **kw)
