@@ -125,7 +125,7 @@ def run_figures(p, sc, history, out: Path, summary=None):
     plt.close(fig)
     spread_figure(history, sc, summary, out / "spread.png")
     if sc.geometry == "axisymmetric":
-        splat3d(p, sc, out)
+        splat3d(p, sc, out, history)
 
 
 def spread_figure(history, sc, summary, path):
@@ -158,11 +158,18 @@ def spread_figure(history, sc, summary, path):
             continue
         axis.plot(tn, y, ls, color=colour, label=label)
         if est and at:
-            e = _band(est, at, ta)
+            conv = {k: v for k, v in est.items() if v.get("converged")}     # a first-order bar is no band
+            e = _band(conv, at, ta)
             ok = np.isfinite(e)
             if ok.any():
                 axis.fill_between(tn, y - e, y + e, where=ok, color=colour, alpha=0.2, lw=0)
                 banded = True
+    sa = (est.get("spread_factor_rms_at_tau") or {})
+    val = (summary or {}).get("spread_factor_rms_at_tau")
+    if val is not None and sa.get("absolute") is not None:
+        ax.errorbar([(t_c + tau) * 1e9], [val], yerr=[sa["absolute"]], fmt="D", color="C1", capsize=3, ms=4,
+                    label="D_rms/D0 at contact + D0/V" + ("" if sa.get("converged") else " (not converged)"))
+        banded = banded or bool(sa.get("converged"))
     ax2.set_ylim(0, 1)
     top = max((h.get("spread_factor") or 0.0) for h in history) if history else 1.0
     ax.set_ylim(0, 1.5 * max(top, 1.0))
@@ -176,8 +183,9 @@ def spread_figure(history, sc, summary, path):
     ax2.set_ylabel("mass fraction of the drop")
     h1, l1 = ax.get_legend_handles_labels()
     h2, l2 = ax2.get_legend_handles_labels()
-    ax.legend(h1 + h2, l1 + l2, fontsize=7, loc="center right")
-    how = ("bands: the error model's estimate at this resolution (sphv.accuracy); none where it cannot give one"
+    ax.legend(h1 + h2, l1 + l2, fontsize=7, loc="upper left")
+    how = ("bars and bands: the error model's at this resolution (sphv.accuracy); none for a measure its ladder "
+           "does not converge"
            if banded else "no error bands: " + (((summary or {}).get("error_estimates") or {}).get("why")
                                                or "no converged error model for these measures"))
     ax.set_title(how, fontsize=7)
@@ -190,10 +198,10 @@ def spread_figure(history, sc, summary, path):
 REVOLVE_COPIES = 96
 
 
-def splat3d(p, sc, out: Path):
-    """An (r, z) run's final splat revolved into 3D: the drop's rings at REVOLVE_COPIES azimuths
-    (``splat3d.vtu``: a ParaView point cloud with the frame's fields) and a picture of it from above at an
-    angle, coloured by phase (``splat3d.png``)."""
+def splat3d(p, sc, out: Path, history=None):
+    """An (r, z) run's splat revolved into 3D: the drop's rings at REVOLVE_COPIES azimuths at the end of the run
+    (``splat3d.vtu``: a ParaView point cloud with the frame's fields) and a picture of it as the impact ends,
+    from above at an angle, coloured by phase (``splat3d.png``)."""
     import meshio
 
     from .output import frame_data, revolve
@@ -206,27 +214,34 @@ def splat3d(p, sc, out: Path):
     p3, d3 = revolve(pts, data, REVOLVE_COPIES)
     meshio.write(out / "splat3d.vtu", meshio.Mesh(p3, [("vertex", np.arange(len(p3), dtype=np.int64)[:, None])],
                                                   point_data=d3), binary=True)
+    imp = [h for h in (history or []) if h.get("stage") == "impact"]
+    shown = "the end"
+    if imp:                                 # the picture: the splat as the impact ends (its melt still visible)
+        x, mat, fl, t = frame_at(out, imp[-1]["t"])
+        dm = np.asarray(mat) == 0
+        fv = np.zeros(int(dm.sum())) if fl is None else np.asarray(fl)[dm]
+        p3, d3 = revolve(np.ascontiguousarray(x[dm, :2]), {"liquid_fraction": fv}, REVOLVE_COPIES)
+        shown = f"the end of the impact, t = {t * 1e9:.1f} ns"
     f = d3.get("liquid_fraction", np.zeros(len(p3)))
     col = np.where(f >= 1.0, "tab:red", np.where(f > 0, "tab:orange", "tab:green"))
     um = 1e6
     fig = plt.figure(figsize=(6, 4.5))
     ax = fig.add_subplot(projection="3d")
     rmax = float(np.abs(pts[:, 0]).max()) * um if len(pts) else 1.0
-    th = np.linspace(0, 2 * np.pi, 73)
-    rr = np.linspace(0, 1.15 * rmax, 8)
-    R, TH = np.meshgrid(rr, th)
-    ax.plot_surface(R * np.cos(TH), R * np.sin(TH), np.zeros_like(R), color="0.75", alpha=0.5, lw=0)
+    th = np.linspace(0, 2 * np.pi, 145)
+    for rr in (0.5 * rmax, rmax, 1.15 * rmax):          # the substrate's surface, as rings (a surface would hide the drop)
+        ax.plot(rr * np.cos(th), rr * np.sin(th), 0.0 * th, color="0.6", lw=0.6)
     order = np.argsort(p3[:, 2])
     ax.scatter(p3[order, 0] * um, p3[order, 1] * um, p3[order, 2] * um, c=list(col[order]), s=1.5, depthshade=False,
                linewidths=0)
     ax.set_box_aspect((1, 1, max(0.3, float(np.ptp(p3[:, 2])) * um / (2 * rmax) if len(p3) else 0.3)))
     ax.set_zticks([0, round(float(p3[:, 2].max()) * um, 1)] if len(p3) else [0])
-    ax.view_init(elev=30, azim=-60)
+    ax.view_init(elev=18, azim=-60)
     ax.set_xlabel("x (µm)")
     ax.set_ylabel("y (µm)")
     ax.set_zlabel("z (µm)")
-    ax.set_title(f"{sc.name}: the splat at the end, revolved ((r, z) run, {sc.drop.particles_per_diameter}/D)\n"
-                 "red melt, orange mushy, green crystallized; grey: the substrate's surface", fontsize=8)
+    ax.set_title(f"{sc.name}: the splat at {shown}, revolved ((r, z) run, {sc.drop.particles_per_diameter}/D)\n"
+                 "red melt, orange mushy, green crystallized; grey rings: the substrate's surface", fontsize=8)
     fig.tight_layout()
     fig.savefig(out / "splat3d.png", dpi=130)
     plt.close(fig)
