@@ -213,8 +213,8 @@ def choose(model: dict, tolerance: float, velocity: float, n_max: int = N_MAX) -
         if not e.get("converged"):
             gci = e.get("gci_relative")
             cannot[m] = ("not converged by the ladder's finest level "
-                         f"({e['levels'][-1] if e['levels'] else '-'}/D): GCI "
-                         + (f"{gci:.1%}" if gci is not None else "unknown") + " of its value")
+                         f"({e['levels'][-1]}/D): GCI " + (f"{gci:.1%}" if gci is not None else "unknown")
+                         + " of its value") if e["levels"] else "no level of the ladder carries it"
             continue
         if e["finest_error"] <= 0:
             need[m] = 8

@@ -19,7 +19,7 @@ def _rows(limit=2.0, amp=-3.0, order=1.5, v=150.0, noisy=None):
     rows = []
     for k, n in enumerate(NS):
         r = {"velocity_m_s": v, "particles_per_diameter": n, "wall_s": {"impact": 0.01 * n ** 3},
-             "spread_factor_rms_max": limit + amp * n ** -order, "energy_budget_share": {"kinetic_J": 0.1}}
+             accuracy.PRIMARY: limit + amp * n ** -order, "energy_budget_share": {"kinetic_J": 0.1}}
         if noisy:
             r[noisy] = 0.3 * (1 + 0.1 * (-1) ** k)
         rows.append(r)
@@ -53,12 +53,12 @@ def test_the_tolerance_chooses_the_coarsest_resolution_that_meets_it(monkeypatch
     ch = accuracy.choose(model, 0.01, 150.0)
     # the bar, 1.25 (the observed order's factor of safety) x 3 n^-1.5 / 2 <= 1 %: n >= 187.5^(2/3) = 32.8,
     # the next even resolution is 34
-    assert ch["n"] == 34 and ch["errors"]["spread_factor_rms_max"] <= 0.01
-    assert accuracy.error_bar(model["speeds"]["150"]["measures"]["spread_factor_rms_max"], 32) > 0.01
+    assert ch["n"] == 34 and ch["errors"][accuracy.PRIMARY] <= 0.01
+    assert accuracy.error_bar(model["speeds"]["150"]["measures"][accuracy.PRIMARY], 32) > 0.01
     assert "not converged" in ch["cannot"]["crystallized_fraction_at_tau"]
     assert "spread_factor_max" in ch["cannot"]            # not in these summaries: no model, said so
     tight = accuracy.choose(model, 1e-4, 150.0)
-    assert "beyond 128/D" in tight["cannot"]["spread_factor_rms_max"] and "spread_factor_rms_max" not in tight["need"]
+    assert "beyond 128/D" in tight["cannot"][accuracy.PRIMARY] and accuracy.PRIMARY not in tight["need"]
 
 
 def test_the_shipped_model_is_fitted_to_its_own_ladder():
@@ -104,7 +104,7 @@ def test_a_spread_the_ladder_has_not_converged_is_refused_in_one_line(tmp_path, 
     +-10 %: no order, first order assumed, GCI 3 x the last increment): no tolerance can be promised."""
     rows = _rows()
     for k, r in enumerate(rows):
-        r["spread_factor_rms_max"] = 2.0 * (1 + 0.1 * (-1) ** k)
+        r[accuracy.PRIMARY] = 2.0 * (1 + 0.1 * (-1) ** k)
     _model_file(tmp_path, monkeypatch, rows)
     rc, line = _refusal(tmp_path, capsys, "5%")
     assert rc == 2 and "cannot promise" in line and "not converged" in line and "--tolerance" in line, line
@@ -151,7 +151,7 @@ def test_a_tolerance_the_model_meets_runs_and_prints_error_bars(tmp_path, monkey
     assert rc == 0
     s = json.loads((out / "summary.json").read_text())
     assert s["geometry"] == "axisymmetric" and s["particles_per_diameter"] == 8
-    est = s["error_estimates"]["measures"]["spread_factor_rms_max"]
+    est = s["error_estimates"]["measures"][accuracy.PRIMARY]
     assert est["relative"] == pytest.approx(1.25 * 1.5 * 8 ** -1.5, rel=1e-9) and est["order_observed"]
     assert est["absolute"] == pytest.approx(2.0 * est["relative"], rel=1e-9)
     assert s["error_estimates"]["tolerance"] == 0.3 and s["error_estimates"]["default_scene"]
@@ -183,7 +183,7 @@ def test_the_ladder_recovers_a_known_limit_and_each_levels_error():
     """accuracy.ladder (what --converge reports) on summaries whose spread is 2 - 3 n^-1.5: the limit, the order,
     and each level's distance from it, 1.5 n^-1.5, to round-off."""
     sp = accuracy.ladder(_rows())["150"]
-    e = sp["measures"]["spread_factor_rms_max"]
+    e = sp["measures"][accuracy.PRIMARY]
     assert e["value"] == pytest.approx(2.0, rel=1e-10) and e["order"] == pytest.approx(1.5, rel=1e-8)
     for n, err in zip(NS, e["level_errors"]):
         assert err == pytest.approx(1.5 * n ** -1.5, rel=1e-6)
@@ -282,7 +282,8 @@ def test_a_ladder_point_still_running_gives_the_moments_it_has_passed(tmp_path):
     from sphv.impact import Interrupted, run_scene
     from sphv.scene import load_scene
     sc = load_scene(None, material="materials/36NHTU.yaml", overrides={
-        "geometry": "axisymmetric", "drop.particles_per_diameter": 8, "thermal_stage.enabled": False})
+        "geometry": "axisymmetric", "drop.particles_per_diameter": 8, "thermal_stage.enabled": False,
+        "stop.max_speed": "5 m/s"})         # an impact stage that runs on past D0/V at 8/D
     whole = run_scene(sc, tmp_path / "whole", quiet=True, echo=lambda t: None)
     import json
     hist = json.loads((tmp_path / "whole" / "history.json").read_text())
@@ -295,4 +296,4 @@ def test_a_ladder_point_still_running_gives_the_moments_it_has_passed(tmp_path):
     assert row["partial"] and row["particles_per_diameter"] == 8 and row["wall_s"] is None
     for key in ("crystallized_fraction_at_half_tau", "crystallized_fraction_at_tau", "spread_factor_rms_at_tau"):
         assert row[key] == whole[key], key
-    assert row["crystallized_fraction_at_2tau"] is None
+    assert row["crystallized_fraction_at_2tau"] is None          # stopped at 1.1 D0/V: not reached
