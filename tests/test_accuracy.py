@@ -283,7 +283,7 @@ def test_a_ladder_point_still_running_gives_the_moments_it_has_passed(tmp_path):
     from sphv.scene import load_scene
     sc = load_scene(None, material="materials/36NHTU.yaml", overrides={
         "geometry": "axisymmetric", "drop.particles_per_diameter": 8, "thermal_stage.enabled": False,
-        "stop.max_speed": "5 m/s"})         # an impact stage that runs on past D0/V at 8/D
+        "stop.max_speed": "5 m/s", "stop.max_time": "70 ns"})      # an impact stage that runs on past D0/V at 8/D
     whole = run_scene(sc, tmp_path / "whole", quiet=True, echo=lambda t: None)
     import json
     hist = json.loads((tmp_path / "whole" / "history.json").read_text())

@@ -16,7 +16,7 @@ from sphv.errors import InputError
 from sphv.scene import build, explain, load_scene, scene_from_dict, scene_to_dict
 
 #: float fields that are dimensionless (no unit to write)
-DIMENSIONLESS = {"drop.inclusions.volume_fraction"}
+DIMENSIONLESS = {"drop.inclusions.volume_fraction", "tolerance"}   # a volume fraction; a relative error
 
 
 def _models(model, prefix=""):
