@@ -63,7 +63,7 @@ def name(measure: str) -> str:
     return MEASURES.get(measure, measure)
 
 
-#: the finest resolution a tolerance may ask for: (r, z) at 128/D is about 73 min on one thread
+#: the finest resolution a tolerance may ask for: (r, z) at 128/D runs for hours on two threads
 N_MAX = 128
 
 #: the main job, ``sphv run MATERIAL`` with no scene, geometry or resolution: the seed's case in (r, z) at the
@@ -203,9 +203,9 @@ def _speed_entry(model: dict, velocity: float) -> tuple[str, dict]:
 
 
 def choose(model: dict, tolerance: float, velocity: float, n_max: int = N_MAX) -> dict:
-    """The coarsest even resolution (>= 8) at which every converged measure's modelled error is within
-    ``tolerance`` (a fraction); measures that are not converged, or that need more than ``n_max``, are listed
-    apart.  Returns {"n", "speed", "errors": {measure: error at n}, "need": {measure: its own resolution},
+    """The coarsest even resolution (>= 8) at which every converged measure's error bar (:func:`error_bar`) is
+    within ``tolerance`` (a fraction); measures that are not converged, or that need more than ``n_max``, are listed
+    apart.  Returns {"n", "speed", "errors": {measure: its bar at n}, "need": {measure: its own resolution},
     "cannot": {measure: why}, "too_fine": {measure: the resolution beyond n_max it would need}}."""
     key, sp = _speed_entry(model, velocity)
     cannot, need, too_fine = {}, {}, {}
@@ -293,18 +293,10 @@ def error_bars(summary: dict, model: dict | None = None, *, default_scene: bool,
             "measures": estimates(model, float(summary["velocity_m_s"]), int(summary["particles_per_diameter"]))}
 
 
-#: the measures taken at a fixed moment after contact (summary key -> (history key, moment in units of tau)):
-#: once a run's history has passed the moment they are final, so a ladder point still running contributes them
-FIXED_MOMENT = {"crystallized_fraction_at_half_tau": ("crystallized_fraction", 0.5),
-                "crystallized_fraction_at_tau": ("crystallized_fraction", 1.0),
-                "crystallized_fraction_at_2tau": ("crystallized_fraction", 2.0),
-                "spread_factor_rms_at_tau": ("spread_factor_rms", 1.0)}
-
-
 def partial_row(checkpoint: Path) -> dict | None:
     """A ladder point that has not finished (its checkpoint, no summary): the fixed-moment measures its history
-    has already passed (:data:`FIXED_MOMENT`), marked ``partial``; None where it has passed none."""
-    from .impact import at_time, impact_time_scale
+    has already passed (:data:`sphv.impact.FIXED_MOMENT`), marked ``partial``; None where it has passed none."""
+    from .impact import fixed_moments, impact_time_scale
     from .output import load_checkpoint
     from .scene import scene_from_dict
     _, meta = load_checkpoint(checkpoint)
@@ -312,7 +304,7 @@ def partial_row(checkpoint: Path) -> dict | None:
     sc = scene_from_dict(sd, sd.get("source", str(checkpoint)), sd.get("base_dir"))
     tau, t_c = impact_time_scale(sc)
     h = meta["history"]
-    vals = {k: at_time(h, hk, t_c + f * tau) for k, (hk, f) in FIXED_MOMENT.items()}
+    vals = fixed_moments(h, tau, t_c)
     if all(v is None for v in vals.values()):
         return None
     return {"velocity_m_s": float(sc.drop.velocity), "particles_per_diameter": int(sc.drop.particles_per_diameter),
@@ -320,28 +312,22 @@ def partial_row(checkpoint: Path) -> dict | None:
             "wall_s": None, **vals}
 
 
-#: measures at a fixed moment that a ladder point's history gives where its summary, older than them, does not:
-#: summary key -> (history key, the moment in units of tau = D0/V after contact)
-FROM_HISTORY = {"crystallized_fraction_at_half_tau": ("crystallized_fraction", 0.5),
-                "spread_factor_rms_at_tau": ("spread_factor_rms", 1.0)}
-
-
 def with_history(row: dict, folder: Path) -> dict:
-    """A ladder point's summary with the fixed-moment measures (:data:`FROM_HISTORY`) its run's history gives
-    that an older summary lacks, read as the run itself reads them (:func:`sphv.impact.at_time`)."""
+    """A ladder point's summary with the fixed-moment measures (:data:`sphv.impact.FIXED_MOMENT`) that a summary
+    older than them lacks, read from its run's history as the run itself reads them."""
+    from .impact import FIXED_MOMENT, fixed_moments
     hist = folder / "history.json"
-    missing = [k for k in FROM_HISTORY if k not in row]
+    missing = [k for k in FIXED_MOMENT if k not in row]
     if not missing or not hist.exists():
         return row
-    from .impact import at_time
     h = json.loads(hist.read_text())
     tau = float(row["tau_s"])
     # the contact time (gap / V) is not in the summary: the one that reproduces its fraction at D0/V
     t_c = 0.0
-    again = at_time(h, "crystallized_fraction", t_c + tau)
+    again = fixed_moments(h, tau, t_c, ["crystallized_fraction_at_tau"])["crystallized_fraction_at_tau"]
     if row.get("crystallized_fraction_at_tau") is not None and again != row["crystallized_fraction_at_tau"]:
         raise ValueError(f"{folder}: its history does not give its summary's fraction at D0/V (a gap before contact?)")
-    return dict(row, **{k: at_time(h, FROM_HISTORY[k][0], t_c + FROM_HISTORY[k][1] * tau) for k in missing})
+    return dict(row, **fixed_moments(h, tau, t_c, missing))
 
 
 def main(argv=None) -> int:

@@ -210,10 +210,10 @@ def cmd_run(args) -> int:
         tol = _fraction(tol_text, where)
         over["tolerance"] = tol
         for V in vels:
-            plans[V] = _tolerance_plan(con, tol, V, scene_file, material, over)
+            plans[V] = _tolerance_plan(con, tol, V, scene_file, material, over, where)
     scenes = []
     for V in vels:
-        for n in ([plans[V]["n"]] if plans else ppds):
+        for n in ([plans[V]] if plans else ppds):
             o = dict(over, **{"drop.velocity": f"{V!r} m/s", "drop.particles_per_diameter": n})
             sc = load_scene(scene_file, material=material, overrides=o)
             scenes.append(sc.model_copy(update={"name": f"{base.name}-v{V:g}-n{n}"}))
@@ -311,20 +311,18 @@ def cmd_sweep(args) -> int:
 
 
 def _fraction(text, key):
-    """'5%', '5 %' or '0.05' as 0.05."""
-    t = str(text).strip()
+    """'5%', '5 %' or '0.05' as 0.05 (sphv.scene.relative_error), bad input naming the key."""
+    from .scene import relative_error
     try:
-        val = float(t[:-1]) / 100 if t.endswith("%") else float(t)
-    except ValueError:
-        raise InputError(f"got {text!r}", key=key, expected="a relative error, e.g. 5% or 0.05") from None
-    if not 0 < val < 1:
-        raise InputError(f"got {text!r}", key=key, expected="a relative error between 0 and 100 %")
-    return val
+        return relative_error(text)
+    except ValueError as exc:
+        raise InputError(str(exc), key=key) from None
 
 
-def _tolerance_plan(con, tol, V, scene_file, material, over):
+def _tolerance_plan(con, tol, V, scene_file, material, over, where="--tolerance") -> int:
     """The resolution the error model (sphv.accuracy) chooses for ``tol`` at speed V, printed with each
-    measure's modelled error; refused (exit 2) when a converged measure needs more than 128/D."""
+    measure's error bar there; refused (exit 2, naming ``where`` the tolerance came from) when the spread is not
+    converged or a converged measure needs more than 128/D."""
     from rich.table import Table
 
     from . import accuracy
@@ -335,7 +333,7 @@ def _tolerance_plan(con, tol, V, scene_file, material, over):
     if accuracy.PRIMARY in ch["cannot"] and accuracy.PRIMARY not in far:     # not converged: nothing to promise
         raise InputError(f"the error model cannot promise {accuracy.name(accuracy.PRIMARY)} to {tol:.2%}: it is "
                          f"{ch['cannot'][accuracy.PRIMARY]} at {ch['speed']:g} m/s (docs: Convergence of the drop "
-                         f"study); a finer level in {accuracy.SWEEP_FILE} and a refit are needed", key="--tolerance",
+                         f"study); a finer level in {accuracy.SWEEP_FILE} and a refit are needed", key=where,
                          expected="an error model whose ladder converges the spread (python -m sphv.accuracy fit)")
     if far or ch["n"] is None:
         m, need = next(iter(far.items())) if far else ("every measure", None)
@@ -343,7 +341,7 @@ def _tolerance_plan(con, tol, V, scene_file, material, over):
         wall = accuracy.wall_estimate(model, V, need) if need else None
         raise InputError(f"a tolerance of {tol:.2%} for {accuracy.name(m)} {why}"
                          + (f" (about {wall / 3600:.1f} h on this machine, by the ladder's timing)" if wall else "")
-                         + f"; the error model's finest affordable resolution is {accuracy.N_MAX}/D", key="--tolerance",
+                         + f"; the error model's finest affordable resolution is {accuracy.N_MAX}/D", key=where,
                          expected="a looser tolerance (sphv/data/error_model.json lists what each measure reaches)")
     n = ch["n"]
     sc = load_scene(scene_file, material=material, overrides=dict(over, **{"drop.velocity": f"{V!r} m/s",
@@ -363,7 +361,7 @@ def _tolerance_plan(con, tol, V, scene_file, material, over):
     if not default:
         con.print("[yellow]warning[/yellow]: this scene differs from the default one the error model was fitted "
                   "to (beyond its speed and resolution): the errors are a guide, not a measurement")
-    return {"n": n, "tolerance": tol, "model": model, "default_scene": default}
+    return n
 
 
 def _numerics(args, first, no_scene_file, echo):

@@ -99,6 +99,22 @@ def at_time(history, key, t):
     return float(np.interp(t, ts, vs))
 
 
+#: the measures taken at a fixed moment after contact, which unlike the end of the impact stage (a speed criterion)
+#: does not move with resolution: summary key -> (history key, the moment in units of tau = D0/V).  The largest
+#: spread is reached when the stage stops; the spread at contact + D0/V is the one that converges.  Once a run's
+#: history has passed a moment its measure is final (a ladder point still running contributes it: sphv.accuracy)
+FIXED_MOMENT = {"crystallized_fraction_at_half_tau": ("crystallized_fraction", 0.5),
+                "crystallized_fraction_at_tau": ("crystallized_fraction", 1.0),
+                "crystallized_fraction_at_2tau": ("crystallized_fraction", 2.0),
+                "spread_factor_rms_at_tau": ("spread_factor_rms", 1.0)}
+
+
+def fixed_moments(history, tau: float, t_c: float, keys=None) -> dict:
+    """The :data:`FIXED_MOMENT` measures (or those named in ``keys``) read from a run's history with
+    :func:`at_time` (None where it does not reach the moment)."""
+    return {k: at_time(history, FIXED_MOMENT[k][0], t_c + FIXED_MOMENT[k][1] * tau) for k in (keys or FIXED_MOMENT)}
+
+
 def symmetry_break_time(history, limit=None):
     """The first time (s) at which a 3D splat's azimuthal asymmetry (sphv.splat) exceeds ``limit``
     (default sphv.splat.ASYMMETRY_BREAK), interpolated linearly between measures; None when it never does
@@ -436,15 +452,9 @@ class ImpactRun:
             "spread_factor_end": fin["spread_factor"], "splat_thickness_m": fin["splat_thickness_m"],
             "spread_factor_rms_max": max(h.get("spread_factor_rms", 0.0) for h in imp),
             "spread_factor_rms_end": fin["spread_factor_rms"],
-            # the crystallized fraction at a fixed physical moment, contact + D0/V (at_time; None where
-            # the run ends before it): unlike the end of the impact stage, it does not move with resolution
-            "tau_s": tau,
-            "crystallized_fraction_at_half_tau": at_time(self.history, "crystallized_fraction", t_c + 0.5 * tau),
-            "crystallized_fraction_at_tau": at_time(self.history, "crystallized_fraction", t_c + tau),
-            # the spread at the same fixed moment: the largest spread is reached when the impact stage stops, a
-            # speed criterion whose time moves with resolution; this one does not
-            "spread_factor_rms_at_tau": at_time(self.history, "spread_factor_rms", t_c + tau),
-            "crystallized_fraction_at_2tau": at_time(self.history, "crystallized_fraction", t_c + 2.0 * tau),
+            # the measures at fixed physical moments after contact (FIXED_MOMENT; None where the run ends before
+            # one): unlike the end of the impact stage, they do not move with resolution
+            "tau_s": tau, **fixed_moments(self.history, tau, t_c),
             "energy_error_max": max(abs(h["energy_error"]) for h in imp),
             # 3D scenes: how far the splat is from axisymmetric (sphv.splat.azimuthal_asymmetry) at the end of
             # the impact, and when it first passed ASYMMETRY_BREAK (None: never, or not a 3D scene)
@@ -520,9 +530,6 @@ SUMMARY_FIELDS = {
     "symmetry_reflections": ("1", "particles reflected back across a symmetry plane (0 in a healthy run)"),
     "surface_energy_floor_share": ("1", "with surface tension: the least surface energy a drop can reach "
                                         "(-sigma x its whole free area at the start) / impact energy"),
-    "error_estimates": ("1", "with sphv run --tolerance: the tolerance asked, whether the scene is the default one "
-                             "the error model was fitted to, and each measure's modelled relative error and how it "
-                             "was obtained (sphv.accuracy; null where the ladder did not converge)"),
     "surface_energy_above_floor": ("", "with surface tension: whether the booked surface energy lies above that "
                                        "floor (false: the force did work no surface could)"),
 }

@@ -296,16 +296,7 @@ class Scene(_Strict):
     @field_validator("tolerance", mode="before")
     @classmethod
     def _tol(cls, v):
-        if v is None:
-            return None
-        t = str(v).strip()
-        try:
-            val = float(t[:-1]) / 100 if t.endswith("%") else float(t)
-        except ValueError:
-            raise ValueError(f"expected a relative error such as 5% or 0.05, got {v!r}") from None
-        if not 0 < val < 1:
-            raise ValueError(f"expected a relative error between 0 and 100 %, got {v!r}")
-        return val
+        return None if v is None else relative_error(v)
 
     @property
     def dim(self) -> int:
@@ -314,6 +305,19 @@ class Scene(_Strict):
     @property
     def dx(self) -> float:
         return self.drop.diameter / self.drop.particles_per_diameter
+
+
+def relative_error(text) -> float:
+    """'5%', '5 %' or '0.05' as 0.05 (a tolerance: the scene key and ``sphv run --tolerance``); ValueError
+    naming what was expected otherwise."""
+    t = str(text).strip()
+    try:
+        val = float(t[:-1]) / 100 if t.endswith("%") else float(t)
+    except ValueError:
+        raise ValueError(f"expected a relative error such as 5% or 0.05, got {text!r}") from None
+    if not 0 < val < 1:
+        raise ValueError(f"expected a relative error between 0 and 100 %, got {text!r}")
+    return val
 
 
 def scene_to_dict(sc: Scene) -> dict:
